@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(cinesplat VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release unless told otherwise: the CPU renderer and the physics are unusable at -O0.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CINE_WERROR "Treat warnings in cinesplat's own code as errors (CI turns this on)" OFF)
+option(CINE_BUILD_TESTS "Build the tests and benchmarks" ON)
+
+# Warnings for our own targets only; third-party code (glad, imgui backends) is compiled without them.
+function(cine_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+  if(CINE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Header-only / plain Debian libraries without CMake configs.
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(gpu)
+add_subdirectory(ui)
+add_subdirectory(app)
+
+if(CINE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

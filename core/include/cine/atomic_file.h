@@ -1,0 +1,22 @@
+#pragma once
+// Writes that never leave a half-written file under the final name: data goes to a temporary
+// file beside the target, is flushed, and is renamed over the target only when complete.
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string_view>
+
+#include "cine/result.h"
+
+namespace cine {
+
+// Calls write(stream) on a temporary file; if it returns ok and the stream is good, the file is
+// renamed to path. Otherwise the temporary is removed and path is left as it was.
+Status write_file_atomic(const std::filesystem::path& path,
+                         const std::function<Status(std::ostream&)>& write);
+Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+
+// The temporary name used for path (same folder, so the final rename is atomic).
+std::filesystem::path temporary_path_for(const std::filesystem::path& path);
+
+}  // namespace cine

@@ -1,0 +1,33 @@
+#pragma once
+// A pinhole camera. Internally OpenCV axes (x right, y down, z forward, as COLMAP uses);
+// constructors convert from other conventions. Pixel centres are at integer + 0.5 in the
+// 3DGS convention used here: pixel (px, py) covers [px, px+1) x [py, py+1) and is sampled at
+// its integer coordinates (px, py), exactly as the 3DGS reference rasterizer does.
+#include <Eigen/Core>
+
+namespace cine {
+
+struct Camera {
+  int width = 0, height = 0;             // pixels
+  float fx = 0, fy = 0, cx = 0, cy = 0;  // pixels; principal point in pixel coordinates
+  Eigen::Matrix3f R = Eigen::Matrix3f::Identity();  // world -> camera rotation
+  Eigen::Vector3f t = Eigen::Vector3f::Zero();      // world -> camera translation: x_c = R x_w + t
+
+  Eigen::Vector3f center() const { return -R.transpose() * t; }  // camera position, world units
+  Eigen::Vector3f to_camera(const Eigen::Vector3f& x_world) const { return R * x_world + t; }
+  Eigen::Matrix4f world_to_camera() const;
+
+  // Looking from eye at target; fov_y_deg is the vertical field of view; principal point = centre.
+  static Camera look_at(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
+                        const Eigen::Vector3f& up, float fov_y_deg, int width, int height);
+  // From a camera-to-world matrix in OpenGL axes (x right, y up, looking down -z), as NeRF and
+  // instant-ngp transforms.json store it.
+  static Camera from_opengl_c2w(const Eigen::Matrix4f& c2w, float fx, float fy, float cx, float cy,
+                                int width, int height);
+  // The same camera with the image downscaled by an integer factor (intrinsics scaled with it).
+  Camera downscaled(int factor) const;
+  // The same camera rendering at another size, keeping the field of view.
+  Camera resized(int new_width, int new_height) const;
+};
+
+}  // namespace cine

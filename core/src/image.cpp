@@ -1,0 +1,85 @@
+#include "cine/image.h"
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "cine/atomic_file.h"
+
+namespace cine {
+
+Result<Image> read_image(const std::filesystem::path& path) {
+  int w = 0, h = 0, c = 0;
+  const std::string p = path.string();
+  if (!std::filesystem::exists(path)) return fail(p, ": image file does not exist");
+  if (stbi_is_16_bit(p.c_str())) {
+    stbi_us* data = stbi_load_16(p.c_str(), &w, &h, &c, 0);
+    if (!data) return fail(p, ": cannot decode image: ", stbi_failure_reason());
+    Image img(w, h, c);
+    for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(data[i]) / 65535.f;
+    stbi_image_free(data);
+    return img;
+  }
+  stbi_uc* data = stbi_load(p.c_str(), &w, &h, &c, 0);
+  if (!data) return fail(p, ": cannot decode image: ", stbi_failure_reason());
+  Image img(w, h, c);
+  for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(data[i]) / 255.f;
+  stbi_image_free(data);
+  return img;
+}
+
+std::vector<uint8_t> to_rgb8(const Image& image) {
+  std::vector<uint8_t> out(image.pixels.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    const float v = std::clamp(image.pixels[i], 0.f, 1.f);
+    out[i] = uint8_t(std::lround(v * 255.f));
+  }
+  return out;
+}
+
+Status write_png(const std::filesystem::path& path, const Image& image) {
+  if (image.empty() || (image.channels != 1 && image.channels != 3 && image.channels != 4))
+    return fail(path.string(), ": cannot write an image of ", image.channels, " channels as PNG");
+  const std::vector<uint8_t> bytes = to_rgb8(image);
+  return write_file_atomic(path, [&](std::ostream& out) -> Status {
+    auto sink = [](void* ctx, void* data, int size) {
+      static_cast<std::ostream*>(ctx)->write(static_cast<const char*>(data), size);
+    };
+    if (!stbi_write_png_to_func(sink, &out, image.width, image.height, image.channels, bytes.data(),
+                                image.width * image.channels))
+      return fail(path.string(), ": PNG encoding failed");
+    return ok_status();
+  });
+}
+
+Image downscale(const Image& image, int factor) {
+  if (factor <= 1) return image;
+  Image out(image.width / factor, image.height / factor, image.channels);
+  const float inv = 1.f / float(factor * factor);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      for (int c = 0; c < image.channels; ++c) {
+        float sum = 0.f;
+        for (int dy = 0; dy < factor; ++dy)
+          for (int dx = 0; dx < factor; ++dx) sum += image.at(x * factor + dx, y * factor + dy, c);
+        out.at(x, y, c) = sum * inv;
+      }
+  return out;
+}
+
+double psnr(const Image& a, const Image& b) {
+  assert(a.width == b.width && a.height == b.height && a.channels == b.channels);
+  double se = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    const double d = double(a.pixels[i]) - double(b.pixels[i]);
+    se += d * d;
+  }
+  if (se == 0) return std::numeric_limits<double>::infinity();
+  return 10.0 * std::log10(double(a.pixels.size()) / se);
+}
+
+}  // namespace cine

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian packages listed in scripts/packages.txt that are missing, then configures and
+# builds cinesplat (Release) in build/. Idempotent: a second run installs nothing and rebuilds only
+# what changed. Used by ./run.sh and ./test.sh.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+mapfile -t packages < <(grep -v '^\s*#' scripts/packages.txt | awk 'NF {print $1}')
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${#missing[@]} missing packages: ${missing[*]}"
+  sudo=""
+  [[ $(id -u) -eq 0 ]] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build_dir="${CINE_BUILD_DIR:-build}"
+werror=OFF
+[[ "${CI:-}" == "true" ]] && werror=ON
+if [[ ! -f "$build_dir/build.ninja" ]] || [[ "$(cat "$build_dir/.werror" 2>/dev/null)" != "$werror" ]]; then
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINE_WERROR="$werror"
+  echo "$werror" > "$build_dir/.werror"
+fi
+cmake --build "$build_dir" --parallel "$(nproc)"

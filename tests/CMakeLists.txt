@@ -1,0 +1,40 @@
+# Tests mirror the sources: tests/core (no GL), tests/gpu (needs an OpenGL 4.5 context; label "gl"),
+# tests/ui (label "ui"). Each test file is picked up automatically. Benchmarks in tests/bench are
+# built here but never run by ctest: scripts/bench.sh runs them.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(CINE_TEST_DEFINES
+  CINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  CINE_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
+  CINE_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
+
+function(cine_test_suite name label glob_dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${glob_dir}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE ${CINE_TEST_DEFINES})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  cine_warnings(${name})
+  # PRE_TEST: discovery happens when ctest runs, so a build never executes test binaries.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label}
+                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endfunction()
+
+cine_test_suite(cine_core_tests core core cine_core)
+cine_test_suite(cine_gpu_tests gl gpu cine_gpu)
+cine_test_suite(cine_ui_tests ui ui cine_ui)
+
+file(GLOB CINE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+foreach(src IN LISTS CINE_BENCH_SOURCES)
+  get_filename_component(stem ${src} NAME_WE)
+  add_executable(${stem} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+  target_include_directories(${stem} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${stem} PRIVATE ${CINE_TEST_DEFINES})
+  target_link_libraries(${stem} PRIVATE cine_gpu)
+  set_target_properties(${stem} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  cine_warnings(${stem})
+endforeach()

@@ -1,0 +1,16 @@
+# cine_ui: Dear ImGui panels over explicit editor state. imgui comes from Debian (libimgui-dev);
+# its GLFW and OpenGL 3 backends ship as sources and are compiled here.
+find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
+find_library(IMGUI_LIBRARY imgui REQUIRED)
+set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH "imgui backend sources")
+add_library(cine_imgui_backends STATIC
+  ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+target_include_directories(cine_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
+# Debian builds imgui against the system stb_truetype, which lives in libstb.
+target_link_libraries(cine_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw)
+
+file(GLOB_RECURSE CINE_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(cine_ui STATIC ${CINE_UI_SOURCES})
+target_include_directories(cine_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cine_ui PUBLIC cine_gpu cine_imgui_backends)
+cine_warnings(cine_ui)
