@@ -1,175 +1,85 @@
 #include "cine/ply.h"
 
-#include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include "cine/atomic_file.h"
 #include "cine/log.h"
+#include "compressed_ply.h"
+#include "ply_format.h"
 
 namespace cine {
 namespace {
 
-enum class PlyType { i8, u8, i16, u16, i32, u32, f32, f64 };
-
-Result<PlyType> parse_type(const std::string& s) {
-  static const std::map<std::string, PlyType> table = {
-      {"char", PlyType::i8},    {"int8", PlyType::i8},     {"uchar", PlyType::u8},   {"uint8", PlyType::u8},
-      {"short", PlyType::i16},  {"int16", PlyType::i16},   {"ushort", PlyType::u16}, {"uint16", PlyType::u16},
-      {"int", PlyType::i32},    {"int32", PlyType::i32},   {"uint", PlyType::u32},   {"uint32", PlyType::u32},
-      {"float", PlyType::f32},  {"float32", PlyType::f32}, {"double", PlyType::f64}, {"float64", PlyType::f64}};
-  auto it = table.find(s);
-  if (it == table.end()) return Error{"unknown property type '" + s + "'"};
-  return it->second;
+std::string join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& item : items) s += (s.empty() ? "" : ", ") + item;
+  return s;
 }
 
-int type_size(PlyType t) {
-  switch (t) {
-    case PlyType::i8: case PlyType::u8: return 1;
-    case PlyType::i16: case PlyType::u16: return 2;
-    case PlyType::i32: case PlyType::u32: case PlyType::f32: return 4;
-    case PlyType::f64: return 8;
+// Number of f_rest_* properties, checking they are numbered 0..r-1 without gaps.
+Result<int> count_f_rest(const std::string& file, const ply::Element& vertex) {
+  int rest = 0, highest = -1;
+  for (const auto& p : vertex.properties) {
+    if (p.name.rfind("f_rest_", 0) != 0) continue;
+    ++rest;
+    highest = std::max(highest, std::atoi(p.name.c_str() + 7));
   }
-  return 0;
+  if (highest + 1 != rest)
+    return fail(file, ": vertex has ", rest, " f_rest properties but the highest is f_rest_", highest,
+                " (expected f_rest_0 .. f_rest_", rest - 1, ")");
+  return rest;
 }
 
-struct Property {
-  std::string name;
-  PlyType type;
-  size_t offset = 0;  // byte offset inside a binary vertex record
-};
-
-struct Header {
-  std::string format;
-  uint64_t vertex_count = 0;
-  std::vector<Property> vertex_props;
-  size_t record_size = 0;
-  size_t data_offset = 0;
-};
-
-// Reads one binary value of type t at p (in file byte order) as double.
-double read_binary(const char* p, PlyType t, bool swap) {
-  unsigned char b[8];
-  const int n = type_size(t);
-  std::memcpy(b, p, n);
-  if (swap) std::reverse(b, b + n);
-  switch (t) {
-    case PlyType::i8: { int8_t v; std::memcpy(&v, b, 1); return v; }
-    case PlyType::u8: { uint8_t v; std::memcpy(&v, b, 1); return v; }
-    case PlyType::i16: { int16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::u16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::i32: { int32_t v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::u32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::f32: { float v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::f64: { double v; std::memcpy(&v, b, 8); return v; }
-  }
-  return 0;
+// Normalises a quaternion in place. One that is already of unit length to float precision is kept
+// as it is, so reading a file we wrote gives back the same bits.
+bool normalise_quaternion(float* q) {
+  const double n2 = double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3];
+  if (!(n2 > 1e-24) || !std::isfinite(n2)) return false;
+  if (std::abs(n2 - 1.0) <= 4e-7) return true;
+  const double inv = 1.0 / std::sqrt(n2);
+  for (int a = 0; a < 4; ++a) q[a] = float(q[a] * inv);
+  return true;
 }
 
-Result<Header> parse_header(const std::string& file, std::istream& in) {
-  Header h;
-  std::string line;
-  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) return fail(file, ": not a PLY file (first line is not 'ply')");
-  bool in_vertex = false, seen_vertex = false;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream ls(line);
-    std::string word;
-    ls >> word;
-    if (word == "end_header") {
-      h.data_offset = size_t(in.tellg());
-      if (h.format.empty()) return fail(file, ": header has no 'format' line");
-      if (!seen_vertex) return fail(file, ": header declares no 'element vertex'");
-      return h;
-    }
-    if (word == "format") {
-      ls >> h.format;
-      if (h.format != "ascii" && h.format != "binary_little_endian" && h.format != "binary_big_endian")
-        return fail(file, ": header line ", line_no, ": unknown format '", h.format, "'");
-    } else if (word == "element") {
-      std::string name;
-      ls >> name;
-      in_vertex = name == "vertex";
-      if (in_vertex) {
-        if (seen_vertex) return fail(file, ": header line ", line_no, ": second 'element vertex'");
-        seen_vertex = true;
-        std::string count;
-        ls >> count;
-        auto [ptr, ec] = std::from_chars(count.data(), count.data() + count.size(), h.vertex_count);
-        if (ec != std::errc() || ptr != count.data() + count.size())
-          return fail(file, ": header line ", line_no, ": vertex count '", count, "' is not a number");
-      } else if (seen_vertex) {
-        // Elements after the vertices are fine; before them we would have to skip their data.
-      } else {
-        return fail(file, ": header line ", line_no, ": element '", name, "' before 'vertex' is not supported");
-      }
-    } else if (word == "property") {
-      std::string type;
-      ls >> type;
-      if (!in_vertex) continue;
-      if (type == "list") return fail(file, ": header line ", line_no, ": list properties on vertices are not supported");
-      auto t = parse_type(type);
-      if (!t) return fail(file, ": header line ", line_no, ": ", t.message());
-      Property p{"", *t, h.record_size};
-      ls >> p.name;
-      h.record_size += type_size(*t);
-      h.vertex_props.push_back(p);
-    } else if (word == "comment" || word == "obj_info" || word.empty()) {
-    } else {
-      return fail(file, ": header line ", line_no, ": unexpected '", word, "'");
-    }
-  }
-  return fail(file, ": header is not terminated by 'end_header'");
-}
-
-}  // namespace
-
-Result<SplatScene> read_splat_ply(const std::filesystem::path& path, PlyReadInfo* info) {
-  const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(file, ": cannot open file");
-  auto header = parse_header(file, in);
-  if (!header) return header.error();
-  const Header& h = *header;
-
-  std::map<std::string, int> index;
-  for (size_t i = 0; i < h.vertex_props.size(); ++i) index[h.vertex_props[i].name] = int(i);
-  auto need = [&](const std::string& name) { return index.count(name) != 0; };
+Result<SplatScene> read_3dgs(const std::string& file, const ply::Header& h, ply::DataReader& reader,
+                             PlyReadInfo* info) {
+  const int vi = h.find("vertex");
+  const ply::Element& vertex = h.elements[size_t(vi)];
+  for (const auto& p : vertex.properties)
+    if (p.is_list)
+      return fail(file, ": header line ", p.header_line, ": vertex property '", p.name,
+                  "' is a list; 3DGS vertices have scalar properties only");
+  std::vector<std::string> missing;
   for (const char* name : {"x", "y", "z", "f_dc_0", "f_dc_1", "f_dc_2", "opacity", "scale_0", "scale_1",
                            "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"})
-    if (!need(name)) return fail(file, ": vertex property '", name, "' is missing; not a 3DGS PLY");
-  int rest = 0;
-  while (need("f_rest_" + std::to_string(rest))) ++rest;
+    if (vertex.find(name) < 0) missing.push_back(name);
+  if (!missing.empty())
+    return fail(file, ": vertex properties missing: ", join(missing), "; not a 3DGS PLY");
+  auto rest = count_f_rest(file, vertex);
+  if (!rest) return rest.error();
   int degree = -1;
   for (int d = 0; d <= 3; ++d)
-    if (3 * (sh_coeff_count(d) - 1) == rest) degree = d;
-  if (degree < 0) return fail(file, ": ", rest, " f_rest properties do not match SH degree 0..3 (0, 9, 24 or 45)");
+    if (3 * (sh_coeff_count(d) - 1) == *rest) degree = d;
+  if (degree < 0) return fail(file, ": ", *rest, " f_rest properties do not match an SH degree 0..3 (0, 9, 24 or 45)");
 
-  // Bound the allocation by what the file can hold before allocating.
-  const uint64_t file_size = std::filesystem::file_size(path);
-  const uint64_t min_record = h.format == "ascii" ? 2 * h.vertex_props.size() : h.record_size;
-  if (h.vertex_count > (file_size - std::min<uint64_t>(file_size, h.data_offset)) / std::max<uint64_t>(1, min_record))
-    return fail(file, ": header promises ", h.vertex_count, " vertices but the file holds at most ",
-                (file_size - h.data_offset) / std::max<uint64_t>(1, min_record));
-
-  const size_t n = size_t(h.vertex_count);
+  const size_t n = size_t(vertex.count);  // bounded by the file size in parse_header
   const int K = sh_coeff_count(degree);
   SplatScene scene;
   scene.resize(n, degree);
 
-  // Where each property goes: a pointer into the scene arrays per vertex, by stride.
-  struct Target { float* base; size_t stride; };
-  std::vector<Target> targets(h.vertex_props.size(), Target{nullptr, 0});
+  // Where each property goes: base pointer and stride (in floats) per vertex.
+  struct Target { size_t property; float* base; size_t stride; };
+  std::vector<Target> targets;
+  std::vector<bool> used(vertex.properties.size(), false);
   auto map_to = [&](const std::string& name, float* base, size_t stride) {
-    auto it = index.find(name);
-    if (it != index.end()) targets[it->second] = {base, stride};
+    const int p = vertex.find(name);
+    if (p < 0) return;
+    targets.push_back({size_t(p), base, stride});
+    used[size_t(p)] = true;
   };
   for (int a = 0; a < 3; ++a) {
     map_to(std::string(1, char('x' + a)), scene.positions.data() + a, 3);
@@ -178,68 +88,77 @@ Result<SplatScene> read_splat_ply(const std::filesystem::path& path, PlyReadInfo
   }
   for (int a = 0; a < 4; ++a) map_to("rot_" + std::to_string(a), scene.rotations.data() + a, 4);
   map_to("opacity", scene.opacity_logits.data(), 1);
-  for (int r = 0; r < rest; ++r) {
+  for (int r = 0; r < *rest; ++r) {
     const int c = r / (K - 1), k = 1 + r % (K - 1);
     map_to("f_rest_" + std::to_string(r), scene.sh.data() + c * K + k, size_t(3 * K));
   }
-  std::vector<std::string> ignored;
-  for (size_t p = 0; p < h.vertex_props.size(); ++p) {
-    const std::string& name = h.vertex_props[p].name;
-    if (!targets[p].base && name != "nx" && name != "ny" && name != "nz") ignored.push_back(name);
+  PlyReadInfo read_info;
+  read_info.format = ply::encoding_name(h.encoding);
+  read_info.layout = "3dgs";
+  for (size_t p = 0; p < vertex.properties.size(); ++p) {
+    const std::string& name = vertex.properties[p].name;
+    if (name == "nx" || name == "ny" || name == "nz") read_info.has_normals = true;
+    else if (!used[p]) read_info.ignored_properties.push_back(name);
   }
 
-  if (h.format == "ascii") {
-    in.seekg(std::streamoff(h.data_offset));
-    std::string tok;
-    for (size_t i = 0; i < n; ++i)
-      for (size_t p = 0; p < h.vertex_props.size(); ++p) {
-        if (!(in >> tok)) return fail(file, ": vertex ", i, ": file ends before property '", h.vertex_props[p].name, "'");
-        char* end = nullptr;
-        const double v = std::strtod(tok.c_str(), &end);
-        if (end == tok.c_str() || *end) return fail(file, ": vertex ", i, ": property '", h.vertex_props[p].name, "' is '", tok, "', expected a number");
-        if (targets[p].base) targets[p].base[i * targets[p].stride] = float(v);
-      }
-  } else {
-    const bool swap = (h.format == "binary_big_endian") != (std::endian::native == std::endian::big);
-    std::vector<char> buf(h.record_size * std::min<size_t>(n, 65536));
-    in.seekg(std::streamoff(h.data_offset));
-    for (size_t first = 0; first < n;) {
-      const size_t count = std::min<size_t>(n - first, 65536);
-      in.read(buf.data(), std::streamsize(count * h.record_size));
-      if (size_t(in.gcount()) != count * h.record_size)
-        return fail(file, ": byte ", h.data_offset + first * h.record_size + size_t(in.gcount()),
-                    ": file is truncated (", n, " vertices of ", h.record_size, " bytes expected)");
-      for (size_t j = 0; j < count; ++j) {
-        const char* rec = buf.data() + j * h.record_size;
-        for (size_t p = 0; p < h.vertex_props.size(); ++p)
-          if (targets[p].base)
-            targets[p].base[(first + j) * targets[p].stride] =
-                float(read_binary(rec + h.vertex_props[p].offset, h.vertex_props[p].type, swap));
-      }
-      first += count;
+  // Elements before the vertices are skipped; those after are never reached.
+  for (int e = 0; e < vi; ++e) {
+    Status s = reader.skip_element(h.elements[size_t(e)]);
+    if (!s) return s.error();
+  }
+  for (size_t e = 0; e < h.elements.size(); ++e)
+    if (int(e) != vi)
+      read_info.skipped_elements.push_back(h.elements[e].name + " (" + std::to_string(h.elements[e].count) + " rows)");
+
+  Status s = reader.read_element(vertex, [&](uint64_t row, const double* values) -> Status {
+    for (const Target& t : targets) {
+      const float v = float(values[t.property]);
+      if (!std::isfinite(v))
+        return fail(file, ": vertex ", row, ": property '", vertex.properties[t.property].name, "' is ",
+                    std::isnan(v) ? "NaN" : "infinite", " (", values[t.property], ")");
+      t.base[row * t.stride] = v;
     }
-  }
+    if (!normalise_quaternion(&scene.rotations[4 * row]))
+      return fail(file, ": vertex ", row, ": rotation quaternion (rot_0..rot_3) is zero");
+    return ok_status();
+  });
+  if (!s) return s.error();
 
-  for (size_t i = 0; i < n; ++i) {
-    float* q = &scene.rotations[4 * i];
-    const float norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    if (!(norm > 1e-12f) || !std::isfinite(norm)) return fail(file, ": vertex ", i, ": rotation quaternion is zero or not finite");
-    for (int a = 0; a < 4; ++a) q[a] /= norm;
+  if (!read_info.ignored_properties.empty() || !read_info.skipped_elements.empty()) {
+    std::string msg = file + ":";
+    if (!read_info.ignored_properties.empty())
+      msg += " dropped " + std::to_string(read_info.ignored_properties.size()) + " non-3DGS vertex properties (" +
+             join(read_info.ignored_properties) + ")";
+    if (!read_info.skipped_elements.empty())
+      msg += std::string(read_info.ignored_properties.empty() ? "" : ";") + " skipped elements " +
+             join(read_info.skipped_elements);
+    log::info(msg);
   }
-  for (float v : scene.positions)
-    if (!std::isfinite(v)) return fail(file, ": a vertex position is NaN or infinite");
-
-  if (!ignored.empty()) {
-    std::string list;
-    for (auto& s : ignored) list += (list.empty() ? "" : ", ") + s;
-    log::info(file + ": ignored " + std::to_string(ignored.size()) + " non-3DGS vertex properties (" + list + ")");
-  }
-  if (info) *info = PlyReadInfo{h.format, ignored};
+  if (info) *info = std::move(read_info);
   return scene;
 }
 
+}  // namespace
+
+Result<SplatScene> read_splat_ply(const std::filesystem::path& path, PlyReadInfo* info) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(file, ": cannot open file");
+  std::error_code ec;
+  const uint64_t file_size = std::filesystem::file_size(path, ec);
+  if (ec) return fail(file, ": cannot read file size: ", ec.message());
+  auto header = ply::parse_header(file, in, file_size);
+  if (!header) return header.error();
+  const ply::Header& h = *header;
+  if (h.find("vertex") < 0) return fail(file, ": PLY header declares no 'element vertex'");
+  ply::DataReader reader(file, in, h);
+  if (ply::is_compressed(h)) return ply::read_compressed(file, h, reader, info);
+  return read_3dgs(file, h, reader, info);
+}
+
 Status write_splat_ply(const std::filesystem::path& path, const SplatScene& scene) {
-  assert(scene.consistent());
+  if (!scene.consistent())
+    return fail(path.string(), ": cannot write: the scene's arrays do not match its size and SH degree");
   const size_t n = scene.size();
   const int K = scene.sh_per_channel();
   const int rest = 3 * (K - 1);
@@ -256,20 +175,28 @@ Status write_splat_ply(const std::filesystem::path& path, const SplatScene& scen
   return write_file_atomic(path, [&](std::ostream& out) -> Status {
     const std::string h = header.str();
     out.write(h.data(), std::streamsize(h.size()));
-    std::vector<float> rec(size_t(6 + 3 + rest + 1 + 3 + 4));
-    for (size_t i = 0; i < n; ++i) {
-      size_t o = 0;
-      for (int a = 0; a < 3; ++a) rec[o++] = scene.positions[3 * i + a];
-      for (int a = 0; a < 3; ++a) rec[o++] = 0.f;
-      const float* sh = scene.sh_of(i);
-      for (int c = 0; c < 3; ++c) rec[o++] = sh[c * K];
-      for (int c = 0; c < 3; ++c)
-        for (int k = 1; k < K; ++k) rec[o++] = sh[c * K + k];
-      rec[o++] = scene.opacity_logits[i];
-      for (int a = 0; a < 3; ++a) rec[o++] = scene.log_scales[3 * i + a];
-      for (int a = 0; a < 4; ++a) rec[o++] = scene.rotations[4 * i + a];
+    const size_t record = size_t(6 + 3 + rest + 1 + 3 + 4);
+    // A block of records at a time keeps the write calls few.
+    constexpr size_t kBlock = 4096;
+    std::vector<float> buf(record * kBlock);
+    for (size_t first = 0; first < n; first += kBlock) {
+      const size_t count = std::min(kBlock, n - first);
+      for (size_t j = 0; j < count; ++j) {
+        const size_t i = first + j;
+        float* rec = &buf[j * record];
+        size_t o = 0;
+        for (int a = 0; a < 3; ++a) rec[o++] = scene.positions[3 * i + a];
+        for (int a = 0; a < 3; ++a) rec[o++] = 0.f;
+        const float* sh = scene.sh_of(i);
+        for (int c = 0; c < 3; ++c) rec[o++] = sh[c * K];
+        for (int c = 0; c < 3; ++c)
+          for (int k = 1; k < K; ++k) rec[o++] = sh[c * K + k];
+        rec[o++] = scene.opacity_logits[i];
+        for (int a = 0; a < 3; ++a) rec[o++] = scene.log_scales[3 * i + a];
+        for (int a = 0; a < 4; ++a) rec[o++] = scene.rotations[4 * i + a];
+      }
       static_assert(std::endian::native == std::endian::little, "writer assumes a little-endian host");
-      out.write(reinterpret_cast<const char*>(rec.data()), std::streamsize(rec.size() * sizeof(float)));
+      out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(count * record * sizeof(float)));
     }
     return ok_status();
   });
