@@ -1,0 +1,30 @@
+#pragma once
+// One entry point for splat files, whatever their format:
+//   3DGS PLY (.ply: ASCII / binary, any property order)        read + write
+//   PlayCanvas/SuperSplat compressed PLY (.ply, .compressed.ply) read only
+//   antimatter15 .splat (32-byte records)                       read + write
+// Reading picks the format by content (a PLY starts with "ply"), then by extension; writing by extension.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cine/result.h"
+#include "cine/scene.h"
+
+namespace cine {
+
+struct SplatFileInfo {
+  std::string format;                           // "ply", "compressed-ply" or "splat"
+  std::string encoding;                         // PLY: "ascii", "binary_little_endian", ...; .splat: "binary"
+  bool has_normals = false;
+  std::vector<std::string> ignored_properties;  // dropped vertex properties (PLY)
+  std::vector<std::string> skipped_elements;    // other PLY elements, not read
+};
+
+Result<SplatScene> read_splat_file(const std::filesystem::path& path, SplatFileInfo* info = nullptr);
+
+// .ply -> the standard 3DGS layout, .splat -> 32-byte records (SH degree 0 only). A name ending in
+// .compressed.ply or another extension is refused with a message saying what can be written.
+Status write_splat_file(const std::filesystem::path& path, const SplatScene& scene);
+
+}  // namespace cine
