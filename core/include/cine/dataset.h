@@ -27,6 +27,7 @@ struct Dataset {
   // Sparse points for initialisation (COLMAP points3D), empty when the format has none.
   std::vector<float> points;         // (m x 3), world units
   std::vector<float> point_colors;   // (m x 3), [0,1]
+  size_t missing_images = 0;         // views listed whose image file is absent (skipped, one warning)
 };
 
 struct DatasetOptions {
@@ -35,7 +36,11 @@ struct DatasetOptions {
   Eigen::Vector3f background = Eigen::Vector3f::Ones();
 };
 
-// Detects the format from what is in `path` (a folder, or a transforms*.json file) and loads it.
+// Detects the format from what is in `path` and loads it:
+//   a transforms*.json file, or a folder holding transforms_<split>.json (NeRF-synthetic) or
+//   transforms.json (instant-ngp); a COLMAP dataset folder (<root>/sparse/0, <root>/sparse or <root>
+//   holding cameras/images/points3D .bin or .txt, images under <root>/images) or the model folder.
+// Cameras are OpenCV-axes world-to-camera (see camera.h), already downscaled by options.downscale.
 Result<Dataset> load_dataset(const std::filesystem::path& path, const DatasetOptions& options = {});
 
 // The view's image as RGB float, downscaled as the dataset says, alpha composited on the background.
