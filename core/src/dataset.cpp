@@ -12,6 +12,14 @@ bool is_file(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
+// A folder holding a COLMAP model (cameras.bin or cameras.txt).
+bool is_colmap_model(const fs::path& dir) { return is_file(dir / "cameras.bin") || is_file(dir / "cameras.txt"); }
+
+bool is_dir(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_directory(p, ec);
+}
+
 }  // namespace
 
 Result<Dataset> load_dataset(const fs::path& path, const DatasetOptions& options) {
@@ -29,6 +37,16 @@ Result<Dataset> load_dataset(const fs::path& path, const DatasetOptions& options
   const fs::path split_file = path / ("transforms_" + options.split + ".json");
   if (is_file(split_file)) return dataset_formats::load_transforms(split_file, "nerf_synthetic", options);
   if (is_file(path / "transforms.json")) return dataset_formats::load_transforms(path / "transforms.json", "instant_ngp", options);
+  for (const fs::path& model : {path / "sparse" / "0", path / "sparse"})
+    if (is_colmap_model(model)) return dataset_formats::load_colmap(path, model, path / "images", options);
+  if (is_colmap_model(path)) {
+    // The model folder itself: the dataset root is the folder above sparse/0 (or sparse/).
+    fs::path abs = fs::absolute(path).lexically_normal();
+    if (abs.filename().empty()) abs = abs.parent_path();  // "model/" -> "model"
+    fs::path root = abs.parent_path();
+    if (!is_dir(root / "images") && is_dir(root.parent_path() / "images")) root = root.parent_path();
+    return dataset_formats::load_colmap(root, path, root / "images", options);
+  }
   if (is_file(path / "transforms_train.json"))
     return fail(where, ": NeRF-synthetic dataset has no transforms_", options.split, ".json (split '", options.split, "')");
   return fail(where, ": no dataset found: expected transforms_", options.split,
