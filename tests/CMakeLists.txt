@@ -38,3 +38,9 @@ foreach(src IN LISTS CINE_BENCH_SOURCES)
   set_target_properties(${stem} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   cine_warnings(${stem})
 endforeach()
+
+# cinesplat-cli info / convert end to end (shell; skips when ../shared/data is absent).
+add_test(NAME cli_info_convert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/info_convert_test.sh $<TARGET_FILE:cinesplat-cli>
+                 ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-tmp/cli_info_convert ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_info_convert PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77)
