@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Interop check: the third-party converter @playcanvas/splat-transform (npm) must read our PLY
+# without complaint. Installs it (once) into a cache folder outside the repository, converts our
+# PLY of ../shared/data/ply/train-1000.ply to .ply and .compressed.ply with it, and reads both back
+# with cinesplat-cli.
+#
+# usage: scripts/check_splat_transform.sh [CLI] [SHARED_DATA_DIR] [SCRATCH_DIR]
+# env:   CINE_NPM_CACHE (default ~/.cache/cinesplat/npm)
+# exit:  0 pass, 1 fail, 77 skipped (no npm / no network / no shared data; ctest SKIP_RETURN_CODE)
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cli="${1:-$root/build/app/cinesplat-cli}"
+data="${2:-$root/../shared/data}"
+tmp="${3:-$root/build/test-tmp/splat_transform}"
+cache="${CINE_NPM_CACHE:-$HOME/.cache/cinesplat/npm}"
+src="$data/ply/train-1000.ply"
+
+skip() { echo "SKIP: $*"; exit 77; }
+die() { echo "FAIL: $*"; exit 1; }
+
+[[ -f "$src" ]] || skip "$src is absent (this check needs the shared real data)"
+[[ -x "$cli" ]] || die "cinesplat-cli not found at $cli (build it first)"
+command -v npm >/dev/null || skip "npm is not installed"
+
+tool="$cache/node_modules/.bin/splat-transform"
+if [[ ! -x "$tool" ]]; then
+  echo "installing @playcanvas/splat-transform into $cache"
+  mkdir -p "$cache"
+  timeout 300 npm install --prefix "$cache" --no-audit --no-fund --loglevel=error @playcanvas/splat-transform \
+    >"$cache/install.log" 2>&1 || skip "npm install of @playcanvas/splat-transform failed (offline?): $(tail -3 "$cache/install.log")"
+fi
+[[ -x "$tool" ]] || skip "npm installed no splat-transform executable in $cache"
+echo "splat-transform: $("$tool" --version 2>&1 | head -1)"
+
+rm -rf "$tmp" && mkdir -p "$tmp"
+"$cli" -q convert "$src" "$tmp/ours.ply" || die "cinesplat-cli convert failed"
+
+for out in theirs.ply theirs.compressed.ply; do
+  log="$tmp/$out.log"
+  # --no-tty: plain progress lines. The tool must exit 0, write the file and print no warning or error.
+  timeout 120 "$tool" --no-tty -w "$tmp/ours.ply" "$tmp/$out" >"$log" 2>&1
+  rc=$?
+  [[ $rc -eq 0 ]] || die "splat-transform exited $rc converting our PLY to $out: $(tail -5 "$log")"
+  [[ -s "$tmp/$out" ]] || die "splat-transform wrote no $out"
+  if grep -qiE "warn|error|invalid|unsupported" "$log"; then die "splat-transform complained: $(grep -iE 'warn|error|invalid|unsupported' "$log" | head -3)"; fi
+  json="$("$cli" -q info --json "$tmp/$out")" || die "cinesplat-cli cannot read splat-transform's $out"
+  grep -q '"count": 1000,' <<<"$json" || die "$out does not hold 1000 Gaussians: $json"
+  grep -q '"sh_degree": 3,' <<<"$json" || die "$out lost SH degree 3"
+  echo "ok: splat-transform read our PLY and wrote $out ($(stat -c %s "$tmp/$out") bytes); we read it back: 1000 Gaussians, SH degree 3"
+done
+if cmp -s "$tmp/ours.ply" "$tmp/theirs.ply"; then
+  echo "ok: splat-transform's .ply output is byte-identical to ours"
+else
+  echo "note: splat-transform's .ply output differs in bytes from ours (counts match)"
+fi
