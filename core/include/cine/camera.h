@@ -1,8 +1,12 @@
 #pragma once
 // A pinhole camera. Internally OpenCV axes (x right, y down, z forward, as COLMAP uses);
-// constructors convert from other conventions. Pixel centres are at integer + 0.5 in the
-// 3DGS convention used here: pixel (px, py) covers [px, px+1) x [py, py+1) and is sampled at
-// its integer coordinates (px, py), exactly as the 3DGS reference rasterizer does.
+// constructors convert from other conventions.
+// Pixel convention: the intrinsics are in continuous image coordinates where pixel (px, py)
+// covers [px, px+1) x [py, py+1), so its centre is (px + 0.5, py + 0.5) and cx = W/2, cy = H/2 is
+// the image centre (COLMAP / OpenCV). The renderers sample pixel (px, py) at the point (px, py) of
+// "pixel-index" coordinates, as the 3DGS reference does (pixf), so they project a camera point to
+//   u = fx x/z + cx - 0.5,  v = fy y/z + cy - 0.5   (pixel-index coordinates)
+// which for cx = W/2 is the reference's ndc2Pix: ((ndc + 1) W - 1) / 2. See raster_cpu.h.
 #include <Eigen/Core>
 
 namespace cine {
