@@ -1,0 +1,159 @@
+// cinesplat-cli render FILE --out img.png: one view of a splat scene.
+// Camera: --transforms T.json --frame N | --look-at eye,target,up --fov DEG | a default 3/4 view.
+// The renderer is chosen in render_view(); today only the CPU reference exists (--cpu forces it
+// once a GPU backend is added there).
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "cine/default_view.h"
+#include "cine/log.h"
+#include "cine/nerf_camera.h"
+#include "cine/ply.h"
+#include "cine/raster_cpu.h"
+#include "command.h"
+
+namespace {
+
+struct RenderArgs {
+  std::string file, out, transforms, look_at, size, background = "0,0,0", depth_out, alpha_out, up = "0,0,1";
+  int frame = 0;
+  float fov = 40.f;
+  bool cpu = false;
+};
+
+// "a,b,c" -> exactly n finite numbers, or an error naming the option.
+cine::Result<std::vector<float>> parse_numbers(const std::string& option, const std::string& text, size_t n) {
+  std::vector<float> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      const float x = std::stof(item, &used);
+      if (used != item.size() || !std::isfinite(x)) throw std::invalid_argument(item);
+      v.push_back(x);
+    } catch (const std::exception&) {
+      return cine::fail(option, ": '", item, "' is not a number (in '", text, "')");
+    }
+  }
+  if (v.size() != n) return cine::fail(option, ": expected ", n, " comma-separated numbers, found ", v.size(), " in '", text, "'");
+  return v;
+}
+
+cine::Result<std::pair<int, int>> parse_size(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0 ||
+      w > 16384 || h > 16384)
+    return cine::fail("--size: expected WxH with 1 <= W, H <= 16384, e.g. 800x600, found '", text, "'");
+  return std::pair{w, h};
+}
+
+enum class Backend { cpu_reference };
+
+cine::RenderResult render_view(Backend backend, const cine::SplatScene& scene, const cine::Camera& camera,
+                               const cine::RenderOptions& options) {
+  switch (backend) {
+    case Backend::cpu_reference: break;
+  }
+  return cine::render_cpu(scene, camera, options);
+}
+
+// Depth as a grey PNG: near = white, far = dark, uncovered = black (expected depth / alpha).
+cine::Image depth_visualisation(const cine::RenderResult& r) {
+  cine::Image out(r.depth.width, r.depth.height, 1);
+  float lo = INFINITY, hi = -INFINITY;
+  for (size_t i = 0; i < r.depth.pixels.size(); ++i)
+    if (r.alpha.pixels[i] > 0.5f) {
+      const float d = r.depth.pixels[i] / r.alpha.pixels[i];
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+  if (!(hi > lo)) hi = lo + 1.f;
+  for (size_t i = 0; i < out.pixels.size(); ++i) {
+    const float a = r.alpha.pixels[i];
+    if (a <= 0.f) continue;
+    const float d = r.depth.pixels[i] / a;
+    out.pixels[i] = a * (1.f - 0.85f * std::clamp((d - lo) / (hi - lo), 0.f, 1.f));
+  }
+  return out;
+}
+
+void run_render(const RenderArgs& args) {
+  using cine::cli::report_error;
+  auto scene = cine::read_splat_ply(args.file);
+  if (!scene) return report_error(scene.message());
+  auto bg = parse_numbers("--background", args.background, 3);
+  if (!bg) return report_error(bg.message());
+  for (float c : *bg)
+    if (c < 0.f || c > 1.f) return report_error("--background: components must be in [0, 1], found '" + args.background + "'");
+
+  std::optional<std::pair<int, int>> size;
+  if (!args.size.empty()) {
+    auto s = parse_size(args.size);
+    if (!s) return report_error(s.message());
+    size = *s;
+  }
+  if (!args.transforms.empty() && !args.look_at.empty())
+    return report_error("--transforms and --look-at both given: choose one camera");
+
+  cine::Camera camera;
+  if (!args.transforms.empty()) {
+    auto cam = cine::nerf_camera(args.transforms, args.frame, size ? size->first : 0, size ? size->second : 0);
+    if (!cam) return report_error("--transforms: " + cam.message());
+    camera = *cam;
+  } else {
+    const auto [w, h] = size.value_or(std::pair{800, 800});
+    if (!(args.fov > 0.f && args.fov < 180.f)) return report_error("--fov: expected degrees in (0, 180), found " + std::to_string(args.fov));
+    auto up = parse_numbers("--up", args.up, 3);
+    if (!up) return report_error(up.message());
+    if (!args.look_at.empty()) {
+      auto v = parse_numbers("--look-at", args.look_at, 9);
+      if (!v) return report_error(v.message());
+      const Eigen::Vector3f eye((*v)[0], (*v)[1], (*v)[2]), target((*v)[3], (*v)[4], (*v)[5]), upv((*v)[6], (*v)[7], (*v)[8]);
+      if ((target - eye).norm() < 1e-9f) return report_error("--look-at: eye and target are the same point");
+      if (upv.norm() < 1e-9f) return report_error("--look-at: the up vector is zero");
+      camera = cine::Camera::look_at(eye, target, upv, args.fov, w, h);
+    } else {
+      const Eigen::Vector3f upv((*up)[0], (*up)[1], (*up)[2]);
+      if (upv.norm() < 1e-9f) return report_error("--up: the up vector is zero");
+      camera = cine::three_quarter_view(cine::robust_bounds(*scene), w, h, args.fov, upv);
+    }
+  }
+
+  cine::RenderOptions options;
+  options.background = Eigen::Vector3f((*bg)[0], (*bg)[1], (*bg)[2]);
+  const cine::RenderResult result = render_view(Backend::cpu_reference, *scene, camera, options);
+  if (auto st = cine::write_png(args.out, result.color); !st) return report_error("--out: " + st.message());
+  if (!args.alpha_out.empty())
+    if (auto st = cine::write_png(args.alpha_out, result.alpha); !st) return report_error("--alpha: " + st.message());
+  if (!args.depth_out.empty())
+    if (auto st = cine::write_png(args.depth_out, depth_visualisation(result)); !st) return report_error("--depth: " + st.message());
+  cine::log::info(args.out + ": " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + ", " +
+                  std::to_string(result.visible_splats) + " of " + std::to_string(scene->size()) +
+                  " Gaussians visible, " + std::to_string(int(std::lround(result.timings.total() * 1000))) +
+                  " ms (cpu reference)");
+}
+
+const bool registered = cine::cli::register_command([](CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  auto* cmd = app.add_subcommand("render", "Render one view of a splat file to a PNG (CPU reference renderer)");
+  cmd->add_option("file", args->file, "Splat file (.ply)")->required();
+  cmd->add_option("--out,-o", args->out, "Output PNG (RGB)")->required();
+  cmd->add_option("--transforms", args->transforms, "NeRF-synthetic camera file (transforms_*.json)");
+  cmd->add_option("--frame", args->frame, "Frame index in --transforms (default 0)");
+  cmd->add_option("--look-at", args->look_at, "Camera as eye,target,up (9 numbers, world units)");
+  cmd->add_option("--fov", args->fov, "Vertical field of view in degrees for --look-at and the default view (default 40)");
+  cmd->add_option("--size", args->size, "Image size WxH (default: the dataset's image size, else 800x800)");
+  cmd->add_option("--up", args->up, "Up vector of the default 3/4 view (default 0,0,1)");
+  cmd->add_option("--background", args->background, "Background colour r,g,b in [0,1] (default 0,0,0)");
+  cmd->add_option("--depth", args->depth_out, "Also write expected depth as a grey PNG (near = bright)");
+  cmd->add_option("--alpha", args->alpha_out, "Also write the accumulated opacity (1 - T) as a grey PNG");
+  cmd->add_flag("--cpu", args->cpu, "Use the CPU reference renderer (today the only one)");
+  cmd->callback([args] { run_render(*args); });
+});
+
+}  // namespace
