@@ -31,5 +31,6 @@ add_custom_command(
 file(GLOB_RECURSE CINE_GPU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cine_gpu STATIC ${CINE_GPU_SOURCES} ${CINE_SHADERS_CPP})
 target_include_directories(cine_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cine_gpu PUBLIC cine_core cine_glad OpenGL::EGL glfw ${CMAKE_DL_LIBS})
+# libEGL is loaded at run time (dlopen) so a missing libEGL is a clear error; only its headers are used here.
+target_link_libraries(cine_gpu PUBLIC cine_core cine_glad glfw ${CMAKE_DL_LIBS})
 cine_warnings(cine_gpu)
