@@ -1,0 +1,42 @@
+#pragma once
+// A small seeded random number generator whose outputs are the same on every platform: PCG32
+// (O'Neill 2014, XSH-RR) seeded through SplitMix64, mapped to floats by our own code (std::
+// distributions are implementation-defined and differ between standard libraries).
+#include <cstdint>
+
+namespace cine {
+
+inline uint64_t splitmix64(uint64_t& state) {
+  uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+class Pcg32 {
+ public:
+  explicit Pcg32(uint64_t seed, uint64_t stream = 0) {
+    uint64_t s = seed;
+    state_ = splitmix64(s);
+    inc_ = (splitmix64(s) ^ stream) | 1u;
+    next_u32();
+  }
+  uint32_t next_u32() {
+    const uint64_t old = state_;
+    state_ = old * 6364136223846793005ull + inc_;
+    const uint32_t xorshifted = uint32_t(((old >> 18u) ^ old) >> 27u);
+    const uint32_t rot = uint32_t(old >> 59u);
+    return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
+  }
+  // Uniform in [0, 1): the top 24 bits, exactly representable as float.
+  float uniform() { return float(next_u32() >> 8) * (1.0f / 16777216.0f); }
+  float uniform(float lo, float hi) { return lo + (hi - lo) * uniform(); }
+  // Approximately standard normal: sum of 4 uniforms (Irwin-Hall), rescaled; no libm, bounded at
+  // +-3.46, which is what procedural jitter wants.
+  float normalish() { return (uniform() + uniform() + uniform() + uniform() - 2.0f) * 1.7320508f; }
+
+ private:
+  uint64_t state_ = 0, inc_ = 1;
+};
+
+}  // namespace cine
