@@ -113,24 +113,29 @@ void preprocess_splats(const SplatScene& scene, const Camera& camera, std::vecto
 }
 
 RenderResult render_cpu(const SplatScene& scene, const Camera& camera, const RenderOptions& options) {
+  RenderWorkspace workspace;
+  RenderResult result = render_cpu(scene, camera, options, workspace);
+  return result;
+}
+
+RenderResult render_cpu(const SplatScene& scene, const Camera& camera, const RenderOptions& options,
+                        RenderWorkspace& ws) {
   using clock = std::chrono::steady_clock;
   auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
   RenderResult result;
-  std::vector<ProjectedSplat> splats;
-  TileBins bins;
   const auto t0 = clock::now();
-  preprocess_splats(scene, camera, splats);
+  preprocess_splats(scene, camera, ws.splats);
   const auto t1 = clock::now();
-  bin_splats(splats, TileGrid::for_image(camera.width, camera.height), bins);
+  bin_splats(ws.splats, TileGrid::for_image(camera.width, camera.height), ws.bins, ws.keys);
   const auto t2 = clock::now();
-  composite_tiles(splats, bins, camera.width, camera.height, options, result);
+  composite_tiles(ws.splats, ws.bins, camera.width, camera.height, options, result);
   const auto t3 = clock::now();
   result.timings = {seconds(t0, t1), seconds(t1, t2), seconds(t2, t3)};
-  result.visible_splats = size_t(std::count_if(splats.begin(), splats.end(), [](const ProjectedSplat& s) { return s.visible(); }));
-  result.tile_pairs = bins.ids.size();
+  result.visible_splats = size_t(std::count_if(ws.splats.begin(), ws.splats.end(), [](const ProjectedSplat& s) { return s.visible(); }));
+  result.tile_pairs = ws.bins.ids.size();
   if (options.keep_intermediates) {
-    result.splats = std::move(splats);
-    result.bins = std::move(bins);
+    result.splats = ws.splats;
+    result.bins = ws.bins;
   }
   return result;
 }

@@ -21,6 +21,12 @@ uint32_t float_bits(float f) {
 }  // namespace
 
 void bin_splats(const std::vector<ProjectedSplat>& splats, const TileGrid& grid, TileBins& bins) {
+  std::vector<uint64_t> keys;
+  bin_splats(splats, grid, bins, keys);
+}
+
+void bin_splats(const std::vector<ProjectedSplat>& splats, const TileGrid& grid, TileBins& bins,
+                std::vector<uint64_t>& keys) {
   const size_t tiles = size_t(grid.count());
   bins.grid = grid;
   bins.offsets.assign(tiles + 1, 0);
@@ -35,7 +41,7 @@ void bin_splats(const std::vector<ProjectedSplat>& splats, const TileGrid& grid,
   const size_t total = bins.offsets[tiles];
 
   // Scatter sort keys in Gaussian order.
-  std::vector<uint64_t> keys(total);
+  keys.resize(total);
   std::vector<uint32_t> cursor(bins.offsets.begin(), bins.offsets.end() - 1);
   for (size_t i = 0; i < splats.size(); ++i) {
     const ProjectedSplat& s = splats[i];

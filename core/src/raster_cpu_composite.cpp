@@ -8,10 +8,10 @@
 //
 // Speed without changing a bit: the loop runs Gaussian-outer, pixel-inner over the tile (each
 // pixel still sees the Gaussians in list order), and a Gaussian visits only the pixels of its
-// tile where alpha >= 1/255 is possible: a box around the ellipse power >= -(ln(255 opacity) + 1),
-// one pixel wider. Outside it the reference computes alpha < 1/255 and skips, so the result is
-// the same (the margin of 1 in power is far above float rounding; ill-conditioned conics use the
-// whole tile). tests/core/raster_cpu_test.cpp checks this against a literal per-pixel loop.
+// tile where alpha >= 1/255 is possible: per row, the span of the ellipse
+// power >= -(ln(255 opacity) + 1), one pixel wider; exp is only evaluated where power is above
+// -ln(255 opacity) - 0.01. Elsewhere the reference computes alpha < 1/255 and skips, so the result is the same
+// (the margins are far above float rounding; ill-conditioned conics use the whole tile). tests/core/raster_cpu_test.cpp checks this against a literal per-pixel loop.
 #include <algorithm>
 #include <cmath>
 
@@ -27,25 +27,49 @@ struct PixelBox {
   int x0, y0, x1, y1;  // [x0, x1) x [y0, y1), image pixels
 };
 
-// Pixels of `tile` where this Gaussian can reach alpha >= 1/255.
-PixelBox reach_box(const ProjectedSplat& s, const PixelBox& tile) {
-  const double a = s.conic[0], b = s.conic[1], c = s.conic[2];
-  const double det = a * c - b * b;
-  const double tau = std::log(255.0 * double(s.opacity)) + 1.0;  // power threshold, with margin
-  // Condition of the conic: beyond ~1e4 float rounding in power could exceed the margin.
-  const double trace = a + c;
-  if (!(det > 0.0) || !(a > 0.0) || trace * trace > 4e4 * det) return tile;
-  const double ex = std::sqrt(2.0 * tau * c / det) + 1.0;
-  const double ey = std::sqrt(2.0 * tau * a / det) + 1.0;
-  const double mx = s.mean2d[0], my = s.mean2d[1];
-  auto lo = [](double v, int min_v, int max_v) { return int(std::clamp(std::floor(v), double(min_v), double(max_v))); };
-  PixelBox box;
-  box.x0 = lo(mx - ex, tile.x0, tile.x1);
-  box.x1 = lo(mx + ex + 1.0, tile.x0, tile.x1);
-  box.y0 = lo(my - ey, tile.y0, tile.y1);
-  box.y1 = lo(my + ey + 1.0, tile.y0, tile.y1);
-  return box;
-}
+// Pixels of a tile where a Gaussian can reach alpha >= 1/255: the ellipse
+// a dx^2 + 2 b dx dy + c dy^2 <= 2 tau', tau' = ln(255 opacity) + 1 (a margin of 1 in power), as a
+// box of rows and per row a span of columns, each one pixel wider than the ellipse.
+class Reach {
+ public:
+  // log_255_opacity = ln(255 opacity) > 0.
+  Reach(const ProjectedSplat& s, double log_255_opacity, const PixelBox& tile) : tile_(tile), box_(tile) {
+    a_ = s.conic[0], b_ = s.conic[1], c_ = s.conic[2];
+    mx_ = s.mean2d[0], my_ = s.mean2d[1];
+    const double det = a_ * c_ - b_ * b_;
+    tau2_ = 2.0 * (log_255_opacity + 1.0);
+    // Condition of the conic: beyond ~1e4 float rounding in power could exceed the margin.
+    const double trace = a_ + c_;
+    if (!(det > 0.0) || !(a_ > 0.0) || trace * trace > 4e4 * det) return;  // whole tile
+    exact_ = true;
+    neg_det_ = -det;
+    const double ey = std::sqrt(tau2_ * a_ / det) + 1.0;
+    box_.y0 = clamp_floor(my_ - ey, tile.y0, tile.y1);
+    box_.y1 = clamp_floor(my_ + ey + 1.0, tile.y0, tile.y1);
+  }
+  int y0() const { return box_.y0; }
+  int y1() const { return box_.y1; }
+  // Columns [x0, x1) of row py to visit.
+  void row(int py, int& x0, int& x1) const {
+    x0 = tile_.x0, x1 = tile_.x1;
+    if (!exact_) return;
+    const double dy = my_ - double(py);
+    const double disc = dy * dy * neg_det_ + a_ * tau2_;  // (b dy)^2 - a (c dy^2 - 2 tau')
+    if (disc < 0.0) {
+      x1 = x0;
+      return;
+    }
+    const double root = std::sqrt(disc), centre = mx_ + b_ * dy / a_;  // px = mx - dx
+    x0 = clamp_floor(centre - root / a_ - 1.0, tile_.x0, tile_.x1);
+    x1 = clamp_floor(centre + root / a_ + 2.0, tile_.x0, tile_.x1);
+  }
+
+ private:
+  static int clamp_floor(double v, int lo, int hi) { return int(std::clamp(std::floor(v), double(lo), double(hi))); }
+  PixelBox tile_, box_;
+  bool exact_ = false;
+  double a_ = 0, b_ = 0, c_ = 0, mx_ = 0, my_ = 0, tau2_ = 0, neg_det_ = 0;
+};
 
 }  // namespace
 
@@ -82,19 +106,27 @@ void composite_tiles(const std::vector<ProjectedSplat>& splats, const TileBins& 
 
       const uint32_t first = bins.offsets[tile], count = bins.offsets[tile + 1] - first;
       for (uint32_t j = 0; j < count && n_done < pixels; ++j) {
+        // The list is in depth order, the splats in index order: fetch ahead to hide the misses.
+        if (j + 8 < count) __builtin_prefetch(&splats[bins.ids[first + j + 8]]);
         const ProjectedSplat& s = splats[bins.ids[first + j]];
         // alpha <= opacity everywhere (exp(power) <= 1 for power <= 0): never reaches 1/255.
         if (s.opacity < kMinAlpha) continue;
-        const PixelBox r = reach_box(s, box);
         const float a = s.conic[0], b = s.conic[1], c = s.conic[2], op = s.opacity;
-        for (int py = r.y0; py < r.y1; ++py) {
+        const double log_255_opacity = std::log(255.0 * double(op));
+        const Reach reach(s, log_255_opacity, box);
+        // Below this power, op exp(power) < (1/255) e^-0.01: skipped without calling exp (the
+        // 1% margin dwarfs the rounding of exp and the product, so no decision changes).
+        const float no_reach = -float(log_255_opacity) - 0.01f;
+        for (int py = reach.y0(); py < reach.y1(); ++py) {
           const float dy = s.mean2d[1] - float(py);
-          for (int px = r.x0; px < r.x1; ++px) {
+          int x0, x1;
+          reach.row(py, x0, x1);
+          for (int px = x0; px < x1; ++px) {
             const int p = (py - box.y0) * tile_w + (px - box.x0);
             if (done[p]) continue;
             const float dx = s.mean2d[0] - float(px);
             const float power = -0.5f * (a * dx * dx + c * dy * dy) - b * dx * dy;
-            if (power > 0.0f) continue;
+            if (power > 0.0f || power < no_reach) continue;
             const float alpha = std::min(kMaxAlpha, op * std::exp(power));
             if (alpha < kMinAlpha) continue;
             const float test_T = T[p] * (1 - alpha);

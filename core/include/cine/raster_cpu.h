@@ -72,6 +72,9 @@ struct TileBins {
   std::vector<uint32_t> ids;      // (total tile-Gaussian pairs), Gaussian indices
 };
 void bin_splats(const std::vector<ProjectedSplat>& splats, const TileGrid& grid, TileBins& bins);
+// The same, reusing `keys` as scratch space (its allocation survives between frames).
+void bin_splats(const std::vector<ProjectedSplat>& splats, const TileGrid& grid, TileBins& bins,
+                std::vector<uint64_t>& keys);
 
 struct RenderOptions {
   Eigen::Vector3f background = Eigen::Vector3f::Zero();  // colour added with weight T_final
@@ -107,5 +110,16 @@ void composite_tiles(const std::vector<ProjectedSplat>& splats, const TileBins& 
 
 // All three stages.
 RenderResult render_cpu(const SplatScene& scene, const Camera& camera, const RenderOptions& options = {});
+
+// Buffers of stages 1-2 kept between frames: rendering many frames with one workspace avoids
+// re-allocating (and page-faulting) ~100 bytes per Gaussian each frame. Same output bits.
+struct RenderWorkspace {
+  std::vector<ProjectedSplat> splats;
+  TileBins bins;
+  std::vector<uint64_t> keys;
+};
+// With keep_intermediates, splats and bins are copied into the result (the workspace keeps its own).
+RenderResult render_cpu(const SplatScene& scene, const Camera& camera, const RenderOptions& options,
+                        RenderWorkspace& workspace);
 
 }  // namespace cine
