@@ -1,0 +1,112 @@
+#pragma once
+// External force fields (paper §3.2): wind with gusts, spiral, oscillatory, noise, and a field
+// painted from sparse arrows, fitted by the paper's MLP (two hidden layers, 128 and 64, positional
+// encoding) or by radial-basis interpolation. Each field has a region of influence with a smooth
+// falloff; fields add. A field returns a force per Gaussian (paper eq. 7: F_ext,i), scene units.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cine/result.h"
+
+namespace cine {
+
+using Vec3d = Eigen::Vector3d;
+
+enum class FieldType { wind, spiral, oscillatory, noise, painted };
+enum class PaintedFit { mlp, rbf };
+
+// Weight 1 within `radius` of `center`, smoothly (smoothstep) down to 0 at radius + falloff.
+struct FieldRegion {
+  bool global = true;  // no limit: weight 1 everywhere
+  Vec3d center = Vec3d::Zero();
+  double radius = 1.0;   // scene units, >= 0
+  double falloff = 0.5;  // scene units, >= 0
+  double weight(const Vec3d& p) const;
+  // True if the region's support (radius + falloff) intersects the sphere (c, r).
+  bool touches(const Vec3d& c, double r) const;
+};
+
+struct Arrow {
+  Vec3d position = Vec3d::Zero();
+  Vec3d force = Vec3d::Zero();
+};
+
+struct FieldSpec {
+  FieldType type = FieldType::wind;
+  FieldRegion region;
+  double strength = 1.0;             // overall scale, >= 0
+  uint64_t seed = 1;                 // wind gusts, noise, MLP initialisation
+  // wind: strength * direction * (1 + gust * g(t * gust_frequency - (p . dir) / gust_wavelength)),
+  // g a smooth zero-mean value noise in [-1, 1].
+  Vec3d direction = Vec3d(1, 0, 0);
+  double gust = 0.0;                 // relative gust amplitude, >= 0
+  double gust_frequency = 0.5;       // Hz (simulation time)
+  double gust_wavelength = 0.0;      // scene units; 0: gusts hit everywhere at once
+  // spiral around the line (center, axis): tangential, radial (+ outward) and axial parts.
+  Vec3d axis = Vec3d(0, 0, 1);
+  Vec3d center = Vec3d::Zero();
+  double tangential = 1.0, radial = 0.0, axial = 0.0;
+  // oscillatory: strength * sin(2 pi (frequency t - (p . dir) / wavelength) + phase) * dir.
+  double frequency = 1.0;            // Hz; also the noise's temporal frequency
+  double phase = 0.0;                // radians
+  double wavelength = 0.0;           // scene units; 0: uniform phase
+  // noise: zero-mean value noise per component, spatial cell `noise_scale`; temporally coherent
+  // (smooth in time) or a fresh independent value every 1/frequency seconds.
+  double noise_scale = 0.1;
+  bool temporally_coherent = true;
+  // painted: sparse arrows fitted to a dense field.
+  std::vector<Arrow> arrows;
+  PaintedFit fit = PaintedFit::mlp;
+  int mlp_iterations = 1500;
+  double rbf_radius = 0.0;           // Gaussian kernel width; 0: twice the mean nearest-arrow spacing
+};
+
+const char* field_type_name(FieldType t);
+const char* painted_fit_name(PaintedFit f);
+
+// A small MLP f: R^3 -> R^3 with positional encoding, trained full-batch with Adam (deterministic).
+struct Mlp {
+  static constexpr int octaves = 3;                 // PE: u, sin(2^l pi u), cos(2^l pi u), l < octaves
+  static constexpr int input = 3 + 6 * octaves;
+  static constexpr int hidden1 = 128, hidden2 = 64;
+  Eigen::MatrixXd w1, w2, w3;  // (hidden1 x input), (hidden2 x hidden1), (3 x hidden2)
+  Eigen::VectorXd b1, b2, b3;
+  Vec3d in_center = Vec3d::Zero();
+  double in_scale = 1.0;   // u = (p - in_center) / in_scale
+  double out_scale = 1.0;  // force = out_scale * net(u)
+  Vec3d eval(const Vec3d& p) const;
+};
+// Fits the MLP to the arrows; returns the final mean squared error (in units of out_scale^2).
+double fit_mlp(const std::vector<Arrow>& arrows, int iterations, uint64_t seed, Mlp& out);
+
+// A compiled field: the spec plus what fitting produced.
+struct CompiledField {
+  FieldSpec spec;
+  // painted / mlp: the net, and its values baked on a grid for fast trilinear evaluation.
+  std::shared_ptr<const Mlp> mlp;
+  Vec3d grid_min = Vec3d::Zero(), grid_cell = Vec3d::Ones();
+  int grid_res = 0;
+  std::vector<Vec3d> grid;  // (grid_res^3)
+  // painted / rbf: weights per arrow, kernel width.
+  std::vector<Vec3d> rbf_weights;
+  double rbf_width = 1.0;
+  double fit_error = 0.0;   // RMS force error at the arrows after fitting (scene force units)
+
+  Vec3d eval(const Vec3d& p, double t) const;      // strength * region weight * field
+  Vec3d eval_unbaked(const Vec3d& p, double t) const;  // painted/mlp through the net itself
+};
+
+struct FieldSet {
+  std::vector<CompiledField> fields;
+  Vec3d eval(const Vec3d& p, double t) const;
+  bool touches(const Vec3d& c, double r) const;  // any field can reach the sphere (c, r)
+  bool empty() const { return fields.empty(); }
+};
+
+// Validates and fits. Errors name the field by index ("fields/2: ...").
+Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs);
+
+}  // namespace cine
