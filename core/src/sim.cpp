@@ -237,7 +237,10 @@ Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInp
       for (int a = 0; a < 3; ++a) m.rest_offset[3 * i + a] = float(r[a]);
     }
   });
-  m.extent = std::max(1e-6, double(scene.bounds().size().norm()));
+  // Scene size for bounds: the centres' box, but never less than the largest cluster (one Gaussian).
+  double largest = 0;
+  for (size_t k = 0; k < K; ++k) largest = std::max(largest, 2.0 * m.bodies.radius[k]);
+  m.extent = std::max({1e-6, double(scene.bounds().size().norm()), largest});
   const Coefficients c = coefficients(m);
   double es = 0;
   for (size_t k = 0; k < K; ++k)
