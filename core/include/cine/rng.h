@@ -1,18 +1,39 @@
 #pragma once
-// A small seeded random number generator whose outputs are the same on every platform: PCG32
-// (O'Neill 2014, XSH-RR) seeded through SplitMix64, mapped to floats by our own code (std::
-// distributions are implementation-defined and differ between standard libraries).
+// Seeded random numbers whose outputs are the same on every platform, mapped to numbers by our own
+// code (std distributions are implementation-defined and differ between standard libraries, so
+// they would break bit-identical results across machines).
 #include <cstdint>
 
 namespace cine {
 
-inline uint64_t splitmix64(uint64_t& state) {
-  uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+// SplitMix64 finaliser: a good 64-bit mix of one integer (also usable as a stateless hash).
+constexpr uint64_t mix64(uint64_t z) {
+  z += 0x9e3779b97f4a7c15ull;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
   return z ^ (z >> 31);
 }
 
+// The SplitMix64 generator step: returns the next value and advances state.
+inline uint64_t splitmix64(uint64_t& state) {
+  const uint64_t out = mix64(state);
+  state += 0x9e3779b97f4a7c15ull;
+  return out;
+}
+
+// [0, 1) from the top 53 bits.
+constexpr double to_unit_double(uint64_t bits) { return double(bits >> 11) * (1.0 / 9007199254740992.0); }
+
+// A counter-based double generator (physics: noise fields, MLP initialisation).
+struct Rng {
+  uint64_t state;
+  explicit Rng(uint64_t seed) : state(seed) {}
+  uint64_t next() { return mix64(state += 0x9e3779b97f4a7c15ull); }
+  double uniform() { return to_unit_double(next()); }                       // [0, 1)
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+};
+
+// PCG32 (O'Neill 2014, XSH-RR) seeded through SplitMix64: a fast float generator (procedural scenes).
 class Pcg32 {
  public:
   explicit Pcg32(uint64_t seed, uint64_t stream = 0) {
