@@ -1,7 +1,8 @@
 // cinesplat-cli render FILE --out img.png: one view of a splat scene.
 // Camera: --transforms T.json --frame N | --look-at eye,target,up --fov DEG | a default 3/4 view.
-// The renderer is chosen in render_view(); today only the CPU reference exists (--cpu forces it
-// once a GPU backend is added there).
+// The GPU renderer (headless EGL) by default, the CPU reference with --cpu or when no OpenGL 4.5
+// context can be made (render_backend.h); --depth always uses the CPU reference.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -14,8 +15,12 @@
 #include "cine/ply.h"
 #include "cine/raster_cpu.h"
 #include "command.h"
+#include "render_backend.h"
+#include "arg_parse.h"
 
 namespace {
+using cine::cli::parse_numbers;
+using cine::cli::parse_size;
 
 struct RenderArgs {
   std::string file, out, transforms, look_at, size, background = "0,0,0", depth_out, alpha_out, up = "0,0,1";
@@ -23,44 +28,6 @@ struct RenderArgs {
   float fov = 40.f;
   bool cpu = false;
 };
-
-// "a,b,c" -> exactly n finite numbers, or an error naming the option.
-cine::Result<std::vector<float>> parse_numbers(const std::string& option, const std::string& text, size_t n) {
-  std::vector<float> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      const float x = std::stof(item, &used);
-      if (used != item.size() || !std::isfinite(x)) throw std::invalid_argument(item);
-      v.push_back(x);
-    } catch (const std::exception&) {
-      return cine::fail(option, ": '", item, "' is not a number (in '", text, "')");
-    }
-  }
-  if (v.size() != n) return cine::fail(option, ": expected ", n, " comma-separated numbers, found ", v.size(), " in '", text, "'");
-  return v;
-}
-
-cine::Result<std::pair<int, int>> parse_size(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0 ||
-      w > 16384 || h > 16384)
-    return cine::fail("--size: expected WxH with 1 <= W, H <= 16384, e.g. 800x600, found '", text, "'");
-  return std::pair{w, h};
-}
-
-enum class Backend { cpu_reference };
-
-cine::RenderResult render_view(Backend backend, const cine::SplatScene& scene, const cine::Camera& camera,
-                               const cine::RenderOptions& options) {
-  switch (backend) {
-    case Backend::cpu_reference: break;
-  }
-  return cine::render_cpu(scene, camera, options);
-}
 
 // Depth as a grey PNG: near = white, far = dark, uncovered = black (expected depth / alpha).
 cine::Image depth_visualisation(const cine::RenderResult& r) {
@@ -124,23 +91,40 @@ void run_render(const RenderArgs& args) {
     }
   }
 
-  cine::RenderOptions options;
-  options.background = Eigen::Vector3f((*bg)[0], (*bg)[1], (*bg)[2]);
-  const cine::RenderResult result = render_view(Backend::cpu_reference, *scene, camera, options);
-  if (auto st = cine::write_png(args.out, result.color); !st) return report_error("--out: " + st.message());
-  if (!args.alpha_out.empty())
-    if (auto st = cine::write_png(args.alpha_out, result.alpha); !st) return report_error("--alpha: " + st.message());
-  if (!args.depth_out.empty())
+  const Eigen::Vector3f background((*bg)[0], (*bg)[1], (*bg)[2]);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!args.depth_out.empty()) {
+    // Expected depth is computed by the CPU reference only.
+    if (!args.cpu) cine::log::info("--depth: using the CPU reference renderer (the GPU renderer has no depth output)");
+    cine::RenderOptions options;
+    options.background = background;
+    const cine::RenderResult result = cine::render_cpu(*scene, camera, options);
+    if (auto st = cine::write_png(args.out, result.color); !st) return report_error("--out: " + st.message());
+    if (!args.alpha_out.empty())
+      if (auto st = cine::write_png(args.alpha_out, result.alpha); !st) return report_error("--alpha: " + st.message());
     if (auto st = cine::write_png(args.depth_out, depth_visualisation(result)); !st) return report_error("--depth: " + st.message());
+    cine::log::info(args.out + ": " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + ", " +
+                    std::to_string(result.visible_splats) + " of " + std::to_string(scene->size()) +
+                    " Gaussians visible, " + std::to_string(int(std::lround(result.timings.total() * 1000))) +
+                    " ms (cpu reference)");
+    return;
+  }
+  auto renderer = cine::cli::FrameRenderer::create(args.cpu);
+  if (auto st = renderer->set_scene(*scene); !st) return report_error(st.message());
+  auto frame = renderer->render(camera, background);
+  if (!frame) return report_error(frame.message());
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (auto st = cine::write_png(args.out, frame->color); !st) return report_error("--out: " + st.message());
+  if (!args.alpha_out.empty())
+    if (auto st = cine::write_png(args.alpha_out, frame->alpha); !st) return report_error("--alpha: " + st.message());
   cine::log::info(args.out + ": " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + ", " +
-                  std::to_string(result.visible_splats) + " of " + std::to_string(scene->size()) +
-                  " Gaussians visible, " + std::to_string(int(std::lround(result.timings.total() * 1000))) +
-                  " ms (cpu reference)");
+                  std::to_string(scene->size()) + " Gaussians, " + std::to_string(int(std::lround(ms))) + " ms (" +
+                  renderer->name() + ")");
 }
 
 const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
-  auto* cmd = app.add_subcommand("render", "Render one view of a splat file to a PNG (CPU reference renderer)");
+  auto* cmd = app.add_subcommand("render", "Render one view of a splat file to a PNG (GPU renderer; --cpu for the reference)");
   cmd->add_option("file", args->file, "Splat file (.ply)")->required();
   cmd->add_option("--out,-o", args->out, "Output PNG (RGB)")->required();
   cmd->add_option("--transforms", args->transforms, "NeRF-synthetic camera file (transforms_*.json)");
@@ -152,7 +136,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--background", args->background, "Background colour r,g,b in [0,1] (default 0,0,0)");
   cmd->add_option("--depth", args->depth_out, "Also write expected depth as a grey PNG (near = bright)");
   cmd->add_option("--alpha", args->alpha_out, "Also write the accumulated opacity (1 - T) as a grey PNG");
-  cmd->add_flag("--cpu", args->cpu, "Use the CPU reference renderer (today the only one)");
+  cmd->add_flag("--cpu", args->cpu, "Use the CPU reference renderer instead of the GPU (EGL) renderer");
   cmd->callback([args] { run_render(*args); });
 });
 

@@ -64,7 +64,9 @@ Status ChildProcess::start(const std::vector<std::string>& args, const std::file
   sigaddset(&defaults, SIGPIPE);
   posix_spawnattr_setsigmask(&attr, &none);
   posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  // Its own process group: Ctrl-C in a terminal reaches only us, and we decide how the child ends.
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
   std::vector<char*> argv = argv_of(args);
   pid_t pid = -1;
   const int err = ::posix_spawnp(&pid, argv[0], &actions, &attr, argv.data(), environ);

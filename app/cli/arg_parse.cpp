@@ -1,0 +1,38 @@
+#include "arg_parse.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace cine::cli {
+
+// "a,b,c" -> exactly n finite numbers, or an error naming the option.
+Result<std::vector<float>> parse_numbers(const std::string& option, const std::string& text, size_t n) {
+  std::vector<float> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      const float x = std::stof(item, &used);
+      if (used != item.size() || !std::isfinite(x)) throw std::invalid_argument(item);
+      v.push_back(x);
+    } catch (const std::exception&) {
+      return cine::fail(option, ": '", item, "' is not a number (in '", text, "')");
+    }
+  }
+  if (v.size() != n) return cine::fail(option, ": expected ", n, " comma-separated numbers, found ", v.size(), " in '", text, "'");
+  return v;
+}
+
+Result<std::pair<int, int>> parse_size(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0 ||
+      w > 16384 || h > 16384)
+    return cine::fail("--size: expected WxH with 1 <= W, H <= 16384, e.g. 800x600, found '", text, "'");
+  return std::pair{w, h};
+}
+
+}  // namespace cine::cli
