@@ -1,4 +1,8 @@
 // cinesplat: the interactive editor (GLFW window + Dear ImGui) over the same core as the CLI.
+//   cinesplat [SCENE.ply] [--up x,y,z] [--screenshot out.png [--frames N]]
+// Shows the scene with the GPU splat renderer; drag to rotate, wheel to zoom. --screenshot renders N
+// frames (default 5), saves the window's framebuffer (scene + panels) and exits, for checks under
+// Xvfb.
 #include <glad/gl.h>
 // glad first: it provides the GL declarations GLFW would otherwise pull from the system.
 #include <GLFW/glfw3.h>
@@ -7,52 +11,223 @@
 #include <imgui_impl_opengl3.h>
 
 #include <cstdio>
+#include <cstring>
+#include <optional>
+#include <sstream>
+#include <string>
 
-int main(int, char**) {
-  if (!glfwInit()) {
-    std::fprintf(stderr, "cinesplat: error: cannot initialise GLFW (is a display available?)\n");
-    return 1;
+#include "cine/default_view.h"
+#include "cine/gpu/gl_context.h"
+#include "cine/gpu/splat_renderer.h"
+#include "cine/image.h"
+#include "cine/splat_io.h"
+#include "cine/ui/orbit_controls.h"
+#include "cine/ui/viewer_panels.h"
+
+namespace {
+
+struct EditorArgs {
+  std::string scene, screenshot;
+  int frames = 5;
+  Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+};
+
+int usage(const char* why) {
+  std::fprintf(stderr,
+               "cinesplat: error: %s\nusage: cinesplat [SCENE.ply] [--up x,y,z] [--screenshot out.png [--frames N]]\n",
+               why);
+  return 2;
+}
+
+std::optional<EditorArgs> parse_args(int argc, char** argv, int& exit_code) {
+  EditorArgs a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) {
+        exit_code = usage((std::string(name) + " needs a value").c_str());
+        return nullptr;
+      }
+      return argv[++i];
+    };
+    if (arg == "--screenshot") {
+      const char* v = value("--screenshot");
+      if (!v) return std::nullopt;
+      a.screenshot = v;
+    } else if (arg == "--frames") {
+      const char* v = value("--frames");
+      if (!v) return std::nullopt;
+      char* end = nullptr;
+      const long n = std::strtol(v, &end, 10);
+      if (*end || n < 1 || n > 100000) {
+        exit_code = usage("--frames: expected a count 1..100000");
+        return std::nullopt;
+      }
+      a.frames = int(n);
+    } else if (arg == "--up") {
+      const char* v = value("--up");
+      if (!v) return std::nullopt;
+      float x, y, z;
+      char extra;
+      if (std::sscanf(v, "%f,%f,%f%c", &x, &y, &z, &extra) != 3 || Eigen::Vector3f(x, y, z).norm() < 1e-9f) {
+        exit_code = usage("--up: expected x,y,z (not zero)");
+        return std::nullopt;
+      }
+      a.up = Eigen::Vector3f(x, y, z).normalized();
+    } else if (arg == "-h" || arg == "--help") {
+      std::printf("usage: cinesplat [SCENE.ply] [--up x,y,z] [--screenshot out.png [--frames N]]\n");
+      exit_code = 0;
+      return std::nullopt;
+    } else if (!arg.empty() && arg[0] == '-') {
+      exit_code = usage(("unknown option " + arg).c_str());
+      return std::nullopt;
+    } else if (a.scene.empty()) {
+      a.scene = arg;
+    } else {
+      exit_code = usage("more than one scene given");
+      return std::nullopt;
+    }
   }
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  GLFWwindow* window = glfwCreateWindow(1280, 800, "cinesplat", nullptr, nullptr);
+  return a;
+}
+
+// Copies the renderer's output texture (row 0 = top) to the window, flipped to GL's bottom-up rows.
+class Presenter {
+ public:
+  ~Presenter() {
+    if (fbo_) glDeleteFramebuffers(1, &fbo_);
+  }
+  void present(GLuint texture, int w, int h) {
+    if (!fbo_) glCreateFramebuffers(1, &fbo_);
+    if (texture != attached_) {
+      glNamedFramebufferTexture(fbo_, GL_COLOR_ATTACHMENT0, texture, 0);
+      attached_ = texture;
+    }
+    glBlitNamedFramebuffer(fbo_, 0, 0, 0, w, h, 0, h, w, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+
+ private:
+  GLuint fbo_ = 0, attached_ = 0;
+};
+
+cine::Status save_back_buffer(const std::string& path, int w, int h) {
+  std::vector<uint8_t> rgb(size_t(w) * h * 3);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
+  cine::Image img(w, h, 3);
+  for (int y = 0; y < h; ++y)  // GL rows are bottom-up
+    for (int x = 0; x < w * 3; ++x) img.pixels[size_t(y) * w * 3 + x] = rgb[size_t(h - 1 - y) * w * 3 + x] / 255.f;
+  return cine::write_png(path, img);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int exit_code = 0;
+  auto parsed = parse_args(argc, argv, exit_code);
+  if (!parsed) return exit_code;
+  const EditorArgs& args = *parsed;
+
+  cine::SplatScene scene;
+  if (!args.scene.empty()) {
+    auto loaded = cine::read_splat_file(args.scene);
+    if (!loaded) {
+      std::fprintf(stderr, "cinesplat: error: %s\n", loaded.message().c_str());
+      return 1;
+    }
+    scene = std::move(*loaded);
+  }
+
+  cine::gpu::WindowOptions wo;
+  wo.title = args.scene.empty() ? "cinesplat" : "cinesplat - " + args.scene;
+  wo.vsync = args.screenshot.empty();
+  auto window = cine::gpu::create_window_gl_context(wo);
   if (!window) {
-    std::fprintf(stderr, "cinesplat: error: cannot create an OpenGL 4.5 core window\n");
-    glfwTerminate();
+    std::fprintf(stderr, "cinesplat: error: %s\n", window.message().c_str());
     return 1;
   }
-  glfwMakeContextCurrent(window);
-  if (!gladLoadGL(glfwGetProcAddress)) {
-    std::fprintf(stderr, "cinesplat: error: cannot load OpenGL 4.5 functions\n");
+  auto& ctx = **window;
+  auto renderer = cine::gpu::SplatRenderer::create();
+  if (!renderer) {
+    std::fprintf(stderr, "cinesplat: error: %s\n", renderer.message().c_str());
     return 1;
   }
-  glfwSwapInterval(1);
+  if (auto st = (*renderer)->set_scene(scene); !st) {
+    std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
+    return 1;
+  }
+
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
-  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini next to the user's files
+  ImGui_ImplGlfw_InitForOpenGL(ctx.window(), true);
   ImGui_ImplOpenGL3_Init("#version 450");
-  while (!glfwWindowShouldClose(window)) {
+
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(ctx.window(), &fb_w, &fb_h);
+  const cine::Aabb box = scene.size() ? cine::robust_bounds(scene) : cine::Aabb{};
+  const cine::OrbitCamera home = cine::OrbitCamera::framing(box, std::max(fb_w, 1), std::max(fb_h, 1), 40.f, args.up);
+  cine::OrbitCamera orbit = home;
+  cine::ui::ViewSettings view;
+  const cine::ui::SceneInfo info = cine::ui::describe_scene(args.scene, scene, ctx.info().renderer);
+  Presenter presenter;
+
+  int frame = 0;
+  while (!ctx.should_close()) {
     glfwPollEvents();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
-    ImGui::Begin("cinesplat");
-    ImGui::TextUnformatted("Open a scene with: cinesplat SCENE.ply");
-    ImGui::End();
+    const ImGuiIO& io = ImGui::GetIO();
+    if (!io.WantCaptureMouse) {
+      cine::ui::OrbitInput input;
+      if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        input.drag_dx = io.MouseDelta.x;
+        input.drag_dy = io.MouseDelta.y;
+      }
+      input.wheel = io.MouseWheel;
+      cine::ui::apply_orbit_input(orbit, input);
+    }
+    cine::ui::scene_panel(info, io.Framerate);
+    cine::ui::view_panel(view, orbit, home);
     ImGui::Render();
-    int w, h;
-    glfwGetFramebufferSize(window, &w, &h);
-    glViewport(0, 0, w, h);
-    glClearColor(0.1f, 0.1f, 0.12f, 1.f);
+
+    glfwGetFramebufferSize(ctx.window(), &fb_w, &fb_h);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fb_w, fb_h);
+    glClearColor(view.background.x(), view.background.y(), view.background.z(), 1.f);
     glClear(GL_COLOR_BUFFER_BIT);
+    if (fb_w > 0 && fb_h > 0) {
+      cine::gpu::RenderSettings settings;
+      settings.background = view.background;
+      if (auto st = (*renderer)->render(orbit.camera(fb_w, fb_h), settings); !st) {
+        std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
+        return 1;
+      }
+      presenter.present((*renderer)->output_texture(), fb_w, fb_h);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fb_w, fb_h);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    glfwSwapBuffers(window);
+    ++frame;
+    if (!args.screenshot.empty() && frame >= args.frames) {
+      glFinish();
+      auto st = save_back_buffer(args.screenshot, fb_w, fb_h);
+      if (!st) {
+        std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
+        exit_code = 1;
+      } else {
+        std::printf("cinesplat: %s: %dx%d after %d frames\n", args.screenshot.c_str(), fb_w, fb_h, frame);
+      }
+      break;
+    }
+    ctx.swap_buffers();
   }
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
-  glfwDestroyWindow(window);
-  glfwTerminate();
-  return 0;
+  renderer->reset();  // GL objects go before the context
+  return exit_code;
 }

@@ -119,6 +119,15 @@ TEST_F(Accuracy, Train1000) {
   check("train-1000 y-up", *scene, other, {1, 1, 1});
 }
 
+// A dense real scene (90k Gaussians): most pixels see hundreds of overlapping splats.
+TEST_F(Accuracy, GuitarDense) {
+  CINE_REQUIRE_SHARED(path, "ply/guitar.compressed.ply");
+  auto scene = cine::read_splat_ply(path);
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  const Camera cam = cine::three_quarter_view(cine::robust_bounds(*scene), 256, 160);
+  check("guitar 3/4", *scene, cam, {0, 0, 0});
+}
+
 TEST_F(Accuracy, DefaultScenePlant) {
   const auto path = cine::test::source_path("assets/plant.ply");
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent (the default scene)";
