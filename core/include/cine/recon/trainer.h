@@ -1,0 +1,109 @@
+#pragma once
+// 3DGS optimisation on the CPU: random view order from our own seeded RNG, photometric loss (L2, or
+// 3DGS's (1−λ)·L1 + λ·D-SSIM) plus λ_shape·L_shape (paper eq. 4), Adam with per-group learning rates,
+// position rate decayed exponentially and scaled by the camera extent, SH degree raised over time,
+// densification / pruning / opacity reset on the 3DGS schedule scaled to the iteration count.
+//
+// The state (Trainer minus its scratch) is everything a checkpoint holds: resuming gives the same
+// bits as an uninterrupted run.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cine/camera.h"
+#include "cine/image.h"
+#include "cine/recon/adam.h"
+#include "cine/recon/densify.h"
+#include "cine/recon/losses.h"
+#include "cine/recon/rasterizer.h"
+#include "cine/recon/rng.h"
+#include "cine/result.h"
+#include "cine/scene.h"
+
+namespace cine::recon {
+
+struct TrainView {
+  std::string name;
+  Camera camera;
+  Image image;  // (h x w x 3), composited on the training background
+};
+
+enum class PhotoLoss { l2, l1_ssim };
+
+struct TrainConfig {
+  int iterations = 7000;
+  Vec3f background = Vec3f::Ones();
+  PhotoLoss loss = PhotoLoss::l2;
+  float ssim_weight = 0.2f;    // λ of (1−λ)·L1 + λ·D-SSIM
+  float shape_lambda = 0.f;    // λ of eq. 5
+  int sh_degree = 3;           // final SH degree
+  int sh_interval = 0;         // iterations per SH degree step; 0 = iterations/30 (3DGS: 1000 of 30k)
+  LearningRates lr;            // lr.position is the initial rate before scaling by the extent
+  float position_lr_final = 1.6e-6f;
+  int densify_from = -1;       // -1 = automatic (below)
+  int densify_until = -1;
+  int densify_interval = 100;
+  int opacity_reset_interval = -1;
+  DensifyConfig densify;       // extent is filled in from the cameras
+  float extent = 0.f;          // 0 = from the cameras, as 3DGS's cameras_extent
+  uint64_t seed = 1;
+};
+
+// The schedule a config resolves to for its iteration count.
+struct Schedule {
+  int sh_interval, densify_from, densify_until, densify_interval, opacity_reset_interval;
+};
+Schedule resolve_schedule(const TrainConfig& config);
+
+// 1.1 × the largest distance of a camera centre from their mean (3DGS getNerfppNorm).
+float camera_extent(const std::vector<TrainView>& views);
+
+struct Trainer {
+  TrainConfig config;
+  Schedule schedule{};
+  // State (saved in checkpoints).
+  SplatScene params;  // raw parameters, stored SH degree = config.sh_degree
+  AdamState adam;
+  DensifyStats stats;
+  Rng rng{1};
+  int iteration = 0;                // iterations done
+  std::vector<uint32_t> order;      // current epoch's view permutation
+  size_t order_pos = 0;
+  float extent = 1.f;
+  // Scratch (not state).
+  ForwardState forward;
+  SplatGradients grads;
+  std::vector<float> dl_dimage, mean2d_grad;
+  SsimWorkspace ssim_ws;
+};
+
+// A trainer starting from `initial` (its SH storage is widened to config.sh_degree).
+Trainer make_trainer(SplatScene initial, const std::vector<TrainView>& views, const TrainConfig& config);
+
+struct StepInfo {
+  double loss = 0;   // total loss of this step
+  double psnr = 0;   // of this step's render against its view
+  DensifyReport densify;
+};
+// One iteration: view, forward, loss, backward, Adam, density control.
+StepInfo train_step(Trainer& trainer, const std::vector<TrainView>& views);
+
+int active_sh_degree(const Trainer& trainer);
+
+// The scene to save: quaternions normalised, SH at the active degree's storage.
+SplatScene exported_scene(const Trainer& trainer);
+
+struct TrainLoopOptions {
+  int progress_every = 100;                  // iterations between progress lines; 0 = none
+  const std::atomic<bool>* stop = nullptr;   // set (e.g. by SIGINT) to end after the current step
+  int checkpoint_every = 0;                  // 0 = never
+  std::filesystem::path checkpoint_path;
+  // Called after every iteration (for benchmarks); may be empty.
+  std::function<void(const Trainer&, const StepInfo&)> after_step;
+};
+// Runs until config.iterations or stop; writes progress lines with cine::log::info.
+Status train(Trainer& trainer, const std::vector<TrainView>& views, const TrainLoopOptions& options);
+
+}  // namespace cine::recon

@@ -1,0 +1,145 @@
+#include "cine/recon/checkpoint.h"
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "cine/atomic_file.h"
+#include "cine/recon/trainer.h"
+
+namespace cine::recon {
+namespace {
+
+constexpr char kMagic[8] = {'C', 'I', 'N', 'E', 'C', 'K', 'P', 'T'};
+constexpr uint32_t kVersion = 1;
+
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+void put_array(std::string& out, const std::vector<T>& v) {
+  put(out, uint64_t(v.size()));
+  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+struct Reader {
+  const std::string& data;
+  const std::filesystem::path& path;
+  size_t pos = 0;
+  template <class T>
+  Status get(T& v, const char* what) {
+    if (pos + sizeof v > data.size())
+      return fail(path.string(), ": byte ", pos, ": expected ", what, ", found end of file");
+    std::memcpy(&v, data.data() + pos, sizeof v);
+    pos += sizeof v;
+    return ok_status();
+  }
+  template <class T>
+  Status get_array(std::vector<T>& v, uint64_t expected, const char* what) {
+    uint64_t n = 0;
+    const size_t at = pos;
+    if (Status s = get(n, what); !s) return s;
+    if (n != expected)
+      return fail(path.string(), ": byte ", at, ": expected ", expected, " values of ", what, ", found ", n);
+    if (pos + n * sizeof(T) > data.size())
+      return fail(path.string(), ": byte ", pos, ": ", what, " truncated (", n, " values expected)");
+    v.resize(n);
+    std::memcpy(v.data(), data.data() + pos, n * sizeof(T));
+    pos += n * sizeof(T);
+    return ok_status();
+  }
+};
+
+void put_group(std::string& out, const std::vector<float>& a, const std::vector<float>& b, const std::vector<float>& c,
+               const std::vector<float>& d, const std::vector<float>& e) {
+  put_array(out, a), put_array(out, b), put_array(out, c), put_array(out, d), put_array(out, e);
+}
+
+}  // namespace
+
+Status save_checkpoint(const std::filesystem::path& path, const Trainer& t) {
+  std::string out;
+  out.append(kMagic, 8);
+  put(out, kVersion);
+  put(out, int32_t(t.iteration));
+  put(out, uint64_t(t.rng.state()));
+  put(out, t.extent);
+  put(out, int64_t(t.adam.step));
+  put(out, uint64_t(t.order_pos));
+  put_array(out, t.order);
+  put(out, uint64_t(t.params.size()));
+  put(out, int32_t(t.params.sh_degree));
+  const SplatScene& p = t.params;
+  put_group(out, p.positions, p.log_scales, p.rotations, p.opacity_logits, p.sh);
+  for (const SplatGradients* g : {&t.adam.m, &t.adam.v})
+    put_group(out, g->positions, g->log_scales, g->rotations, g->opacity_logits, g->sh);
+  put_array(out, t.stats.grad_accum), put_array(out, t.stats.denom), put_array(out, t.stats.max_radii);
+  return write_file_atomic(path, out);
+}
+
+Status load_checkpoint(const std::filesystem::path& path, Trainer& t) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(path.string(), ": cannot open checkpoint");
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (data.size() < 12 || std::memcmp(data.data(), kMagic, 8) != 0)
+    return fail(path.string(), ": byte 0: expected a cinesplat checkpoint (magic CINECKPT)");
+  Reader r{data, path, 8};
+  uint32_t version = 0;
+  if (Status s = r.get(version, "version"); !s) return s;
+  if (version != kVersion) return fail(path.string(), ": byte 8: expected version ", kVersion, ", found ", version);
+  int32_t iteration = 0, degree = 0;
+  uint64_t rng_state = 0, order_pos = 0, n = 0;
+  int64_t step = 0;
+  float extent = 0;
+  Trainer s;  // read into a copy; `t` is left as it was on failure
+  Status st = r.get(iteration, "iteration");
+  if (st) st = r.get(rng_state, "rng state");
+  if (st) st = r.get(extent, "extent");
+  if (st) st = r.get(step, "adam step");
+  if (st) st = r.get(order_pos, "view order position");
+  uint64_t order_n = 0;
+  if (st) st = r.get(order_n, "view order size");
+  if (st && order_n > (data.size() - r.pos) / 4) st = fail(path.string(), ": byte ", r.pos - 8, ": view order size ", order_n, " exceeds the file");
+  if (st) r.pos -= 8, st = r.get_array(s.order, order_n, "view order");
+  if (st) st = r.get(n, "gaussian count");
+  if (st) st = r.get(degree, "sh degree");
+  if (st && (degree < 0 || degree > 3)) st = fail(path.string(), ": byte ", r.pos - 4, ": expected sh degree 0..3, found ", degree);
+  if (st && n > data.size()) st = fail(path.string(), ": byte ", r.pos - 12, ": gaussian count ", n, " exceeds the file");
+  if (!st) return st;
+  const uint64_t K = uint64_t((degree + 1) * (degree + 1));
+  s.params.sh_degree = degree;
+  auto group = [&](std::vector<float>& a, std::vector<float>& b, std::vector<float>& c, std::vector<float>& d,
+                   std::vector<float>& e, const char* what) {
+    Status g = r.get_array(a, 3 * n, what);
+    if (g) g = r.get_array(b, 3 * n, what);
+    if (g) g = r.get_array(c, 4 * n, what);
+    if (g) g = r.get_array(d, n, what);
+    if (g) g = r.get_array(e, 3 * K * n, what);
+    return g;
+  };
+  SplatScene& p = s.params;
+  st = group(p.positions, p.log_scales, p.rotations, p.opacity_logits, p.sh, "parameters");
+  if (st) st = group(s.adam.m.positions, s.adam.m.log_scales, s.adam.m.rotations, s.adam.m.opacity_logits, s.adam.m.sh, "adam first moments");
+  if (st) st = group(s.adam.v.positions, s.adam.v.log_scales, s.adam.v.rotations, s.adam.v.opacity_logits, s.adam.v.sh, "adam second moments");
+  if (st) st = r.get_array(s.stats.grad_accum, n, "gradient statistics");
+  if (st) st = r.get_array(s.stats.denom, n, "gradient statistics");
+  if (st) st = r.get_array(s.stats.max_radii, n, "radius statistics");
+  if (!st) return st;
+  if (degree != t.config.sh_degree)
+    return fail(path.string(), ": checkpoint has SH degree ", degree, ", this run is configured for ", t.config.sh_degree);
+  t.params = std::move(s.params);
+  t.adam.m = std::move(s.adam.m);
+  t.adam.v = std::move(s.adam.v);
+  t.adam.step = step;
+  t.stats = std::move(s.stats);
+  t.order = std::move(s.order);
+  t.order_pos = order_pos;
+  t.iteration = iteration;
+  t.rng.set_state(rng_state);
+  t.extent = extent;
+  return ok_status();
+}
+
+}  // namespace cine::recon

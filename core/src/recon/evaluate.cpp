@@ -1,0 +1,54 @@
+#include "cine/recon/evaluate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cine/atomic_file.h"
+
+namespace cine::recon {
+
+Evaluation evaluate(const SplatScene& scene, const std::vector<TrainView>& views, const Vec3f& background,
+                    int sh_degree, bool with_ssim) {
+  const auto start = std::chrono::steady_clock::now();
+  Evaluation e;
+  ForwardState st;
+  RasterSettings rs;
+  rs.background = background;
+  rs.sh_degree = sh_degree;
+  for (const TrainView& v : views) {
+    render_forward(scene, v.camera, rs, st);
+    Image img = st.image;
+    for (float& p : img.pixels) p = std::clamp(p, 0.f, 1.f);
+    ViewScore s;
+    s.name = v.name;
+    s.psnr = psnr(img, v.image);
+    if (!std::isfinite(s.psnr)) s.psnr = 100.0;
+    s.ssim = with_ssim ? ssim(img, v.image) : 0.0;
+    e.mean_psnr += s.psnr, e.mean_ssim += s.ssim;
+    e.views.push_back(s);
+  }
+  if (!views.empty()) e.mean_psnr /= double(views.size()), e.mean_ssim /= double(views.size());
+  e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return e;
+}
+
+std::string evaluation_json(const Evaluation& e, const std::string& extra) {
+  nlohmann::json j;
+  j["mean_psnr"] = e.mean_psnr;
+  j["mean_ssim"] = e.mean_ssim;
+  j["view_count"] = e.views.size();
+  j["seconds"] = e.seconds;
+  nlohmann::json arr = nlohmann::json::array();
+  for (const auto& v : e.views) arr.push_back({{"name", v.name}, {"psnr", v.psnr}, {"ssim", v.ssim}});
+  j["views"] = arr;
+  if (!extra.empty()) j.update(nlohmann::json::parse("{" + extra + "}"));
+  return j.dump(2) + "\n";
+}
+
+Status write_evaluation_json(const std::filesystem::path& path, const Evaluation& e, const std::string& extra) {
+  return write_file_atomic(path, evaluation_json(e, extra));
+}
+
+}  // namespace cine::recon

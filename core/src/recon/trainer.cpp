@@ -1,0 +1,152 @@
+#include "cine/recon/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "cine/log.h"
+#include "cine/recon/checkpoint.h"
+
+namespace cine::recon {
+
+Schedule resolve_schedule(const TrainConfig& c) {
+  const int it = std::max(1, c.iterations);
+  Schedule s;
+  s.sh_interval = c.sh_interval > 0 ? c.sh_interval : std::max(1, it / 30);
+  s.densify_interval = std::max(1, c.densify_interval);
+  s.densify_from = c.densify_from >= 0 ? c.densify_from : std::min(500, std::max(s.densify_interval, it / 20));
+  s.densify_until = c.densify_until >= 0 ? c.densify_until : it / 2;
+  s.opacity_reset_interval = c.opacity_reset_interval >= 0 ? c.opacity_reset_interval : std::max(1000, it / 10);
+  return s;
+}
+
+float camera_extent(const std::vector<TrainView>& views) {
+  if (views.empty()) return 1.f;
+  Vec3f mean = Vec3f::Zero();
+  for (const auto& v : views) mean += v.camera.center();
+  mean /= float(views.size());
+  float r = 0.f;
+  for (const auto& v : views) r = std::max(r, (v.camera.center() - mean).norm());
+  return 1.1f * std::max(r, 1e-6f);
+}
+
+Trainer make_trainer(SplatScene initial, const std::vector<TrainView>& views, const TrainConfig& config) {
+  Trainer t;
+  t.config = config;
+  t.schedule = resolve_schedule(config);
+  // Widen (or narrow) SH storage to the final degree.
+  const int K0 = initial.sh_per_channel();
+  SplatScene p = initial;
+  p.resize(initial.size(), config.sh_degree);
+  const int K = p.sh_per_channel();
+  for (size_t i = 0; i < initial.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < K; ++k) p.sh[(i * 3 + c) * K + k] = k < K0 ? initial.sh[(i * 3 + c) * K0 + k] : 0.f;
+  t.params = std::move(p);
+  t.adam.reset_like(t.params);
+  t.stats.reset(t.params.size());
+  t.rng = Rng(config.seed);
+  t.extent = config.extent > 0.f ? config.extent : camera_extent(views);
+  return t;
+}
+
+int active_sh_degree(const Trainer& t) {
+  return std::min(t.config.sh_degree, t.iteration / t.schedule.sh_interval);
+}
+
+StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
+  StepInfo info;
+  const TrainConfig& c = t.config;
+  // 1. The next view of a random permutation per epoch (Fisher-Yates on our RNG).
+  if (t.order_pos >= t.order.size()) {
+    t.order.resize(views.size());
+    for (size_t i = 0; i < views.size(); ++i) t.order[i] = uint32_t(i);
+    for (size_t i = views.size(); i > 1; --i) std::swap(t.order[i - 1], t.order[t.rng.below(i)]);
+    t.order_pos = 0;
+  }
+  const TrainView& view = views[t.order[t.order_pos++]];
+  const int step = t.iteration + 1;  // 1-based as in 3DGS
+  // 2. Forward, loss, backward.
+  RasterSettings rs;
+  rs.background = c.background;
+  rs.sh_degree = active_sh_degree(t);
+  render_forward(t.params, view.camera, rs, t.forward);
+  const Image& img = t.forward.image;
+  double loss = 0;
+  if (c.loss == PhotoLoss::l2) {
+    loss = l2_loss(img, view.image, t.dl_dimage);
+    info.psnr = loss > 0 ? -10.0 * std::log10(loss) : 99.0;
+  } else {
+    t.dl_dimage.assign(img.pixels.size(), 0.f);
+    loss = (1.0 - c.ssim_weight) * l1_loss(img, view.image, t.dl_dimage, 1.f - c.ssim_weight);
+    loss += c.ssim_weight * dssim_loss(img, view.image, t.dl_dimage, c.ssim_weight, t.ssim_ws);
+    info.psnr = psnr(img, view.image);
+  }
+  render_backward(t.params, view.camera, rs, t.forward, t.dl_dimage, t.grads, &t.mean2d_grad);
+  if (c.shape_lambda > 0.f) loss += c.shape_lambda * shape_loss(t.params, t.grads.log_scales, c.shape_lambda);
+  info.loss = loss;
+  // 3. Densification statistics (before the parameters move, as 3DGS).
+  if (step < t.schedule.densify_until) t.stats.add_view(t.mean2d_grad, t.forward.radius, view.camera.width, view.camera.height);
+  // 4. Adam.
+  LearningRates lr = c.lr;
+  lr.position = exponential_lr(c.lr.position * t.extent, c.position_lr_final * t.extent, double(step) / c.iterations);
+  adam_step(t.params, t.grads, t.adam, lr);
+  // 5. Density control.
+  if (step < t.schedule.densify_until) {
+    if (step > t.schedule.densify_from && step % t.schedule.densify_interval == 0) {
+      DensifyConfig dc = c.densify;
+      dc.extent = t.extent;
+      if (step <= t.schedule.opacity_reset_interval) dc.max_screen_size = 0.f;
+      else if (dc.max_screen_size <= 0.f) dc.max_screen_size = 20.f * float(view.camera.width) / 800.f;
+      info.densify = densify_and_prune(t.params, t.adam, t.stats, dc, t.rng);
+    }
+    if (step % t.schedule.opacity_reset_interval == 0) reset_opacity(t.params, t.adam, 0.01f);
+  }
+  t.iteration = step;
+  return info;
+}
+
+SplatScene exported_scene(const Trainer& t) {
+  SplatScene s = t.params;
+  for (size_t i = 0; i < s.size(); ++i) {
+    float* q = &s.rotations[4 * i];
+    const float n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (n > 0.f) for (int a = 0; a < 4; ++a) q[a] /= n;
+    else q[0] = 1.f;
+  }
+  return s;
+}
+
+Status train(Trainer& t, const std::vector<TrainView>& views, const TrainLoopOptions& o) {
+  if (views.empty()) return fail("reconstruct: no training views");
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const int first = t.iteration;
+  double loss_sum = 0, psnr_sum = 0;
+  int window = 0;
+  while (t.iteration < t.config.iterations) {
+    if (o.stop && o.stop->load()) break;
+    const StepInfo info = train_step(t, views);
+    if (!std::isfinite(info.loss)) return fail("reconstruct: loss became ", info.loss, " at iteration ", t.iteration);
+    loss_sum += info.loss, psnr_sum += info.psnr, ++window;
+    if (o.after_step) o.after_step(t, info);
+    if (o.progress_every > 0 && (t.iteration % o.progress_every == 0 || t.iteration == t.config.iterations)) {
+      const double secs = std::chrono::duration<double>(clock::now() - start).count();
+      const double its = double(t.iteration - first) / std::max(secs, 1e-9);
+      const double eta = double(t.config.iterations - t.iteration) / std::max(its, 1e-9);
+      char line[256];
+      std::snprintf(line, sizeof line, "iteration %d/%d  loss %.5f  psnr %.2f dB  gaussians %zu  %.2f it/s  eta %.0f s",
+                    t.iteration, t.config.iterations, loss_sum / window, psnr_sum / window, t.params.size(), its, eta);
+      log::info(line);
+      loss_sum = psnr_sum = 0, window = 0;
+    }
+    if (o.checkpoint_every > 0 && !o.checkpoint_path.empty() && t.iteration % o.checkpoint_every == 0) {
+      Status s = save_checkpoint(o.checkpoint_path, t);
+      if (!s) return s;
+    }
+  }
+  return ok_status();
+}
+
+}  // namespace cine::recon
