@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <bit>
 #include <cstring>
 
 #include "cine/parallel.h"
@@ -68,6 +69,68 @@ void radix_sort(std::vector<uint64_t>& keys, std::vector<uint64_t>& tmp) {
     for (uint64_t k : keys) tmp[count[(k >> shift) & 0xff]++] = k;
     keys.swap(tmp);
   }
+}
+
+// exp for x <= 0 with ~1 ulp error, written so loops over pixels vectorise (no libm call).
+inline float fast_exp(float x) {
+  x = std::min(std::max(x, -87.f), 0.f);
+  const float t = x * 1.44269504088896341f;
+  const float n = (t + 12582912.f) - 12582912.f;  // round to nearest integer
+  const float r = (x - n * 0.693145751953125f) - n * 1.428606765330187045e-06f;
+  float p = 1.f / 720.f;
+  p = p * r + 1.f / 120.f;
+  p = p * r + 1.f / 24.f;
+  p = p * r + 1.f / 6.f;
+  p = p * r + 0.5f;
+  p = p * r + 1.f;
+  p = p * r + 1.f;
+  const int32_t bits = (int32_t(n) + 127) << 23;
+  return p * std::bit_cast<float>(bits);
+}
+
+// 4-lane vectors (GCC/Clang vector extensions; SSE2 on any x86-64, NEON on arm64). Every lane
+// does exactly the scalar operation sequence, so results do not depend on the lane a pixel falls in.
+typedef float f8 __attribute__((vector_size(16)));
+typedef int32_t i8 __attribute__((vector_size(16)));
+constexpr int kLanes = 4;
+inline f8 load8(const float* p) { f8 v; std::memcpy(&v, p, sizeof v); return v; }
+inline void store8(float* p, f8 v) { std::memcpy(p, &v, sizeof v); }
+inline f8 splat8(float x) { return f8{x, x, x, x}; }
+inline float sum8(f8 v) {
+  float s = 0.f;
+  for (int j = 0; j < kLanes; ++j) s += v[j];
+  return s;
+}
+inline f8 select8(i8 m, f8 a, f8 b) { return m ? a : b; }
+inline f8 fast_exp8(f8 x) {
+  x = select8(x < -87.f, splat8(-87.f), x);
+  x = select8(x > 0.f, splat8(0.f), x);
+  const f8 t = x * 1.44269504088896341f;
+  const f8 n = (t + 12582912.f) - 12582912.f;
+  const f8 r = (x - n * 0.693145751953125f) - n * 1.428606765330187045e-06f;
+  f8 p = splat8(1.f / 720.f);
+  p = p * r + 1.f / 120.f;
+  p = p * r + 1.f / 24.f;
+  p = p * r + 1.f / 6.f;
+  p = p * r + 0.5f;
+  p = p * r + 1.f;
+  p = p * r + 1.f;
+  const i8 bits = (__builtin_convertvector(n, i8) + 127) << 23;
+  return p * std::bit_cast<f8>(bits);
+}
+const f8 kIota = {0, 1, 2, 3};
+
+// Pixels of row y (inclusive range) where the splat's ½dᵀQd <= tau (its 1/255 ellipse), widened by
+// a hair so float rounding never drops a pixel the reference would blend; intersected with [lo, hi].
+inline bool row_span(const PackedSplat& e, float tau, int y, int lo, int hi, int& x0, int& x1) {
+  const float dy = e.my - float(y);
+  const float disc = e.B * e.B * dy * dy - e.A * (e.C * dy * dy - 2.f * tau);
+  if (disc < 0.f) return false;
+  const float root = std::sqrt(disc);
+  const float dx_lo = (-e.B * dy - root) / e.A, dx_hi = (-e.B * dy + root) / e.A;  // d = centre - pixel
+  x0 = std::max(lo, int(std::ceil(e.mx - dx_hi - 0.01f)));
+  x1 = std::min(hi, int(std::floor(e.mx - dx_lo + 0.01f)));
+  return x0 <= x1;
 }
 
 inline void tile_bounds(const ForwardState& st, int tile, int& tx0, int& ty0, int& tx1, int& ty1) {
@@ -213,6 +276,7 @@ void render_forward(const SplatScene& scene, const Camera& camera, const RasterS
     ps.A = st.conic[3 * i], ps.B = st.conic[3 * i + 1], ps.C = st.conic[3 * i + 2];
     ps.opacity = st.opacity[i];
     ps.r = st.color[3 * i], ps.g = st.color[3 * i + 1], ps.b = st.color[3 * i + 2];
+    ps.tau = std::log(255.f * ps.opacity) * 1.001f + 1e-4f;
     ps.x0 = st.box[4 * i], ps.x1 = st.box[4 * i + 1], ps.y0 = st.box[4 * i + 2], ps.y1 = st.box[4 * i + 3];
     uint32_t j = st.gauss_offsets[i];
     for (int ty = rc[1]; ty < rc[3]; ++ty)
@@ -236,38 +300,49 @@ void render_forward(const SplatScene& scene, const Camera& camera, const RasterS
     for (size_t tile = tb; tile < te; ++tile) {
       int tx0, ty0, tx1, ty1;
       tile_bounds(st, int(tile), tx0, ty0, tx1, ty1);
-      float T[kTilePixels], Cr[kTilePixels], Cg[kTilePixels], Cb[kTilePixels];
-      uint32_t last[kTilePixels];
-      uint8_t done[kTilePixels];
-      for (int p = 0; p < kTilePixels; ++p) T[p] = 1.f, Cr[p] = Cg[p] = Cb[p] = 0.f, last[p] = 0, done[p] = 0;
+      // Padded by one vector so a row's last chunk may read/write (unchanged) lanes past its end.
+      constexpr int kPad = kTilePixels + kLanes;
+      alignas(64) float T[kPad], Cr[kPad], Cg[kPad], Cb[kPad], done[kPad];
+      alignas(64) int32_t last[kPad];
+      for (int p = 0; p < kPad; ++p) T[p] = 1.f, Cr[p] = Cg[p] = Cb[p] = 0.f, last[p] = 0, done[p] = 0.f;
       const int valid = (tx1 - tx0 + 1) * (ty1 - ty0 + 1);
       int ndone = 0;
       const uint32_t e0 = st.tile_offsets[tile], e1 = st.tile_offsets[tile + 1];
       for (uint32_t k = e0; k < e1 && ndone < valid; ++k) {
         const PackedSplat& e = st.entries[k];
-        const int x0 = std::max<int>(e.x0, tx0), x1 = std::min<int>(e.x1, tx1);
+        const int xl = std::max<int>(e.x0, tx0), xh = std::min<int>(e.x1, tx1);
         const int y0 = std::max<int>(e.y0, ty0), y1 = std::min<int>(e.y1, ty1);
+        const int32_t kv = int32_t(k - e0 + 1);
+        const i8 kk = {kv, kv, kv, kv};
         for (int y = y0; y <= y1; ++y) {
+          int x0, x1;
+          if (!row_span(e, e.tau, y, xl, xh, x0, x1)) continue;
           const float dy = e.my - float(y);
+          const f8 ddy = splat8(dy);
           const int row = (y - ty0) * kTileSize - tx0;
-          for (int x = x0; x <= x1; ++x) {
-            const int p = row + x;
-            if (done[p]) continue;
-            const float dx = e.mx - float(x);
-            const float power = -0.5f * (e.A * dx * dx + e.C * dy * dy) - e.B * dx * dy;
-            if (power > 0.f) continue;
-            const float alpha = std::min(kMaxAlpha, e.opacity * std::exp(power));
-            if (alpha < kMinAlpha) continue;
-            const float test_T = T[p] * (1.f - alpha);
-            if (test_T < kMinT) {
-              done[p] = 1;
-              ++ndone;
-              continue;
-            }
-            const float w = alpha * T[p];
-            Cr[p] += e.r * w, Cg[p] += e.g * w, Cb[p] += e.b * w;
-            T[p] = test_T;
-            last[p] = k - e0 + 1;
+          for (int xc = x0; xc <= x1; xc += kLanes) {
+            const int p = row + xc;
+            const f8 xs = float(xc) + kIota;
+            const f8 dx = e.mx - xs;
+            const f8 power = -0.5f * (e.A * dx * dx + e.C * ddy * ddy) - e.B * dx * ddy;
+            f8 alpha = e.opacity * fast_exp8(power);
+            alpha = select8(alpha > kMaxAlpha, splat8(kMaxAlpha), alpha);
+            const f8 t = load8(T + p), d = load8(done + p);
+            const i8 live = (xs <= float(x1)) & (d == 0.f) & (power <= 0.f) & (alpha >= kMinAlpha);
+            const f8 test_T = t * (1.f - alpha);
+            const i8 stop = live & (test_T < kMinT);
+            const i8 blend = live & ~stop;
+            const f8 w = select8(blend, alpha * t, splat8(0.f));
+            store8(Cr + p, load8(Cr + p) + e.r * w);
+            store8(Cg + p, load8(Cg + p) + e.g * w);
+            store8(Cb + p, load8(Cb + p) + e.b * w);
+            store8(T + p, select8(blend, test_T, t));
+            store8(done + p, select8(stop, splat8(1.f), d));
+            i8 l;
+            std::memcpy(&l, last + p, sizeof l);
+            l = blend ? kk : l;
+            std::memcpy(last + p, &l, sizeof l);
+            for (int j = 0; j < kLanes; ++j) ndone += stop[j] != 0;
           }
         }
       }
@@ -302,11 +377,12 @@ void render_backward(const SplatScene& scene, const Camera& camera, const Raster
       tile_bounds(st, int(tile), tx0, ty0, tx1, ty1);
       const uint32_t e0 = st.tile_offsets[tile], e1 = st.tile_offsets[tile + 1];
       std::fill(st.entry_grads.begin() + size_t(e0) * kEntryGrad, st.entry_grads.begin() + size_t(e1) * kEntryGrad, 0.f);
-      float T[kTilePixels], Tf[kTilePixels], acc[3][kTilePixels], last_alpha[kTilePixels], last_c[3][kTilePixels];
-      float dpix[3][kTilePixels], bg_dot[kTilePixels];
-      uint32_t ncon[kTilePixels];
-      uint32_t max_contrib = 0;
-      for (int p = 0; p < kTilePixels; ++p) {
+      constexpr int kPad = kTilePixels + kLanes;  // a row's last chunk may touch lanes past its end
+      alignas(64) float T[kPad], Tf[kPad], acc[3][kPad], last_alpha[kPad], last_c[3][kPad];
+      alignas(64) float dpix[3][kPad], bg_dot[kPad];
+      alignas(64) int32_t ncon[kPad];
+      int32_t max_contrib = 0;
+      for (int p = 0; p < kPad; ++p) {
         ncon[p] = 0;
         T[p] = Tf[p] = 1.f, last_alpha[p] = 0.f, bg_dot[p] = 0.f;
         for (int c = 0; c < 3; ++c) acc[c][p] = last_c[c][p] = dpix[c][p] = 0.f;
@@ -315,53 +391,72 @@ void render_backward(const SplatScene& scene, const Camera& camera, const Raster
         for (int x = tx0; x <= tx1; ++x) {
           const int p = (y - ty0) * kTileSize + (x - tx0);
           const size_t pix = size_t(y) * st.width + x;
-          ncon[p] = st.n_contrib[pix];
+          ncon[p] = int32_t(st.n_contrib[pix]);
           max_contrib = std::max(max_contrib, ncon[p]);
           T[p] = Tf[p] = st.final_T[pix];
           for (int c = 0; c < 3; ++c) dpix[c][p] = dl_dimage[3 * pix + c];
           bg_dot[p] = bg.x() * dpix[0][p] + bg.y() * dpix[1][p] + bg.z() * dpix[2][p];
         }
-      for (uint32_t kk = max_contrib; kk-- > 0;) {
-        const uint32_t k = e0 + kk;
+      for (int32_t kk = max_contrib; kk-- > 0;) {
+        const uint32_t k = e0 + uint32_t(kk);
         const PackedSplat& e = st.entries[k];
-        const int x0 = std::max<int>(e.x0, tx0), x1 = std::min<int>(e.x1, tx1);
+        const int xl = std::max<int>(e.x0, tx0), xh = std::min<int>(e.x1, tx1);
         const int y0 = std::max<int>(e.y0, ty0), y1 = std::min<int>(e.y1, ty1);
-        float gmx = 0, gmy = 0, gA = 0, gB = 0, gC = 0, gop = 0, gr = 0, gg = 0, gb = 0;
+        // Lane-wise partial sums, reduced in lane order at the end (fixed order: deterministic).
+        const f8 z = splat8(0.f);
+        f8 vmx = z, vmy = z, vA = z, vB = z, vC = z, vop = z, vr = z, vg = z, vb = z;
+        const i8 kkv = {int32_t(kk), int32_t(kk), int32_t(kk), int32_t(kk)};
         for (int y = y0; y <= y1; ++y) {
-          const float dy = e.my - float(y);
+          int sx0, sx1;
+          if (!row_span(e, e.tau, y, xl, xh, sx0, sx1)) continue;
+          const f8 dy = splat8(e.my - float(y));
           const int row = (y - ty0) * kTileSize - tx0;
-          for (int x = x0; x <= x1; ++x) {
-            const int p = row + x;
-            if (kk >= ncon[p]) continue;
-            const float dx = e.mx - float(x);
-            const float power = -0.5f * (e.A * dx * dx + e.C * dy * dy) - e.B * dx * dy;
-            if (power > 0.f) continue;
-            const float G = std::exp(power);
-            const float raw = e.opacity * G;
-            const float alpha = std::min(kMaxAlpha, raw);
-            if (alpha < kMinAlpha) continue;
-            T[p] = T[p] / (1.f - alpha);
-            const float w = alpha * T[p];
-            gr += w * dpix[0][p], gg += w * dpix[1][p], gb += w * dpix[2][p];
-            acc[0][p] = last_alpha[p] * last_c[0][p] + (1.f - last_alpha[p]) * acc[0][p];
-            acc[1][p] = last_alpha[p] * last_c[1][p] + (1.f - last_alpha[p]) * acc[1][p];
-            acc[2][p] = last_alpha[p] * last_c[2][p] + (1.f - last_alpha[p]) * acc[2][p];
-            float dl_dalpha = (e.r - acc[0][p]) * dpix[0][p] + (e.g - acc[1][p]) * dpix[1][p] + (e.b - acc[2][p]) * dpix[2][p];
-            dl_dalpha *= T[p];
-            last_alpha[p] = alpha;
-            last_c[0][p] = e.r, last_c[1][p] = e.g, last_c[2][p] = e.b;
-            dl_dalpha += (-Tf[p] / (1.f - alpha)) * bg_dot[p];
-            if (raw >= kMaxAlpha) continue;  // clamped: alpha does not depend on opacity or shape
-            gop += G * dl_dalpha;
-            const float dl_dG = e.opacity * dl_dalpha;
-            const float gdx = G * dx, gdy = G * dy;
-            gmx += dl_dG * (-gdx * e.A - gdy * e.B);
-            gmy += dl_dG * (-gdy * e.C - gdx * e.B);
-            gA += -0.5f * gdx * dx * dl_dG;
-            gB += -gdx * dy * dl_dG;
-            gC += -0.5f * gdy * dy * dl_dG;
+          for (int xc = sx0; xc <= sx1; xc += kLanes) {
+            const int p = row + xc;
+            const f8 xs = float(xc) + kIota;
+            const f8 dx = e.mx - xs;
+            const f8 power = -0.5f * (e.A * dx * dx + e.C * dy * dy) - e.B * dx * dy;
+            const f8 G = fast_exp8(power);
+            const f8 raw = e.opacity * G;
+            const f8 alpha = select8(raw > kMaxAlpha, splat8(kMaxAlpha), raw);
+            i8 nc;
+            std::memcpy(&nc, ncon + p, sizeof nc);
+            const i8 live = (xs <= float(sx1)) & (kkv < nc) & (power <= 0.f) & (alpha >= kMinAlpha);
+            const f8 one_minus = 1.f - alpha;
+            const f8 t_old = load8(T + p);
+            const f8 t = select8(live, t_old / one_minus, t_old);
+            store8(T + p, t);
+            const f8 w = alpha * t;
+            const f8 la = load8(last_alpha + p);
+            const f8 a0o = load8(acc[0] + p), a1o = load8(acc[1] + p), a2o = load8(acc[2] + p);
+            const f8 a0 = select8(live, la * load8(last_c[0] + p) + (1.f - la) * a0o, a0o);
+            const f8 a1 = select8(live, la * load8(last_c[1] + p) + (1.f - la) * a1o, a1o);
+            const f8 a2 = select8(live, la * load8(last_c[2] + p) + (1.f - la) * a2o, a2o);
+            store8(acc[0] + p, a0), store8(acc[1] + p, a1), store8(acc[2] + p, a2);
+            const f8 d0 = load8(dpix[0] + p), d1 = load8(dpix[1] + p), d2 = load8(dpix[2] + p);
+            f8 dl_dalpha = (e.r - a0) * d0 + (e.g - a1) * d1 + (e.b - a2) * d2;
+            dl_dalpha = dl_dalpha * t;
+            dl_dalpha = dl_dalpha + (-load8(Tf + p) / one_minus) * load8(bg_dot + p);
+            store8(last_alpha + p, select8(live, alpha, la));
+            store8(last_c[0] + p, select8(live, splat8(e.r), load8(last_c[0] + p)));
+            store8(last_c[1] + p, select8(live, splat8(e.g), load8(last_c[1] + p)));
+            store8(last_c[2] + p, select8(live, splat8(e.b), load8(last_c[2] + p)));
+            // Where alpha is clamped at 0.99 it depends on neither opacity nor shape.
+            const f8 shape = select8(live & (raw < kMaxAlpha), dl_dalpha, z);
+            const f8 cw = select8(live, w, z);
+            vr += cw * d0, vg += cw * d1, vb += cw * d2;
+            vop += G * shape;
+            const f8 dl_dG = e.opacity * shape;
+            const f8 gdx = G * dx, gdy = G * dy;
+            vmx += dl_dG * (-gdx * e.A - gdy * e.B);
+            vmy += dl_dG * (-gdy * e.C - gdx * e.B);
+            vA += -0.5f * gdx * dx * dl_dG;
+            vB += -gdx * dy * dl_dG;
+            vC += -0.5f * gdy * dy * dl_dG;
           }
         }
+        const float gmx = sum8(vmx), gmy = sum8(vmy), gA = sum8(vA), gB = sum8(vB), gC = sum8(vC);
+        const float gop = sum8(vop), gr = sum8(vr), gg = sum8(vg), gb = sum8(vb);
         float* g = &st.entry_grads[size_t(k) * kEntryGrad];
         g[0] = gmx, g[1] = gmy, g[2] = gA, g[3] = gB, g[4] = gC, g[5] = gop, g[6] = gr, g[7] = gg, g[8] = gb;
       }

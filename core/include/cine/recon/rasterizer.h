@@ -35,6 +35,7 @@ struct PackedSplat {
   float A, B, C;            // conic: power = -0.5(A dx² + C dy²) - B dx dy, d = centre - pixel
   float opacity;            // activated
   float r, g, b;            // activated colour (clamped at 0)
+  float tau;                // ln(255·opacity)·1.001: outside ½dᵀQd <= tau, alpha < 1/255
   int16_t x0, x1, y0, y1;   // inclusive pixel box where opacity·G >= 1/255 can hold (clipped to image)
 };
 
