@@ -50,7 +50,17 @@ Result<SplatScene> read_compressed(const std::string& file, const Header& h, Dat
   }
   for (const char* name : kChunkColour) colour_cols.push_back(chunk.find(name));
   const bool has_colour_bounds = std::all_of(colour_cols.begin(), colour_cols.end(), [](int p) { return p >= 0; });
-  for (const char* name : kPacked) packed_cols.push_back(vertex.find(name));
+  for (const char* name : kPacked) {
+    packed_cols.push_back(vertex.find(name));
+    const Property& p = vertex.properties[size_t(packed_cols.back())];
+    if (p.is_list || p.type != Type::u32)
+      return fail(file, ": header line ", p.header_line, ": compressed PLY: vertex property '", name,
+                  "' is ", p.is_list ? "a list" : type_name(p.type), ", expected uint");
+  }
+  for (const Property& p : chunk.properties)
+    if (p.is_list || (p.type != Type::f32 && p.type != Type::f64))
+      return fail(file, ": header line ", p.header_line, ": compressed PLY: chunk property '", p.name,
+                  "' is ", p.is_list ? "a list" : type_name(p.type), ", expected float");
   for (const Element* e : {&chunk, &vertex, sh_element})
     if (e && e->has_list) return fail(file, ": compressed PLY: element '", e->name, "' has list properties");
   if (h.find("chunk") > h.find("vertex"))
@@ -65,6 +75,10 @@ Result<SplatScene> read_compressed(const std::string& file, const Header& h, Dat
       if (p < 0) break;
       rest_cols.push_back(p);
     }
+    for (const Property& p : sh_element->properties)
+      if (p.is_list || p.type != Type::u8)
+        return fail(file, ": header line ", p.header_line, ": compressed PLY: sh property '", p.name, "' is ",
+                    p.is_list ? "a list" : type_name(p.type), ", expected uchar");
     degree = -1;
     for (int d = 0; d <= 3; ++d)
       if (3 * (sh_coeff_count(d) - 1) == int(rest_cols.size())) degree = d;

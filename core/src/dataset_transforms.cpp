@@ -100,6 +100,9 @@ Result<Dataset> load_transforms(const std::filesystem::path& json_path, const st
       continue;
     }
     if (*jw && *jh) {
+      for (auto [v, key] : {std::pair{**jw, "w"}, std::pair{**jh, "h"}})
+        if (!(v >= 1 && v <= 1e6) || v != std::floor(v))
+          return (frame.contains(key) ? fw / key : tw / key).error("expected an image size in pixels (an integer 1..1000000)");
       w = int(**jw);
       h = int(**jh);
     } else {

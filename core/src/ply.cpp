@@ -115,7 +115,7 @@ Result<SplatScene> read_3dgs(const std::string& file, const ply::Header& h, ply:
       const float v = float(values[t.property]);
       if (!std::isfinite(v))
         return fail(file, ": vertex ", row, ": property '", vertex.properties[t.property].name, "' is ",
-                    std::isnan(v) ? "NaN" : "infinite", " (", values[t.property], ")");
+                    std::isnan(v) ? "NaN" : (v > 0 ? "infinite (+inf" : "infinite (-inf"), std::isnan(v) ? "" : ")");
       t.base[row * t.stride] = v;
     }
     if (!normalise_quaternion(&scene.rotations[4 * row]))

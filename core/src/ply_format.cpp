@@ -173,6 +173,7 @@ Result<Header> parse_header(const std::string& file, std::istream& in, uint64_t 
   if (!have_format) return fail(file, ": PLY header has no 'format' line");
   h.data_offset = total;
   h.header_lines = line_no;
+  h.file_size = file_size;
 
   // Lower bound of the data size the header promises, compared with what the file holds.
   const uint64_t available = file_size > h.data_offset ? file_size - h.data_offset : 0;
@@ -199,7 +200,8 @@ Result<Header> parse_header(const std::string& file, std::istream& in, uint64_t 
 DataReader::DataReader(const std::string& file, std::istream& in, const Header& header)
     : file_(file), in_(in), encoding_(header.encoding),
       swap_((header.encoding == Encoding::binary_big_endian) != (std::endian::native == std::endian::big)),
-      buf_(kBufferBytes), consumed_(header.data_offset), line_(uint64_t(header.header_lines) + 1) {
+      buf_(size_t(std::min<uint64_t>(kBufferBytes, header.file_size - std::min(header.file_size, header.data_offset) + 16))),
+      consumed_(header.data_offset), line_(uint64_t(header.header_lines) + 1) {
   in_.clear();
   in_.seekg(std::streamoff(header.data_offset));
 }
@@ -247,12 +249,18 @@ bool DataReader::read_binary(Type t, double& value) {
   return true;
 }
 
-Status DataReader::next_token(const Element& element, uint64_t row, const Property& p, double& value) {
-  // Skip whitespace, counting lines.
+Status DataReader::next_token(const Element& element, uint64_t row, const Property& p, double& value,
+                              bool first_in_row) {
+  // Skip whitespace. A row is one line: its first value may follow newlines, the others may not.
   while (true) {
     if (!fill(1)) return truncated(element, row, "expected property '" + p.name + "'");
     const char c = buf_[pos_];
-    if (c == '\n') ++line_;
+    if (c == '\n') {
+      if (!first_in_row)
+        return fail(file_, ": line ", line_, ": element '", element.name, "' row ", row,
+                    ": line ends before property '", p.name, "' (fewer values than properties)");
+      ++line_;
+    }
     if (c != ' ' && c != '\t' && c != '\r' && c != '\n') break;
     ++pos_;
   }
@@ -273,6 +281,18 @@ Status DataReader::next_token(const Element& element, uint64_t row, const Proper
   return ok_status();
 }
 
+Status DataReader::end_row(const Element& element, uint64_t row) {
+  while (fill(1)) {
+    const char c = buf_[pos_];
+    if (c == '\n') return ok_status();
+    if (c != ' ' && c != '\t' && c != '\r')
+      return fail(file_, ": line ", line_, ": element '", element.name, "' row ", row, " has more values than its ",
+                  element.properties.size(), " properties");
+    ++pos_;
+  }
+  return ok_status();  // end of file
+}
+
 Status DataReader::read_element(const Element& element,
                                 const std::function<Status(uint64_t row, const double* values)>& on_row) {
   if (element.has_list) return fail(file_, ": element '", element.name, "' has list properties and cannot be read as a table");
@@ -281,9 +301,11 @@ Status DataReader::read_element(const Element& element,
   if (encoding_ == Encoding::ascii) {
     for (uint64_t row = 0; row < element.count; ++row) {
       for (size_t p = 0; p < np; ++p) {
-        Status s = next_token(element, row, element.properties[p], values[p]);
+        Status s = next_token(element, row, element.properties[p], values[p], p == 0);
         if (!s) return s;
       }
+      Status e = end_row(element, row);
+      if (!e) return e;
       Status s = on_row(row, values.data());
       if (!s) return s;
     }
@@ -307,28 +329,34 @@ Status DataReader::read_element(const Element& element,
 Status DataReader::skip_element(const Element& element) {
   if (encoding_ == Encoding::ascii) {
     double v = 0;
-    for (uint64_t row = 0; row < element.count; ++row)
+    for (uint64_t row = 0; row < element.count; ++row) {
+      bool first = true;
       for (const Property& p : element.properties) {
         if (!p.is_list) {
-          Status s = next_token(element, row, p, v);
+          Status s = next_token(element, row, p, v, first);
           if (!s) return s;
+          first = false;
           continue;
         }
         Property len = p;
         len.name = p.name + " (list length)";
         len.is_list = false;
         len.type = p.count_type;
-        Status s = next_token(element, row, len, v);
+        Status s = next_token(element, row, len, v, first);
         if (!s) return s;
-        if (!(v >= 0) || v != std::floor(v))
+        first = false;
+        if (!(v >= 0) || v != std::floor(v) || v > 4294967295.0)
           return fail(file_, ": line ", line_, ": element '", element.name, "' row ", row, ": list '", p.name,
                       "' has length ", v);
         const uint64_t length = uint64_t(v);
         for (uint64_t k = 0; k < length; ++k) {
-          Status si = next_token(element, row, p, v);
+          Status si = next_token(element, row, p, v, false);
           if (!si) return si;
         }
       }
+      Status e = end_row(element, row);
+      if (!e) return e;
+    }
     return ok_status();
   }
   if (!element.has_list) {

@@ -44,6 +44,7 @@ struct Header {
   std::vector<Element> elements;
   uint64_t data_offset = 0;       // byte offset of the first data byte
   int header_lines = 0;           // lines up to and including end_header
+  uint64_t file_size = 0;
 
   int find(const std::string& element) const;  // index or -1
 };
@@ -68,7 +69,8 @@ class DataReader {
  private:
   bool fill(size_t need);  // makes at least `need` bytes available in buf_; false at end of file
   Status truncated(const Element& element, uint64_t row, const std::string& what);
-  Status next_token(const Element& element, uint64_t row, const Property& p, double& value);
+  Status next_token(const Element& element, uint64_t row, const Property& p, double& value, bool first_in_row);
+  Status end_row(const Element& element, uint64_t row);  // ASCII: nothing but spaces may follow a row
   bool read_binary(Type t, double& value);
   uint64_t offset() const { return consumed_ + pos_; }
 
