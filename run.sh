@@ -7,4 +7,6 @@ cd "$root"
 scripts/setup.sh
 mkdir -p out
 build/app/cinesplat-cli info assets/plant.ply
+build/app/cinesplat-cli render assets/plant.ply --size 800x800 --background 1,1,1 --out out/plant.png
+echo "run: wrote out/plant.png"
 echo "run: done"
