@@ -61,6 +61,7 @@ ProjectedSplat project_splat(const SplatScene& scene, size_t i, const Camera& ca
   if (det == 0.0f || !std::isfinite(det)) return s;
   const float det_inv = 1.f / det;
   const float conic_a = cyy * det_inv, conic_b = -cxy * det_inv, conic_c = cxx * det_inv;
+  if (!std::isfinite(conic_a) || !std::isfinite(conic_b) || !std::isfinite(conic_c)) return s;
 
   // Extent from the larger eigenvalue; the reference floors the discriminant at 0.1.
   const float mid = 0.5f * (cxx + cyy);
@@ -89,6 +90,7 @@ ProjectedSplat project_splat(const SplatScene& scene, size_t i, const Camera& ca
   s.conic[2] = conic_c;
   s.depth = vz;
   s.opacity = sigmoid(scene.opacity_logits[i]);
+  if (!(s.opacity >= 0.f)) return ProjectedSplat{};  // NaN opacity: nothing to draw
   s.radius = int(r);
   s.tile_min[0] = x0;
   s.tile_min[1] = y0;

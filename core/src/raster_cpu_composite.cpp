@@ -110,7 +110,7 @@ void composite_tiles(const std::vector<ProjectedSplat>& splats, const TileBins& 
         if (j + 8 < count) __builtin_prefetch(&splats[bins.ids[first + j + 8]]);
         const ProjectedSplat& s = splats[bins.ids[first + j]];
         // alpha <= opacity everywhere (exp(power) <= 1 for power <= 0): never reaches 1/255.
-        if (s.opacity < kMinAlpha) continue;
+        if (!(s.opacity >= kMinAlpha)) continue;  // (also drops a NaN opacity)
         const float a = s.conic[0], b = s.conic[1], c = s.conic[2], op = s.opacity;
         const double log_255_opacity = std::log(255.0 * double(op));
         const Reach reach(s, log_255_opacity, box);

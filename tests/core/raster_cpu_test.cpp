@@ -290,5 +290,22 @@ TEST(RasterCpu, ShDegreeThreeColourUsesDirectionFromCameraCentre) {
   }
 }
 
+TEST(RasterCpu, NonFiniteGaussiansAreCulledNotDrawn) {
+  const Camera cam = axis_camera(33, 60.f, 16.5f);
+  SplatScene s;
+  add_splat(s, {0, 0, 3}, Eigen::Vector3f::Constant(0.1f), 0.7f, {1, 0, 0});  // the good one
+  add_splat(s, {0, 0, 2}, Eigen::Vector3f::Constant(0.1f), 0.7f, {0, 1, 0});
+  s.positions[3 * 1] = std::nanf("");
+  add_splat(s, {0, 0, 2}, Eigen::Vector3f::Constant(0.1f), 0.7f, {0, 1, 0});
+  s.log_scales[3 * 2] = 1e30f;  // exp overflows to inf
+  add_splat(s, {0, 0, 2}, Eigen::Vector3f::Constant(0.1f), 0.7f, {0, 1, 0});
+  s.opacity_logits[3] = std::nanf("");
+  for (size_t i = 1; i < 4; ++i) EXPECT_FALSE(project_splat(s, i, cam).visible()) << i;
+  const RenderResult r = render_cpu(s, cam);
+  EXPECT_NEAR(r.color.at(16, 16, 0), 0.7, 1e-6);
+  EXPECT_EQ(r.color.at(16, 16, 1), 0.f);
+  for (float v : r.color.pixels) ASSERT_TRUE(std::isfinite(v));
+}
+
 }  // namespace
 }  // namespace cine
