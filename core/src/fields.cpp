@@ -172,6 +172,21 @@ Vec3d Mlp::eval(const Vec3d& p) const {
   return out_scale * Vec3d(y[0], y[1], y[2]);
 }
 
+std::vector<Vec3d> Mlp::eval_batch(const std::vector<Vec3d>& points) const {
+  std::vector<Vec3d> out(points.size());
+  const size_t chunk = 2048;
+  for (size_t b = 0; b < points.size(); b += chunk) {
+    const size_t m = std::min(chunk, points.size() - b);
+    Eigen::MatrixXd X(input, m);
+    for (size_t j = 0; j < m; ++j) X.col(j) = encode((points[b + j] - in_center) / in_scale);
+    const Eigen::MatrixXd H1 = ((w1 * X).colwise() + b1).array().tanh();
+    const Eigen::MatrixXd H2 = ((w2 * H1).colwise() + b2).array().tanh();
+    const Eigen::MatrixXd Y = (w3 * H2).colwise() + b3;
+    for (size_t j = 0; j < m; ++j) out[b + j] = out_scale * Vec3d(Y(0, j), Y(1, j), Y(2, j));
+  }
+  return out;
+}
+
 double fit_mlp(const std::vector<Arrow>& arrows, int iterations, uint64_t seed, Mlp& net) {
   const int m = int(arrows.size());
   // Normalise inputs to about [-1, 1] and outputs to unit scale.
@@ -332,17 +347,20 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
           auto net = std::make_shared<Mlp>();
           fit_mlp(s.arrows, s.mlp_iterations, s.seed, *net);
           cf.mlp = net;
-          // Bake over the region's support box.
-          const int R = 24;
-          const double reach = cf.spec.region.radius + cf.spec.region.falloff;
+          // Bake over the arrows' box grown by a quarter of its diagonal (beyond it the grid clamps
+          // and the region's falloff takes over): 20^3 net evaluations instead of several per
+          // cluster and step.
+          const int R = 20;
+          const Vec3d margin = Vec3d::Constant(0.25 * std::max(1e-3, (hi - lo).norm()));
           cf.grid_res = R;
-          cf.grid_min = cf.spec.region.center - Vec3d::Constant(reach);
-          cf.grid_cell = Vec3d::Constant(2 * reach / (R - 1));
-          cf.grid.resize(size_t(R) * R * R);
+          cf.grid_min = lo - margin;
+          cf.grid_cell = (hi - lo + 2 * margin) / double(R - 1);
+          std::vector<Vec3d> nodes(size_t(R) * R * R);
           for (int z = 0; z < R; ++z)
             for (int y = 0; y < R; ++y)
               for (int x = 0; x < R; ++x)
-                cf.grid[(size_t(z) * R + y) * R + x] = net->eval(cf.grid_min + cf.grid_cell.cwiseProduct(Vec3d(x, y, z)));
+                nodes[(size_t(z) * R + y) * R + x] = cf.grid_min + cf.grid_cell.cwiseProduct(Vec3d(x, y, z));
+          cf.grid = net->eval_batch(nodes);
         }
         double err = 0;
         for (const auto& a : s.arrows) err += (raw_field(cf, a.position, 0.0, false) - a.force).squaredNorm();

@@ -69,7 +69,7 @@ const char* painted_fit_name(PaintedFit f);
 
 // A small MLP f: R^3 -> R^3 with positional encoding, trained full-batch with Adam (deterministic).
 struct Mlp {
-  static constexpr int octaves = 3;                 // PE: u, sin(2^l pi u), cos(2^l pi u), l < octaves
+  static constexpr int octaves = 2;                 // PE: u, sin(2^l pi u), cos(2^l pi u), l < octaves
   static constexpr int input = 3 + 6 * octaves;
   static constexpr int hidden1 = 128, hidden2 = 64;
   Eigen::MatrixXd w1, w2, w3;  // (hidden1 x input), (hidden2 x hidden1), (3 x hidden2)
@@ -78,6 +78,7 @@ struct Mlp {
   double in_scale = 1.0;   // u = (p - in_center) / in_scale
   double out_scale = 1.0;  // force = out_scale * net(u)
   Vec3d eval(const Vec3d& p) const;
+  std::vector<Vec3d> eval_batch(const std::vector<Vec3d>& points) const;  // same values, matrix products
 };
 // Fits the MLP to the arrows; returns the final mean squared error (in units of out_scale^2).
 double fit_mlp(const std::vector<Arrow>& arrows, int iterations, uint64_t seed, Mlp& out);
