@@ -1,0 +1,40 @@
+#pragma once
+// Shared by `simulate` and `animate`: project -> scene -> physics model -> loop trajectory, with
+// progress on stderr, and the per-frame posed scene.
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+#include "cine/loop.h"
+#include "cine/project.h"
+#include "cine/scene.h"
+
+namespace cine::cli {
+
+struct PhysicsRun {
+  std::filesystem::path project_path;
+  Project project;
+  SplatScene scene;
+  PhysicsModel model;
+  LoopTrajectory loop;
+  double build_s = 0, simulate_s = 0;
+};
+
+// Loads and simulates; `frames_override` > 0 replaces the project's loop length.
+Result<PhysicsRun> run_project(const std::filesystem::path& project_path, int frames_override = 0);
+
+// Writes frame f's posed positions and rotations into `out` (a copy of the rest scene).
+void pose_frame(const PhysicsRun& run, int frame, SplatScene& out);
+
+// "label: frame i/N, elapsed 1.2 s, ETA 3.4 s" on stderr, at most ~4 times a second and at the end.
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::string label);
+  void update(int done, int total);
+
+ private:
+  std::string label_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+}  // namespace cine::cli
