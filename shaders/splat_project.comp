@@ -23,8 +23,11 @@ struct Projected {
 layout(std430, binding = 5) writeonly buffer ProjectedOut { Projected projected[]; };
 layout(std430, binding = 6) writeonly buffer KeysOut { uint keys[]; };
 layout(std430, binding = 7) writeonly buffer ValuesOut { uint values[]; };
-layout(std430, binding = 8) buffer DrawCommand {
-  uint vertex_count, instance_count, first_vertex, base_instance;
+// Two indirect draw commands: [0] instanced (4 vertices x visible instances), [1] expanded
+// (6 vertices per visible splat, one instance).
+layout(std430, binding = 8) buffer DrawCommands {
+  uint instanced_vertex_count, instanced_instance_count, instanced_first, instanced_base;
+  uint expanded_vertex_count, expanded_instance_count, expanded_first, expanded_base;
 } cmd;
 
 uniform uint count;
@@ -134,5 +137,6 @@ void main() {
   projected[i].color = vec4(color, 1.0);
   keys[i] = floatBitsToUint(v.z);  // v.z > near_z > 0: the bits order like the values
   values[i] = i;
-  atomicAdd(cmd.instance_count, 1u);
+  atomicAdd(cmd.instanced_instance_count, 1u);
+  atomicAdd(cmd.expanded_vertex_count, 6u);
 }

@@ -107,7 +107,8 @@ struct SplatRenderer::Impl {
   }
 
   void run_projection(const Camera& cam) {
-    const GLuint draw[4] = {4, 0, 0, 0};  // triangle strip quad, instances counted by the shader
+    // Instanced strip quads, and the expanded form; the shader counts the visible splats into both.
+    const GLuint draw[8] = {4, 0, 0, 0, 0, 1, 0, 0};
     glNamedBufferSubData(command.name, 0, sizeof draw, draw);
     glUseProgram(project);
     glUniform1ui(glGetUniformLocation(project, "count"), GLuint(n));
@@ -158,11 +159,16 @@ struct SplatRenderer::Impl {
       glUseProgram(raster);
       glUniform2f(glGetUniformLocation(raster, "image_size"), float(width), float(height));
       glUniform1i(glGetUniformLocation(raster, "footprint_tiles"), s.footprint == Footprint::tiles ? 1 : 0);
+      const bool expanded = s.quads == QuadDraw::expanded;
+      glUniform1i(glGetUniformLocation(raster, "expanded"), expanded ? 1 : 0);
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kProjected, projected.name);
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kValues, values.name);
       glBindVertexArray(vao);
       glBindBuffer(GL_DRAW_INDIRECT_BUFFER, command.name);
-      glDrawArraysIndirect(GL_TRIANGLE_STRIP, nullptr);
+      if (expanded)
+        glDrawArraysIndirect(GL_TRIANGLES, reinterpret_cast<const void*>(uintptr_t(16)));
+      else
+        glDrawArraysIndirect(GL_TRIANGLE_STRIP, nullptr);
       glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
       glDisable(GL_BLEND);
     }
@@ -200,7 +206,7 @@ Result<std::unique_ptr<SplatRenderer>> SplatRenderer::create() {
   if (!sorter) return fail("splat renderer: ", sorter.message());
   d.sorter = std::move(*sorter);
   glCreateVertexArrays(1, &d.vao);
-  d.command.reserve(16);
+  d.command.reserve(32);
   return r;
 }
 

@@ -135,6 +135,28 @@ TEST_F(Gl, AnySizeAndBothFootprintsAndFormats) {
   EXPECT_FALSE(bad.ok());
 }
 
+TEST_F(Gl, InstancedAndExpandedQuadsGiveTheSameImage) {
+  SplatScene scene;
+  scene.resize(500, 0);
+  for (size_t i = 0; i < scene.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      scene.positions[3 * i + size_t(a)] = 0.3f * std::sin(float(i * 3 + size_t(a)) * 1.7f);
+      scene.log_scales[3 * i + size_t(a)] = std::log(0.02f + 0.02f * std::cos(float(i + size_t(a))));
+      scene.sh_of(i)[a] = std::sin(float(i) * 0.37f + float(a));
+    }
+    scene.opacity_logits[i] = std::sin(float(i) * 0.11f) * 3.f;
+  }
+  ASSERT_TRUE(renderer->set_scene(scene).ok());
+  cine::gpu::RenderSettings s;
+  s.background = {0.1f, 0.2f, 0.3f};
+  ASSERT_TRUE(renderer->render(front_camera(80, 60), s).ok());
+  const cine::Image instanced = renderer->read_image(4);
+  s.quads = cine::gpu::QuadDraw::expanded;
+  ASSERT_TRUE(renderer->render(front_camera(80, 60), s).ok());
+  const cine::Image expanded = renderer->read_image(4);
+  EXPECT_EQ(instanced.pixels, expanded.pixels);  // same fragments, same blending order
+}
+
 TEST_F(Gl, EmptySceneIsBackground) {
   ASSERT_TRUE(renderer->set_scene(SplatScene{}).ok());
   cine::gpu::RenderSettings s;

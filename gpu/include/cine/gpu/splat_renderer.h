@@ -23,9 +23,16 @@ enum class Footprint {
   tiles,   // the 16x16 tiles that square touches: exactly the pixels the CPU reference evaluates
 };
 
+// How the quads are drawn (same pixels, same order, same result).
+enum class QuadDraw {
+  instanced,  // one 4-vertex strip per instance (glDrawArraysIndirect, instanceCount = visible)
+  expanded,   // 6 vertices per splat in one non-instanced draw: llvmpipe runs instances serially
+};
+
 struct RenderSettings {
   Eigen::Vector3f background = Eigen::Vector3f::Zero();  // rgb in [0,1], added as T * background
   Footprint footprint = Footprint::radius;
+  QuadDraw quads = QuadDraw::instanced;
   bool half_float = false;       // RGBA16F accumulation instead of RGBA32F (less memory, less exact)
   bool measure_timings = false;  // glFinish around each pass, so RenderStats has per-pass times
 };
