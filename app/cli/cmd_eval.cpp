@@ -1,0 +1,74 @@
+// cinesplat-cli eval SCENE DATASET: PSNR and SSIM of any splat file against a dataset split, the images
+// composited on the dataset's background as the trainer sees them.
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cine/dataset.h"
+#include "cine/recon/dataset_views.h"
+#include "cine/recon/evaluate.h"
+#include "cine/splat_io.h"
+#include "command.h"
+
+namespace {
+
+struct Options {
+  std::string scene, dataset, split = "test", output, background;
+  int downscale = 1, holdout = 0;
+  bool json = false;
+};
+
+void run(const Options& o) {
+  namespace r = cine::recon;
+  auto scene = cine::read_splat_file(o.scene);
+  if (!scene) return cine::cli::report_error(scene.message());
+  cine::DatasetOptions dopt;
+  dopt.split = o.split;
+  dopt.downscale = o.downscale;
+  if (!o.background.empty()) {
+    std::istringstream in(o.background);
+    char a = 0, b = 0;
+    float x, y, z;
+    if (!(in >> x >> a >> y >> b >> z) || a != ',' || b != ',')
+      return cine::cli::report_error("--background: expected r,g,b, found '" + o.background + "'");
+    dopt.background = cine::Vec3f(x, y, z);
+  }
+  auto ds = cine::load_dataset(o.dataset, dopt);
+  if (!ds) return cine::cli::report_error(ds.message());
+  // --holdout N scores the views reconstruct held out (every N-th); otherwise the whole split.
+  std::vector<size_t> idx = o.holdout > 0 ? r::split_views(ds->views.size(), o.holdout).test
+                                          : r::split_views(ds->views.size(), 0).train;
+  if (idx.empty()) return cine::cli::report_error(o.dataset + ": no views to score");
+  auto views = r::load_views(*ds, idx);
+  if (!views) return cine::cli::report_error(views.message());
+  const r::Evaluation e = r::evaluate(*scene, *views, ds->background);
+  std::ostringstream extra;
+  extra << "\"scene\": " << nlohmann::json(o.scene).dump() << ", \"dataset\": " << nlohmann::json(o.dataset).dump()
+        << ", \"split\": " << nlohmann::json(o.split).dump() << ", \"holdout\": " << o.holdout
+        << ", \"downscale\": " << o.downscale << ", \"gaussians\": " << scene->size();
+  if (!o.output.empty())
+    if (auto s = r::write_evaluation_json(o.output, e, extra.str()); !s) return cine::cli::report_error(s.message());
+  if (o.json) {
+    std::fputs(r::evaluation_json(e, extra.str()).c_str(), stdout);
+    return;
+  }
+  for (const auto& v : e.views) std::printf("  %-24s PSNR %7.3f dB  SSIM %.4f\n", v.name.c_str(), v.psnr, v.ssim);
+  std::printf("%s on %s (%s, %zu views): PSNR %.3f dB  SSIM %.4f\n", o.scene.c_str(), o.dataset.c_str(), o.split.c_str(),
+              e.views.size(), e.mean_psnr, e.mean_ssim);
+}
+
+const bool registered = cine::cli::register_command([](CLI::App& app) {
+  auto* cmd = app.add_subcommand("eval", "Score a splat file (PSNR, SSIM) against a dataset split");
+  auto o = std::make_shared<Options>();
+  cmd->add_option("scene", o->scene, "Splat file (.ply, .splat)")->required();
+  cmd->add_option("dataset", o->dataset, "Dataset folder or transforms*.json")->required();
+  cmd->add_option("--split", o->split, "NeRF-synthetic split: train | val | test");
+  cmd->add_option("--downscale", o->downscale, "Integer image downscale factor")->check(CLI::PositiveNumber);
+  cmd->add_option("--holdout", o->holdout, "Score only every N-th view (the ones reconstruct --holdout N held out)");
+  cmd->add_option("--background", o->background, "Background colour r,g,b (default: the dataset's)");
+  cmd->add_flag("--json", o->json, "Print the scores as JSON");
+  cmd->add_option("--output", o->output, "Also write the JSON to this file");
+  cmd->callback([o] { run(*o); });
+});
+
+}  // namespace

@@ -1,0 +1,131 @@
+// cinesplat-cli reconstruct DATASET --out scene.ply: trains a 3DGS scene on the CPU, holding out every
+// N-th view for evaluation; Ctrl-C stops after the current iteration and still saves the PLY.
+#include <atomic>
+#include <csignal>
+#include <nlohmann/json.hpp>
+#include <cstdio>
+#include <sstream>
+
+#include "cine/dataset.h"
+#include "cine/log.h"
+#include "cine/ply.h"
+#include "cine/recon/checkpoint.h"
+#include "cine/recon/dataset_views.h"
+#include "cine/recon/evaluate.h"
+#include "cine/recon/trainer.h"
+#include "command.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_sigint(int) { g_stop = true; }
+
+struct Options {
+  std::string dataset, out, loss = "l2", background, resume, checkpoint, eval_json;
+  int iterations = 7000, downscale = 1, holdout = 8, checkpoint_every = 0, sh_degree = 3, progress_every = 100;
+  float shape_lambda = 0.f;
+  size_t init_points = 50000, max_gaussians = 1000000;
+  uint64_t seed = 1;
+};
+
+bool parse_rgb(const std::string& s, cine::Vec3f& out) {
+  std::istringstream in(s);
+  char c1 = 0, c2 = 0;
+  float r, g, b;
+  if (!(in >> r >> c1 >> g >> c2 >> b) || c1 != ',' || c2 != ',') return false;
+  out = cine::Vec3f(r, g, b);
+  return true;
+}
+
+void run(const Options& o) {
+  namespace r = cine::recon;
+  cine::DatasetOptions dopt;
+  dopt.downscale = o.downscale;
+  if (!o.background.empty() && !parse_rgb(o.background, dopt.background))
+    return cine::cli::report_error("--background: expected r,g,b in [0,1], found '" + o.background + "'");
+  if (o.loss != "l2" && o.loss != "l1ssim") return cine::cli::report_error("--loss: expected l2 or l1ssim, found '" + o.loss + "'");
+  auto ds = cine::load_dataset(o.dataset, dopt);
+  if (!ds) return cine::cli::report_error(ds.message());
+  const r::ViewSplit split = r::split_views(ds->views.size(), o.holdout);
+  if (split.train.empty()) return cine::cli::report_error(o.dataset + ": no views left to train on");
+  auto train_views = r::load_views(*ds, split.train);
+  if (!train_views) return cine::cli::report_error(train_views.message());
+  auto test_views = r::load_views(*ds, split.test);
+  if (!test_views) return cine::cli::report_error(test_views.message());
+  char msg[256];
+  std::snprintf(msg, sizeof msg, "%s (%s): %zu training views, %zu held out, %dx%d", o.dataset.c_str(), ds->kind.c_str(),
+                train_views->size(), test_views->size(), train_views->front().camera.width,
+                train_views->front().camera.height);
+  cine::log::info(msg);
+
+  r::TrainConfig c;
+  c.iterations = o.iterations;
+  c.background = ds->background;
+  c.loss = o.loss == "l2" ? r::PhotoLoss::l2 : r::PhotoLoss::l1_ssim;
+  c.shape_lambda = o.shape_lambda;
+  c.sh_degree = o.sh_degree;
+  c.seed = o.seed;
+  c.densify.max_gaussians = o.max_gaussians;
+  r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train_views, o.init_points, o.seed), *train_views, c);
+  if (!o.resume.empty()) {
+    if (auto s = r::load_checkpoint(o.resume, t); !s) return cine::cli::report_error(s.message());
+    std::snprintf(msg, sizeof msg, "resumed %s at iteration %d", o.resume.c_str(), t.iteration);
+    cine::log::info(msg);
+  }
+  std::snprintf(msg, sizeof msg, "%zu initial Gaussians (%s), extent %.3f, %d iterations", t.params.size(),
+                ds->points.empty() ? "random" : "sparse points", t.extent, c.iterations);
+  cine::log::info(msg);
+
+  r::TrainLoopOptions lo;
+  lo.progress_every = o.progress_every;
+  lo.stop = &g_stop;
+  lo.checkpoint_every = o.checkpoint_every;
+  lo.checkpoint_path = o.checkpoint.empty() ? o.out + ".ckpt" : o.checkpoint;
+  auto previous = std::signal(SIGINT, on_sigint);
+  const cine::Status trained = r::train(t, *train_views, lo);
+  std::signal(SIGINT, previous);
+  // Whatever happened, save what we have: a usable PLY (and a checkpoint when interrupted).
+  if (auto s = cine::write_splat_ply(o.out, r::exported_scene(t)); !s) return cine::cli::report_error(s.message());
+  if (g_stop) {
+    if (auto s = r::save_checkpoint(lo.checkpoint_path, t); !s) return cine::cli::report_error(s.message());
+    std::snprintf(msg, sizeof msg, "interrupted at iteration %d: saved %s and checkpoint %s", t.iteration, o.out.c_str(),
+                  lo.checkpoint_path.string().c_str());
+    cine::log::info(msg);
+  }
+  if (!trained) return cine::cli::report_error(trained.message());
+  if (!test_views->empty()) {
+    const r::Evaluation e = r::evaluate(r::exported_scene(t), *test_views, c.background);
+    std::printf("held-out views: %zu  PSNR %.3f dB  SSIM %.4f  (%zu Gaussians, %d iterations)\n", e.views.size(),
+                e.mean_psnr, e.mean_ssim, t.params.size(), t.iteration);
+    const std::string path = o.eval_json.empty() ? o.out + ".eval.json" : o.eval_json;
+    std::ostringstream extra;
+    extra << "\"dataset\": " << nlohmann::json(o.dataset).dump() << ", \"iterations\": " << t.iteration
+          << ", \"gaussians\": " << t.params.size() << ", \"holdout\": " << o.holdout << ", \"downscale\": " << o.downscale;
+    if (auto s = r::write_evaluation_json(path, e, extra.str()); !s) return cine::cli::report_error(s.message());
+  }
+}
+
+const bool registered = cine::cli::register_command([](CLI::App& app) {
+  auto* cmd = app.add_subcommand("reconstruct", "Train a 3DGS scene from posed images (NeRF-synthetic or COLMAP) on the CPU");
+  auto o = std::make_shared<Options>();
+  cmd->add_option("dataset", o->dataset, "Dataset folder or transforms*.json")->required();
+  cmd->add_option("--out", o->out, "Output PLY")->required();
+  cmd->add_option("--iterations", o->iterations, "Training iterations")->check(CLI::PositiveNumber);
+  cmd->add_option("--downscale", o->downscale, "Integer image downscale factor")->check(CLI::PositiveNumber);
+  cmd->add_option("--holdout", o->holdout, "Hold out every N-th view for evaluation (0 = none)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--background", o->background, "Background colour r,g,b (default: the dataset's)");
+  cmd->add_option("--loss", o->loss, "Photometric loss: l2 (paper) or l1ssim (3DGS)");
+  cmd->add_option("--shape-lambda", o->shape_lambda, "Weight of the eccentricity penalty (paper eq. 4)");
+  cmd->add_option("--resume", o->resume, "Resume from a checkpoint");
+  cmd->add_option("--checkpoint-every", o->checkpoint_every, "Write a checkpoint every N iterations (0 = never)");
+  cmd->add_option("--checkpoint", o->checkpoint, "Checkpoint path (default OUT.ckpt)");
+  cmd->add_option("--eval-json", o->eval_json, "Held-out evaluation JSON (default OUT.eval.json)");
+  cmd->add_option("--init-points", o->init_points, "Random initial points when the dataset has no sparse points");
+  cmd->add_option("--max-gaussians", o->max_gaussians, "Cap on the number of Gaussians");
+  cmd->add_option("--sh-degree", o->sh_degree, "Final SH degree 0..3")->check(CLI::Range(0, 3));
+  cmd->add_option("--seed", o->seed, "Random seed (initialisation, view order, splits)");
+  cmd->add_option("--progress-every", o->progress_every, "Iterations between progress lines (0 = none)");
+  cmd->callback([o] { run(*o); });
+});
+
+}  // namespace

@@ -1,0 +1,111 @@
+// Held-out PSNR against wall time for CPU reconstruction of NeRF-synthetic lego (every 8th given view
+// held out). Long: skipped by scripts/bench.sh unless asked for by name.
+//   bench_long_recon [--json PATH] [--size 200] [--minutes 10] [--iterations N] [--eval-every S]
+//                    [--init-points N] [--loss l2|l1ssim] [--dataset PATH]
+// Training time excludes the evaluations (the clock stops while held-out views are scored).
+// Prints the curve and the point reached at 5, 10 and 30 minutes; writes them to JSON.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cine/atomic_file.h"
+#include "cine/dataset.h"
+#include "cine/parallel.h"
+#include "cine/recon/dataset_views.h"
+#include "cine/recon/evaluate.h"
+#include "cine/recon/trainer.h"
+#include "test_support.h"
+
+int main(int argc, char** argv) {
+  namespace r = cine::recon;
+  std::string json_path, dataset_path, loss = "l2";
+  int size = 200, iterations = 0;
+  double minutes = 10, eval_every = 30;
+  size_t init_points = 0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--json") json_path = v;
+    else if (a == "--size") size = std::atoi(v.c_str());
+    else if (a == "--minutes") minutes = std::atof(v.c_str());
+    else if (a == "--iterations") iterations = std::atoi(v.c_str());
+    else if (a == "--eval-every") eval_every = std::atof(v.c_str());
+    else if (a == "--init-points") init_points = size_t(std::atol(v.c_str()));
+    else if (a == "--loss") loss = v;
+    else if (a == "--dataset") dataset_path = v;
+    else { std::fprintf(stderr, "bench_long_recon: unknown option %s\n", a.c_str()); return 2; }
+  }
+  if (dataset_path.empty()) dataset_path = cine::test::shared_data("nerf_synthetic/lego").string();
+  if (dataset_path.empty()) { std::printf("bench_long_recon: ../shared/data/nerf_synthetic/lego absent, skipped\n"); return 0; }
+  cine::DatasetOptions dopt;
+  dopt.downscale = std::max(1, 800 / size);
+  auto ds = cine::load_dataset(dataset_path, dopt);
+  if (!ds) { std::fprintf(stderr, "%s\n", ds.message().c_str()); return 1; }
+  const r::ViewSplit split = r::split_views(ds->views.size(), 8);
+  auto train = r::load_views(*ds, split.train);
+  auto test = r::load_views(*ds, split.test);
+  if (!train || !test) { std::fprintf(stderr, "%s\n", (!train ? train.message() : test.message()).c_str()); return 1; }
+  const int w = train->front().camera.width;
+  // Iterations sized to the budget unless given: about what 2 unloaded cores do at this size.
+  if (iterations <= 0) iterations = int(minutes * 60.0 * (w <= 200 ? 12.0 : 4.0));
+  if (init_points == 0) init_points = w <= 200 ? 20000 : 40000;
+  r::TrainConfig c;
+  c.iterations = iterations;
+  c.background = ds->background;
+  c.loss = loss == "l1ssim" ? r::PhotoLoss::l1_ssim : r::PhotoLoss::l2;
+  r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train, init_points, 1), *train, c);
+  std::printf("bench_long_recon: lego %dx%d, %zu train / %zu held-out views, %d iterations, budget %.1f min, %d threads\n",
+              w, train->front().camera.height, train->size(), test->size(), iterations, minutes, cine::thread_count());
+
+  using clock = std::chrono::steady_clock;
+  double trained_s = 0, next_eval = eval_every;
+  auto last = clock::now();
+  nlohmann::json curve = nlohmann::json::array();
+  auto record = [&](const r::Trainer& tr) {
+    const r::Evaluation e = r::evaluate(tr.params, *test, c.background, r::active_sh_degree(tr), false);
+    curve.push_back({{"seconds", trained_s}, {"iteration", tr.iteration}, {"psnr", e.mean_psnr}, {"gaussians", tr.params.size()}});
+    std::printf("  t %7.1f s  iteration %6d  held-out PSNR %6.2f dB  gaussians %zu\n", trained_s, tr.iteration, e.mean_psnr,
+                tr.params.size());
+    std::fflush(stdout);
+  };
+  std::atomic<bool> stop{false};
+  r::TrainLoopOptions o;
+  o.progress_every = 0;
+  o.stop = &stop;
+  o.after_step = [&](const r::Trainer& tr, const r::StepInfo&) {
+    const auto now = clock::now();
+    trained_s += std::chrono::duration<double>(now - last).count();
+    if (trained_s >= next_eval || trained_s >= minutes * 60.0 || tr.iteration == tr.config.iterations) {
+      record(tr);
+      while (next_eval <= trained_s) next_eval += eval_every;
+      if (trained_s >= minutes * 60.0) stop = true;
+    }
+    last = clock::now();  // evaluation time is not training time
+  };
+  if (auto s = r::train(t, *train, o); !s) { std::fprintf(stderr, "%s\n", s.message().c_str()); return 1; }
+  const r::Evaluation final_eval = r::evaluate(t.params, *test, c.background, r::active_sh_degree(t), true);
+  nlohmann::json marks = nlohmann::json::object();
+  for (double m : {5.0, 10.0, 30.0}) {
+    nlohmann::json best = nullptr;
+    for (const auto& p : curve)
+      if (p["seconds"].get<double>() <= m * 60.0 + 1.0) best = p;
+    marks[std::to_string(int(m)) + "min"] = trained_s + 1.0 >= m * 60.0 ? best : nlohmann::json(nullptr);
+    if (trained_s + 1.0 >= m * 60.0 && !best.is_null())
+      std::printf("at %2.0f min: iteration %d, held-out PSNR %.2f dB\n", m, best["iteration"].get<int>(), best["psnr"].get<double>());
+    else
+      std::printf("at %2.0f min: not reached (run was %.1f min)\n", m, trained_s / 60.0);
+  }
+  std::printf("final: %.1f s, %d iterations (%.2f it/s), held-out PSNR %.2f dB, SSIM %.4f, %zu Gaussians\n", trained_s,
+              t.iteration, t.iteration / std::max(trained_s, 1e-9), final_eval.mean_psnr, final_eval.mean_ssim, t.params.size());
+  if (!json_path.empty()) {
+    nlohmann::json j = {{"benchmark", "long_recon"}, {"dataset", dataset_path}, {"width", w},
+                        {"threads", cine::thread_count()}, {"iterations", t.iteration}, {"train_seconds", trained_s},
+                        {"iterations_per_second", t.iteration / std::max(trained_s, 1e-9)},
+                        {"final_psnr", final_eval.mean_psnr}, {"final_ssim", final_eval.mean_ssim},
+                        {"gaussians", t.params.size()}, {"curve", curve}, {"at", marks}};
+    if (auto s = cine::write_file_atomic(json_path, j.dump(2) + "\n"); !s) { std::fprintf(stderr, "%s\n", s.message().c_str()); return 1; }
+  }
+  return 0;
+}
