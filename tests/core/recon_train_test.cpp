@@ -49,7 +49,7 @@ r::TrainConfig tiny_config(int iterations) {
   c.densify_interval = 15;
   c.densify_until = iterations - 5;
   c.opacity_reset_interval = 1000000;
-  c.densify.grad_threshold = 1e-4f;
+  c.densify_grad_threshold = 1e-4f;
   c.densify.max_gaussians = 600;
   c.lr.position = 1.6e-3f;  // a tiny scene moves its points far relative to its extent
   c.seed = 5;

@@ -97,8 +97,10 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
     if (step > t.schedule.densify_from && step % t.schedule.densify_interval == 0) {
       DensifyConfig dc = c.densify;
       dc.extent = t.extent;
+      dc.grad_threshold = c.densify_grad_threshold > 0.f ? c.densify_grad_threshold
+                          : c.loss == PhotoLoss::l2 ? 5e-5f : 2e-4f;
       if (step <= t.schedule.opacity_reset_interval) dc.max_screen_size = 0.f;
-      else if (dc.max_screen_size <= 0.f) dc.max_screen_size = 20.f * float(view.camera.width) / 800.f;
+      else if (dc.max_screen_size <= 0.f) dc.max_screen_size = 20.f;
       info.densify = densify_and_prune(t.params, t.adam, t.stats, dc, t.rng);
     }
     if (step % t.schedule.opacity_reset_interval == 0) reset_opacity(t.params, t.adam, 0.01f);

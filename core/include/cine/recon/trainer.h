@@ -46,7 +46,10 @@ struct TrainConfig {
   int densify_until = -1;
   int densify_interval = 100;
   int opacity_reset_interval = -1;
-  DensifyConfig densify;       // extent is filled in from the cameras
+  DensifyConfig densify;       // extent is filled in from the cameras; grad_threshold see below
+  // Threshold on the mean view-space gradient; 0 = by loss: 2e-4 (3DGS, for its L1 loss) for l1ssim,
+  // 5e-5 for L2, whose gradient 2·|error| is about 4x smaller than L1's at the errors that matter.
+  float densify_grad_threshold = 0.f;
   float extent = 0.f;          // 0 = from the cameras, as 3DGS's cameras_extent
   uint64_t seed = 1;
 };
