@@ -6,7 +6,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 
 #include "arg_parse.h"
@@ -16,6 +15,7 @@
 #include "cine/orbit_camera.h"
 #include "cine/ply.h"
 #include "command.h"
+#include "interrupt.h"
 #include "render_backend.h"
 
 namespace {
@@ -27,9 +27,6 @@ struct OrbitArgs {
   float fov = 40.f;
   bool cpu = false;
 };
-
-std::atomic<bool> g_cancel{false};
-extern "C" void on_sigint(int) { g_cancel.store(true); }
 
 void print_progress(const cine::gpu::VideoProgress& p) {
   if (cine::log::level() < cine::log::Level::info) return;
@@ -64,11 +61,10 @@ void run_orbit(const OrbitArgs& args) {
   cine::log::info("orbit: " + std::to_string(args.frames) + " frames of " + std::to_string(w) + "x" + std::to_string(h) +
                   " (" + renderer->name() + ") -> " + args.out);
 
-  g_cancel = false;
-  auto previous = std::signal(SIGINT, on_sigint);
+  const cine::cli::SigintScope sigint;
   cine::gpu::VideoOptions options;
   options.total_frames = args.frames;
-  options.cancel_flag = &g_cancel;
+  options.cancel_flag = sigint.flag();
   options.on_progress = print_progress;
   cine::gpu::VideoEncoder encoder;
   cine::Status st = encoder.open(args.out, *format, w, h, args.fps, options);
@@ -83,9 +79,8 @@ void run_orbit(const OrbitArgs& args) {
   }
   if (st.ok()) st = encoder.finish();
   encoder.cancel();  // no-op after a successful finish
-  std::signal(SIGINT, previous);
   if (!st) {
-    if (g_cancel) {
+    if (sigint.interrupted()) {
       std::fprintf(stderr, "\n");
       report_error("orbit cancelled; nothing written to " + args.out);
       cine::cli::set_exit_code(130);

@@ -1,7 +1,6 @@
 // cinesplat-cli reconstruct DATASET --out scene.ply: trains a 3DGS scene on the CPU, holding out every
 // N-th view for evaluation; Ctrl-C stops after the current iteration and still saves the PLY.
 #include <atomic>
-#include <csignal>
 #include <nlohmann/json.hpp>
 #include <cstdio>
 #include <sstream>
@@ -14,11 +13,9 @@
 #include "cine/recon/evaluate.h"
 #include "cine/recon/trainer.h"
 #include "command.h"
+#include "interrupt.h"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_sigint(int) { g_stop = true; }
 
 struct Options {
   std::string dataset, out, loss = "l2", background, resume, checkpoint, eval_json;
@@ -78,15 +75,19 @@ void run(const Options& o) {
 
   r::TrainLoopOptions lo;
   lo.progress_every = o.progress_every;
-  lo.stop = &g_stop;
   lo.checkpoint_every = o.checkpoint_every;
   lo.checkpoint_path = o.checkpoint.empty() ? o.out + ".ckpt" : o.checkpoint;
-  auto previous = std::signal(SIGINT, on_sigint);
-  const cine::Status trained = r::train(t, *train_views, lo);
-  std::signal(SIGINT, previous);
+  cine::Status trained = cine::ok_status();
+  bool interrupted = false;
+  {
+    const cine::cli::SigintScope sigint;
+    lo.stop = sigint.flag();
+    trained = r::train(t, *train_views, lo);
+    interrupted = sigint.interrupted();
+  }
   // Whatever happened, save what we have: a usable PLY (and a checkpoint when interrupted).
   if (auto s = cine::write_splat_ply(o.out, r::exported_scene(t)); !s) return cine::cli::report_error(s.message());
-  if (g_stop) {
+  if (interrupted) {
     if (auto s = r::save_checkpoint(lo.checkpoint_path, t); !s) return cine::cli::report_error(s.message());
     std::snprintf(msg, sizeof msg, "interrupted at iteration %d: saved %s and checkpoint %s", t.iteration, o.out.c_str(),
                   lo.checkpoint_path.string().c_str());
