@@ -110,18 +110,46 @@ Result<SplatScene> read_3dgs(const std::string& file, const ply::Header& h, ply:
     if (int(e) != vi)
       read_info.skipped_elements.push_back(h.elements[e].name + " (" + std::to_string(h.elements[e].count) + " rows)");
 
-  Status s = reader.read_element(vertex, [&](uint64_t row, const double* values) -> Status {
-    for (const Target& t : targets) {
-      const float v = float(values[t.property]);
-      if (!std::isfinite(v))
-        return fail(file, ": vertex ", row, ": property '", vertex.properties[t.property].name, "' is ",
-                    std::isnan(v) ? "NaN" : (v > 0 ? "infinite (+inf" : "infinite (-inf"), std::isnan(v) ? "" : ")");
-      t.base[row * t.stride] = v;
-    }
+  // A non-finite value is an error naming the vertex and the property.
+  auto not_finite = [&](const Target& t, uint64_t row, float v) -> Status {
+    return fail(file, ": vertex ", row, ": property '", vertex.properties[t.property].name, "' is ",
+                std::isnan(v) ? "NaN" : (v > 0 ? "infinite (+inf" : "infinite (-inf"), std::isnan(v) ? "" : ")");
+  };
+  auto finish_row = [&](uint64_t row) -> Status {
     if (!normalise_quaternion(&scene.rotations[4 * row]))
       return fail(file, ": vertex ", row, ": rotation quaternion (rot_0..rot_3) is zero");
     return ok_status();
-  });
+  };
+  Status s = ok_status();
+  if (h.encoding == ply::Encoding::ascii) {
+    s = reader.read_element(vertex, [&](uint64_t row, const double* values) -> Status {
+      for (const Target& t : targets) {
+        const float v = float(values[t.property]);
+        if (!std::isfinite(v)) return not_finite(t, row, v);
+        t.base[row * t.stride] = v;
+      }
+      return finish_row(row);
+    });
+  } else {
+    // Binary: decode straight from the records (native-order float32 is a plain copy).
+    const bool swap = reader.swaps_bytes();
+    s = reader.read_raw(vertex, [&](const char* records, size_t count, uint64_t first_row) -> Status {
+      for (size_t j = 0; j < count; ++j) {
+        const char* rec = records + j * vertex.record_size;
+        const uint64_t row = first_row + j;
+        for (const Target& t : targets) {
+          const ply::Property& p = vertex.properties[t.property];
+          float v;
+          if (p.type == ply::Type::f32 && !swap) std::memcpy(&v, rec + p.offset, 4);
+          else v = float(ply::decode(p.type, rec + p.offset, swap));
+          if (!std::isfinite(v)) return not_finite(t, row, v);
+          t.base[row * t.stride] = v;
+        }
+        if (!normalise_quaternion(&scene.rotations[4 * row])) return finish_row(row);
+      }
+      return ok_status();
+    });
+  }
   if (!s) return s.error();
 
   if (!read_info.ignored_properties.empty() || !read_info.skipped_elements.empty()) {

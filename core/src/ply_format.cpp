@@ -1,6 +1,7 @@
 #include "ply_format.h"
 
 #include <algorithm>
+#include <cassert>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -229,24 +230,50 @@ Status DataReader::truncated(const Element& element, uint64_t row, const std::st
               "' at row ", row, " of ", element.count, " (", what, ")");
 }
 
-bool DataReader::read_binary(Type t, double& value) {
-  const int n = type_size(t);
-  if (!fill(size_t(n))) return false;
+double decode(Type t, const char* p, bool swap) {
   unsigned char b[8];
-  std::memcpy(b, buf_.data() + pos_, size_t(n));
-  pos_ += size_t(n);
-  if (swap_) std::reverse(b, b + n);
+  const int n = type_size(t);
+  std::memcpy(b, p, size_t(n));
+  if (swap) std::reverse(b, b + n);
   switch (t) {
-    case Type::i8: { int8_t v; std::memcpy(&v, b, 1); value = v; break; }
-    case Type::u8: { uint8_t v; std::memcpy(&v, b, 1); value = v; break; }
-    case Type::i16: { int16_t v; std::memcpy(&v, b, 2); value = v; break; }
-    case Type::u16: { uint16_t v; std::memcpy(&v, b, 2); value = v; break; }
-    case Type::i32: { int32_t v; std::memcpy(&v, b, 4); value = v; break; }
-    case Type::u32: { uint32_t v; std::memcpy(&v, b, 4); value = v; break; }
-    case Type::f32: { float v; std::memcpy(&v, b, 4); value = v; break; }
-    case Type::f64: { double v; std::memcpy(&v, b, 8); value = v; break; }
+    case Type::i8: { int8_t v; std::memcpy(&v, b, 1); return v; }
+    case Type::u8: { uint8_t v; std::memcpy(&v, b, 1); return v; }
+    case Type::i16: { int16_t v; std::memcpy(&v, b, 2); return v; }
+    case Type::u16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
+    case Type::i32: { int32_t v; std::memcpy(&v, b, 4); return v; }
+    case Type::u32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
+    case Type::f32: { float v; std::memcpy(&v, b, 4); return v; }
+    case Type::f64: { double v; std::memcpy(&v, b, 8); return v; }
   }
+  return 0;
+}
+
+bool DataReader::read_binary(Type t, double& value) {
+  const size_t n = size_t(type_size(t));
+  if (!fill(n)) return false;
+  value = decode(t, buf_.data() + pos_, swap_);
+  pos_ += n;
   return true;
+}
+
+Status DataReader::read_raw(const Element& element,
+                            const std::function<Status(const char* records, size_t count, uint64_t first_row)>& on_block) {
+  assert(encoding_ != Encoding::ascii && !element.has_list);
+  const size_t rs = element.record_size;
+  if (rs == 0) return element.count ? on_block(buf_.data(), size_t(element.count), 0) : ok_status();
+  const size_t per_block = std::max<size_t>(1, buf_.size() / rs);
+  for (uint64_t row = 0; row < element.count;) {
+    const size_t want = size_t(std::min<uint64_t>(per_block, element.count - row));
+    fill(want * rs);  // stops short at the end of the file
+    const size_t have = std::min(want, (end_ - pos_) / rs);
+    if (have == 0)
+      return truncated(element, row, std::to_string(element.count) + " rows of " + std::to_string(rs) + " bytes expected");
+    Status s = on_block(buf_.data() + pos_, have, row);
+    if (!s) return s;
+    pos_ += have * rs;
+    row += have;
+  }
+  return ok_status();
 }
 
 Status DataReader::next_token(const Element& element, uint64_t row, const Property& p, double& value,
@@ -311,19 +338,15 @@ Status DataReader::read_element(const Element& element,
     }
     return ok_status();
   }
-  const size_t rs = element.record_size;
-  for (uint64_t row = 0; row < element.count; ++row) {
-    if (!fill(rs))
-      return truncated(element, row, std::to_string(element.count) + " rows of " + std::to_string(rs) + " bytes expected");
-    for (size_t p = 0; p < np; ++p) {
-      double v = 0;
-      read_binary(element.properties[p].type, v);
-      values[p] = v;
+  return read_raw(element, [&](const char* records, size_t count, uint64_t first_row) -> Status {
+    for (size_t j = 0; j < count; ++j) {
+      const char* rec = records + j * element.record_size;
+      for (size_t p = 0; p < np; ++p) values[p] = decode(element.properties[p].type, rec + element.properties[p].offset, swap_);
+      Status s = on_row(first_row + j, values.data());
+      if (!s) return s;
     }
-    Status s = on_row(row, values.data());
-    if (!s) return s;
-  }
-  return ok_status();
+    return ok_status();
+  });
 }
 
 Status DataReader::skip_element(const Element& element) {

@@ -19,6 +19,9 @@ const char* type_name(Type t);
 enum class Encoding { ascii, binary_little_endian, binary_big_endian };
 const char* encoding_name(Encoding e);
 
+// One binary value of type t at p, in file byte order (swap: reverse the bytes), as double (exact).
+double decode(Type t, const char* p, bool swap);
+
 struct Property {
   std::string name;
   Type type = Type::f32;          // the value type (the item type for a list)
@@ -63,6 +66,10 @@ class DataReader {
   // parsed with float precision when the property is float, so a value round-trips bit-exactly).
   Status read_element(const Element& element,
                       const std::function<Status(uint64_t row, const double* values)>& on_row);
+  // Binary fixed-size elements only: hands out the raw records, many rows at a time, in order.
+  Status read_raw(const Element& element,
+                  const std::function<Status(const char* records, size_t count, uint64_t first_row)>& on_block);
+  bool swaps_bytes() const { return swap_; }
   // Skips an element's data (list properties included).
   Status skip_element(const Element& element);
 

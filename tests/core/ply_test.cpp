@@ -180,6 +180,33 @@ TEST(Ply, BadInputGivesClearErrors) {
   EXPECT_NE(e.find("expected a number"), std::string::npos) << e;
 }
 
+TEST(Ply, AsciiRowsAreOneLineEach) {
+  const SplatScene s = test::random_scene(3, 0);
+  const std::string good = test::write_test_ply(s, {"ascii"});
+  const size_t data = good.find("end_header\n") + 11;
+  const size_t row1 = good.find('\n', data) + 1;  // start of vertex row 1
+  // Row 0 loses its last value: the reader must not borrow the first value of row 1.
+  std::string fewer = good;
+  const size_t last_space = fewer.rfind(' ', row1 - 3);
+  fewer.erase(last_space, row1 - 1 - last_space);
+  std::string e = read_error("fewer.ply", fewer);
+  EXPECT_NE(e.find("element 'vertex' row 0: line ends before property 'rot_3'"), std::string::npos) << e;
+  std::string more = good;
+  more.insert(row1 - 1, " 7");
+  e = read_error("more.ply", more);
+  EXPECT_NE(e.find("row 0 has more values than its 14 properties"), std::string::npos) << e;
+  const size_t header_lines = size_t(std::count(good.begin(), good.begin() + long(data), '\n'));
+  EXPECT_NE(e.find("line " + std::to_string(header_lines + 1) + ":"), std::string::npos) << e;
+  // Blank lines and CRLF line ends are fine.
+  std::string crlf;
+  for (char c : good.substr(data)) crlf += c == '\n' ? std::string("\r\n\n") : std::string(1, c);
+  const auto dir = test::scratch_dir("ply_crlf");
+  test::write_bytes(dir / "crlf.ply", good.substr(0, data) + crlf);
+  auto r = read_splat_ply(dir / "crlf.ply");
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_TRUE(test::scenes_bitwise_equal(s, *r));
+}
+
 TEST(Ply, FaceListLengthIsNotAllocated) {
   // A face element before the vertices whose list claims 2^32-1 items must fail as truncated.
   std::string bytes = "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uint uchar idx\n";
