@@ -48,6 +48,21 @@ for out in theirs.ply theirs.compressed.ply; do
   grep -q '"sh_degree": 3,' <<<"$json" || die "$out lost SH degree 3"
   echo "ok: splat-transform read our PLY and wrote $out ($(stat -c %s "$tmp/$out") bytes); we read it back: 1000 Gaussians, SH degree 3"
 done
+# Their quantised compressed PLY, decoded by our reader, must describe the same scene as ours:
+# bounds and mean activated attributes agree to within the format's quantisation.
+"$cli" -q info --json "$tmp/ours.ply" >"$tmp/ours.json" && "$cli" -q info --json "$tmp/theirs.compressed.ply" >"$tmp/theirs.json" ||
+  die "cinesplat-cli info failed"
+node -e '
+  const fs = require("fs");
+  const a = JSON.parse(fs.readFileSync(process.argv[1])), b = JSON.parse(fs.readFileSync(process.argv[2]));
+  const checks = [["bounds.min", a.bounds.min, b.bounds.min, 1e-3], ["bounds.max", a.bounds.max, b.bounds.max, 1e-3],
+    ["opacity.mean", [a.opacity.mean], [b.opacity.mean], 2e-3], ["scale.mean", [a.scale.mean], [b.scale.mean], 1e-3],
+    ["color_dc.mean", ["r","g","b"].map(c => a.color_dc[c].mean), ["r","g","b"].map(c => b.color_dc[c].mean), 2e-3]];
+  for (const [name, x, y, tol] of checks)
+    for (let i = 0; i < x.length; ++i)
+      if (Math.abs(x[i] - y[i]) > tol) { console.log(`FAIL: ${name}[${i}]: ours ${x[i]}, via compressed PLY ${y[i]}`); process.exit(1); }
+  console.log("ok: splat-transform compressed PLY decodes (with our reader) to the same bounds and mean attributes");
+' "$tmp/ours.json" "$tmp/theirs.json" || exit 1
 if cmp -s "$tmp/ours.ply" "$tmp/theirs.ply"; then
   echo "ok: splat-transform's .ply output is byte-identical to ours"
 else
