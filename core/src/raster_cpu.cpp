@@ -61,6 +61,7 @@ ProjectedSplat project_splat(const SplatScene& scene, size_t i, const Camera& ca
   if (det == 0.0f || !std::isfinite(det)) return s;
   const float det_inv = 1.f / det;
   const float conic_a = cyy * det_inv, conic_b = -cxy * det_inv, conic_c = cxx * det_inv;
+  if (!std::isfinite(conic_a) || !std::isfinite(conic_b) || !std::isfinite(conic_c)) return s;
 
   // Extent from the larger eigenvalue; the reference floors the discriminant at 0.1.
   const float mid = 0.5f * (cxx + cyy);
@@ -89,6 +90,7 @@ ProjectedSplat project_splat(const SplatScene& scene, size_t i, const Camera& ca
   s.conic[2] = conic_c;
   s.depth = vz;
   s.opacity = sigmoid(scene.opacity_logits[i]);
+  if (!(s.opacity >= 0.f)) return ProjectedSplat{};  // NaN opacity: nothing to draw
   s.radius = int(r);
   s.tile_min[0] = x0;
   s.tile_min[1] = y0;
@@ -113,24 +115,29 @@ void preprocess_splats(const SplatScene& scene, const Camera& camera, std::vecto
 }
 
 RenderResult render_cpu(const SplatScene& scene, const Camera& camera, const RenderOptions& options) {
+  RenderWorkspace workspace;
+  RenderResult result = render_cpu(scene, camera, options, workspace);
+  return result;
+}
+
+RenderResult render_cpu(const SplatScene& scene, const Camera& camera, const RenderOptions& options,
+                        RenderWorkspace& ws) {
   using clock = std::chrono::steady_clock;
   auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
   RenderResult result;
-  std::vector<ProjectedSplat> splats;
-  TileBins bins;
   const auto t0 = clock::now();
-  preprocess_splats(scene, camera, splats);
+  preprocess_splats(scene, camera, ws.splats);
   const auto t1 = clock::now();
-  bin_splats(splats, TileGrid::for_image(camera.width, camera.height), bins);
+  bin_splats(ws.splats, TileGrid::for_image(camera.width, camera.height), ws.bins, ws.keys);
   const auto t2 = clock::now();
-  composite_tiles(splats, bins, camera.width, camera.height, options, result);
+  composite_tiles(ws.splats, ws.bins, camera.width, camera.height, options, result);
   const auto t3 = clock::now();
   result.timings = {seconds(t0, t1), seconds(t1, t2), seconds(t2, t3)};
-  result.visible_splats = size_t(std::count_if(splats.begin(), splats.end(), [](const ProjectedSplat& s) { return s.visible(); }));
-  result.tile_pairs = bins.ids.size();
+  result.visible_splats = size_t(std::count_if(ws.splats.begin(), ws.splats.end(), [](const ProjectedSplat& s) { return s.visible(); }));
+  result.tile_pairs = ws.bins.ids.size();
   if (options.keep_intermediates) {
-    result.splats = std::move(splats);
-    result.bins = std::move(bins);
+    result.splats = ws.splats;
+    result.bins = ws.bins;
   }
   return result;
 }
