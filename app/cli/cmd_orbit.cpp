@@ -13,7 +13,7 @@
 #include "cine/gpu/video_encoder.h"
 #include "cine/log.h"
 #include "cine/orbit_camera.h"
-#include "cine/ply.h"
+#include "cine/splat_io.h"
 #include "command.h"
 #include "interrupt.h"
 #include "render_backend.h"
@@ -51,7 +51,7 @@ void run_orbit(const OrbitArgs& args) {
   if (upv.norm() < 1e-9f) return report_error("--up: the up vector is zero");
   auto format = cine::gpu::video_format_for_path(args.out);
   if (!format) return report_error("--out: " + format.message());
-  auto scene = cine::read_splat_ply(args.file);
+  auto scene = cine::read_splat_file(args.file);
   if (!scene) return report_error(scene.message());
 
   const auto [w, h] = *size;
@@ -94,7 +94,7 @@ void run_orbit(const OrbitArgs& args) {
 const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<OrbitArgs>();
   auto* cmd = app.add_subcommand("orbit", "Render a looping turntable video around a splat scene");
-  cmd->add_option("file", args->file, "Splat file (.ply)")->required();
+  cmd->add_option("file", args->file, "Splat file (.ply, .splat, compressed .ply)")->required();
   cmd->add_option("--out,-o", args->out, "Output: .mp4 (H.264), .gif, .webm (VP9), or a folder for PNG frames")->required();
   cmd->add_option("--frames", args->frames, "Frames in one turn (default 48)");
   cmd->add_option("--size", args->size, "Frame size WxH (default 900x900)");

@@ -12,7 +12,7 @@
 #include "cine/default_view.h"
 #include "cine/log.h"
 #include "cine/nerf_camera.h"
-#include "cine/ply.h"
+#include "cine/splat_io.h"
 #include "cine/raster_cpu.h"
 #include "command.h"
 #include "render_backend.h"
@@ -51,7 +51,7 @@ cine::Image depth_visualisation(const cine::RenderResult& r) {
 
 void run_render(const RenderArgs& args) {
   using cine::cli::report_error;
-  auto scene = cine::read_splat_ply(args.file);
+  auto scene = cine::read_splat_file(args.file);
   if (!scene) return report_error(scene.message());
   auto bg = parse_numbers("--background", args.background, 3);
   if (!bg) return report_error(bg.message());
@@ -125,7 +125,7 @@ void run_render(const RenderArgs& args) {
 const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand("render", "Render one view of a splat file to a PNG (GPU renderer; --cpu for the reference)");
-  cmd->add_option("file", args->file, "Splat file (.ply)")->required();
+  cmd->add_option("file", args->file, "Splat file (.ply, .splat, compressed .ply)")->required();
   cmd->add_option("--out,-o", args->out, "Output PNG (RGB)")->required();
   cmd->add_option("--transforms", args->transforms, "NeRF-synthetic camera file (transforms_*.json)");
   cmd->add_option("--frame", args->frame, "Frame index in --transforms (default 0)");
