@@ -1,6 +1,8 @@
 // cinesplat-cli simulate PROJECT --out traj.bin [--ply-dir DIR] [--frames N]: runs the project's
 // physics and loop, writes every loop frame's Gaussian positions and rotations (docs/cli.md has the
 // binary layout) and/or a PLY per frame.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -65,6 +67,17 @@ void run_simulate(const SimulateArgs& args) {
       progress.update(f + 1, N);
     }
   }
+  // Largest displacement of any Gaussian over the loop (a quick sense of the motion's size).
+  double max_disp = 0;
+  for (int f = 0; f < N; f += std::max(1, N / 12)) {
+    cine::cli::pose_frame(*run, f, posed);
+    for (size_t i = 0; i < 3 * posed.size(); i += 3) {
+      const double dx = posed.positions[i] - run->scene.positions[i], dy = posed.positions[i + 1] - run->scene.positions[i + 1],
+                   dz = posed.positions[i + 2] - run->scene.positions[i + 2];
+      max_disp = std::max(max_disp, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  }
+  std::printf("largest Gaussian displacement over the loop: %.4g scene units\n", max_disp);
   std::printf("simulated %d loop frames of %zu Gaussians (%zu clusters): model %.3f s, simulation %.3f s\n", N,
               run->scene.size(), run->model.cluster_count(), run->build_s, run->simulate_s);
 }

@@ -73,11 +73,22 @@ Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& lo
   const SimState rest = rest_state(m);
   const int runs = loop.mode == LoopMode::blend ? 2 : 1;
   const int sim_frames = loop.mode == LoopMode::pingpong ? T / 2 : T;
-  auto prog = [&](int run) -> Progress {
-    if (!progress) return {};
-    return [&, run](int done, int) { progress(run * sim_frames + done, runs * sim_frames); };
-  };
-  RunResult fwd = run_frames(m, rest, sim_frames, {}, prog(0));
+  // Progress comes from the forward run only (the backward one runs beside it, in step).
+  Progress prog;
+  if (progress) prog = [&](int done, int) { progress(runs * done, runs * sim_frames); };
+  const double duration = T * m.params.dt;
+  StepOptions reversed;
+  reversed.field_time_offset = duration;
+  reversed.field_time_scale = -1.0;
+  // The forward and backward runs are independent: side by side on two workers (each run is
+  // sequential inside, so the bits do not depend on the thread count).
+  RunResult fwd, bwd;
+  parallel_for(size_t(runs), 1, [&](size_t b, size_t e) {
+    for (size_t r = b; r < e; ++r) {
+      if (r == 0) fwd = run_frames(m, rest, sim_frames, {}, prog);
+      else bwd = run_frames(m, rest, T, reversed);
+    }
+  });
   if (!fwd.ok) return fail("forward run: ", fwd.message);
   out.poses.resize(size_t(T) + 1);
   if (loop.mode == LoopMode::forward) {
@@ -89,11 +100,6 @@ Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& lo
     for (int f = 0; f <= T; ++f) out.poses[f] = poses_of_state(m, fwd.states[std::min(f, T - f)]);
     return out;
   }
-  const double duration = T * m.params.dt;
-  StepOptions reversed;
-  reversed.field_time_offset = duration;
-  reversed.field_time_scale = -1.0;
-  RunResult bwd = run_frames(m, rest, T, reversed, prog(1));
   if (!bwd.ok) return fail("backward run: ", bwd.message);
   parallel_for(size_t(T) + 1, 1, [&](size_t b, size_t e) {
     for (size_t f = b; f < e; ++f) {

@@ -1,8 +1,6 @@
 #include "cine/sim.h"
 
 #include <Eigen/Dense>
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -360,50 +358,73 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
   const Integrator integ = m.params.integrator;
   if (integ == Integrator::implicit_euler && !moving.empty()) {
     // Linearly implicit backward Euler for the translational spring network:
-    // (M + h C + h^2 K) v' = M v + h f(x), K the PSD part of the spring Jacobian.
+    // (M + h C + h^2 K) v' = M v + h f(x), K the PSD part of the spring Jacobian. The matrix is
+    // kept as 3x3 blocks (one per moving cluster, one per graph edge between moving clusters) and
+    // solved by conjugate gradients preconditioned with the inverse diagonal blocks; sums run in
+    // a fixed order, so the result is the same at any thread count.
     std::vector<int> row(K, -1);
     for (size_t j = 0; j < moving.size(); ++j) row[moving[j]] = int(j);
     const int N = int(moving.size());
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(size_t(N) * 9 * 9);
-    Eigen::VectorXd rhs(3 * N), guess(3 * N);
+    std::vector<Mat3> diag(N), diag_inv(N);
+    struct OffBlock { int i, j; Mat3 B; };  // A(i, j) = A(j, i) = -B
+    std::vector<OffBlock> off;
+    std::vector<Vec3d> rhs(N), v(N);
     for (int j = 0; j < N; ++j) {
       const size_t k = moving[j];
       const ClusterEval& e = ev[j];
       const double n = m.bodies.count[k], M = m.bodies.mass[k];
-      Mat3 diag = (M + h * c.zeta_rest * n + h * h * c.k_rest * n) * Mat3::Identity();
+      Mat3 d = (M + h * c.zeta_rest * n + h * h * c.k_rest * n) * Mat3::Identity();
       for (uint32_t q = m.graph.incident_start[k]; q < m.graph.incident_start[k + 1]; ++q) {
         const uint32_t ei = m.graph.incident[q];
         const GraphEdge& edge = m.graph.edges[ei];
         const uint32_t o = edge.a == k ? edge.b : edge.a;
-        const Vec3d d = s.position[k] - s.position[o];
-        const double len = d.norm();
+        const Vec3d dd = s.position[k] - s.position[o];
+        const double len = dd.norm();
         if (!(len > 0)) continue;
-        const Vec3d dir = d / len;
+        const Vec3d dir = dd / len;
         const Mat3 P = dir * dir.transpose();
         const Mat3 Ke = m.edge_k[ei] * (P + std::max(0.0, 1.0 - edge.rest_length / len) * (Mat3::Identity() - P));
         const Mat3 B = h * m.edge_zeta[ei] * P + h * h * Ke;
-        diag += B;
-        if (row[o] >= 0)
-          for (int a = 0; a < 3; ++a)
-            for (int bb = 0; bb < 3; ++bb) trip.emplace_back(3 * j + a, 3 * row[o] + bb, -B(a, bb));
+        d += B;
+        if (row[o] > j) off.push_back({j, row[o], B});  // each edge once
       }
-      for (int a = 0; a < 3; ++a)
-        for (int bb = 0; bb < 3; ++bb) trip.emplace_back(3 * j + a, 3 * j + bb, diag(a, bb));
-      const Vec3d r = M * s.velocity[k] + h * (e.f_ext + e.f_rest_el + e.f_graph_el + e.f_rest_damp_rot);
-      rhs.segment<3>(3 * j) = r;
-      guess.segment<3>(3 * j) = s.velocity[k];
+      diag[j] = d;
+      diag_inv[j] = d.inverse();
+      rhs[j] = M * s.velocity[k] + h * (e.f_ext + e.f_rest_el + e.f_graph_el + e.f_rest_damp_rot);
+      v[j] = s.velocity[k];
     }
-    Eigen::SparseMatrix<double> A(3 * N, 3 * N);
-    A.setFromTriplets(trip.begin(), trip.end());
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
-    cg.setTolerance(1e-12);
-    cg.setMaxIterations(std::max(100, 3 * N));
-    cg.compute(A);
-    const Eigen::VectorXd v = cg.solveWithGuess(rhs, guess);
+    auto apply_A = [&](const std::vector<Vec3d>& x, std::vector<Vec3d>& y) {
+      for (int j = 0; j < N; ++j) y[j] = diag[j] * x[j];
+      for (const OffBlock& b : off) {
+        y[b.i] -= b.B * x[b.j];
+        y[b.j] -= b.B * x[b.i];
+      }
+    };
+    auto dot = [&](const std::vector<Vec3d>& a, const std::vector<Vec3d>& b) {
+      double acc = 0;
+      for (int j = 0; j < N; ++j) acc += a[j].dot(b[j]);
+      return acc;
+    };
+    std::vector<Vec3d> r(N), z(N), p(N), Ap(N);
+    apply_A(v, Ap);
+    for (int j = 0; j < N; ++j) r[j] = rhs[j] - Ap[j], z[j] = diag_inv[j] * r[j], p[j] = z[j];
+    const double rhs_norm2 = std::max(dot(rhs, rhs), 1e-300);
+    double rz = dot(r, z);
+    for (int it = 0; it < std::max(50, 3 * N) && dot(r, r) > 1e-18 * rhs_norm2; ++it) {
+      apply_A(p, Ap);
+      const double pAp = dot(p, Ap);
+      if (!(pAp > 0)) break;
+      const double alpha = rz / pAp;
+      for (int j = 0; j < N; ++j) v[j] += alpha * p[j], r[j] -= alpha * Ap[j];
+      for (int j = 0; j < N; ++j) z[j] = diag_inv[j] * r[j];
+      const double rz2 = dot(r, z);
+      const double beta = rz2 / rz;
+      rz = rz2;
+      for (int j = 0; j < N; ++j) p[j] = z[j] + beta * p[j];
+    }
     for (int j = 0; j < N; ++j) {
       const size_t k = moving[j];
-      out.velocity[k] = v.segment<3>(3 * j);
+      out.velocity[k] = v[j];
       out.position[k] = s.position[k] + h * out.velocity[k];
     }
     // Rotation, per cluster: (I_w + h C_r + h^2 K_r) omega' = L + h tau, L' = I_w omega'.
