@@ -360,7 +360,8 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
     // Linearly implicit backward Euler for the translational spring network:
     // (M + h C + h^2 K) v' = M v + h f(x), K the PSD part of the spring Jacobian. The matrix is
     // kept as 3x3 blocks (one per moving cluster, one per graph edge between moving clusters) and
-    // solved by conjugate gradients preconditioned with the inverse diagonal blocks; sums run in
+    // solved to a relative residual of 1e-7 by conjugate gradients preconditioned with the inverse
+    // diagonal blocks; sums run in
     // a fixed order, so the result is the same at any thread count.
     std::vector<int> row(K, -1);
     for (size_t j = 0; j < moving.size(); ++j) row[moving[j]] = int(j);
@@ -410,7 +411,7 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
     for (int j = 0; j < N; ++j) r[j] = rhs[j] - Ap[j], z[j] = diag_inv[j] * r[j], p[j] = z[j];
     const double rhs_norm2 = std::max(dot(rhs, rhs), 1e-300);
     double rz = dot(r, z);
-    for (int it = 0; it < std::max(50, 3 * N) && dot(r, r) > 1e-18 * rhs_norm2; ++it) {
+    for (int it = 0; it < std::max(50, 3 * N) && dot(r, r) > 1e-14 * rhs_norm2; ++it) {
       apply_A(p, Ap);
       const double pAp = dot(p, Ap);
       if (!(pAp > 0)) break;
