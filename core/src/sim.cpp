@@ -291,6 +291,37 @@ double total_energy(const PhysicsModel& m, const SimState& s) {
   return e;
 }
 
+namespace {
+// total_energy restricted to what can be non-zero: frozen and pinned clusters sit at rest, so only
+// the moving clusters and the edges touching them contribute (the same value, at the cost of the
+// active set only).
+double moving_energy(const PhysicsModel& m, const SimState& s, const std::vector<uint32_t>& moving) {
+  const Coefficients c = coefficients(m);
+  double e = 0;
+  for (uint32_t k : moving) {
+    const Vec3d w = angular_velocity(m, s, k);
+    e += 0.5 * m.bodies.mass[k] * s.velocity[k].squaredNorm() + 0.5 * w.dot(s.angular_momentum[k]);
+    if (c.k_rest > 0) {
+      const Mat3 D = s.rotation[k].toRotationMatrix() - Mat3::Identity();
+      const Vec3d dx = s.position[k] - m.bodies.com[k];
+      e += 0.5 * c.k_rest *
+           (m.bodies.count[k] * dx.squaredNorm() + 2.0 * dx.dot(D * m.bodies.offset_sum[k]) +
+            (D * m.bodies.offset_moment[k] * D.transpose()).trace());
+    }
+    for (uint32_t q = m.graph.incident_start[k]; q < m.graph.incident_start[k + 1]; ++q) {
+      const uint32_t ei = m.graph.incident[q];
+      const GraphEdge& edge = m.graph.edges[ei];
+      const uint32_t o = edge.a == k ? edge.b : edge.a;
+      const bool other_moving = s.active[o] && !m.pinned[o];
+      if (other_moving && o < k) continue;  // counted from its other end
+      const double len = (s.position[edge.a] - s.position[edge.b]).norm();
+      e += 0.5 * m.edge_k[ei] * (len - edge.rest_length) * (len - edge.rest_length);
+    }
+  }
+  return e;
+}
+}  // namespace
+
 ClusterForces cluster_forces(const PhysicsModel& m, const SimState& s, const StepOptions& opts) {
   const size_t K = m.cluster_count();
   ClusterForces f;
@@ -476,7 +507,7 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
                   "; lower C_k / C_zeta, raise density or steps_per_frame, or use implicit_euler");
     }
   }
-  const double energy = total_energy(m, out);
+  const double energy = moving_energy(m, out, moving);
   const double bound = m.params.energy_bound * m.energy_scale;
   if (!(energy <= bound)) {
     const StabilityReport r = stability_report(m);
