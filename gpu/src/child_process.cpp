@@ -127,6 +127,10 @@ void ChildProcess::kill_now() {
   close_and_wait();
 }
 
+void ChildProcess::send_signal(int signal_number) {
+  if (running()) ::kill(pid_, signal_number);
+}
+
 Result<std::string> run_and_capture(const std::vector<std::string>& args) {
   if (args.empty()) return fail("internal: no program");
   char out_name[] = "/tmp/cine-capture-XXXXXX";

@@ -30,6 +30,8 @@ class ChildProcess {
   int close_and_wait();
   // Stops the child now (SIGKILL) and reaps it.
   void kill_now();
+  // Sends a signal (e.g. SIGINT, as Ctrl-C would) without waiting.
+  void send_signal(int signal_number);
 
  private:
   pid_t pid_ = -1;
