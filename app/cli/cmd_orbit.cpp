@@ -29,7 +29,7 @@ struct OrbitArgs {
 };
 
 std::atomic<bool> g_cancel{false};
-extern "C" void on_sigint(int) { g_cancel.store(true); }
+void on_orbit_sigint(int) { g_cancel.store(true); }  // internal linkage: other commands have their own
 
 void print_progress(const cine::gpu::VideoProgress& p) {
   if (cine::log::level() < cine::log::Level::info) return;
@@ -65,7 +65,7 @@ void run_orbit(const OrbitArgs& args) {
                   " (" + renderer->name() + ") -> " + args.out);
 
   g_cancel = false;
-  auto previous = std::signal(SIGINT, on_sigint);
+  auto previous = std::signal(SIGINT, on_orbit_sigint);
   cine::gpu::VideoOptions options;
   options.total_frames = args.frames;
   options.cancel_flag = &g_cancel;
