@@ -94,7 +94,7 @@ void main() {
   if (i >= count) return;
   vec3 p = vec3(positions[3u * i], positions[3u * i + 1u], positions[3u * i + 2u]);
   vec3 v = view_rotation * p + view_translation;
-  if (v.z <= near_z) { cull(i); return; }
+  if (!(v.z > near_z) || isnan(v.z)) { cull(i); return; }  // also drops NaN positions
 
   vec3 s = exp(vec3(log_scales[3u * i], log_scales[3u * i + 1u], log_scales[3u * i + 2u]));
   mat3 R = quat_to_matrix(rotations[i]);
@@ -114,9 +114,11 @@ void main() {
   mat3 cov = T * sigma * transpose(T);
   float a = cov[0][0] + 0.3, b = cov[1][0], c = cov[1][1] + 0.3;
   float det = a * c - b * b;
-  if (det == 0.0) { cull(i); return; }
+  // Non-finite values are culled, as the CPU reference does (no undefined behaviour on bad input).
+  if (det == 0.0 || isnan(det) || isinf(det)) { cull(i); return; }
   float det_inv = 1.0 / det;
   vec3 conic = vec3(c * det_inv, -b * det_inv, a * det_inv);
+  if (any(isnan(conic)) || any(isinf(conic))) { cull(i); return; }
   float mid = 0.5 * (a + c);
   float lambda1 = mid + sqrt(max(0.1, mid * mid - det));
   float lambda2 = mid - sqrt(max(0.1, mid * mid - det));
@@ -124,6 +126,7 @@ void main() {
   // Pixel-index coordinates: pixel (px, py) is sampled at (px, py); Camera's cx, cy are in
   // continuous coordinates where pixel centres are at +0.5 (as the CPU reference, raster_cpu.h).
   vec2 mean = vec2(fx * (v.x / v.z), fy * (v.y / v.z)) + (intrinsics.zw - 0.5);
+  if (any(isnan(mean)) || any(isinf(mean)) || isnan(radius) || isinf(radius)) { cull(i); return; }
   // Offscreen (no 16x16 tile touched, as the reference counts them): culled.
   ivec2 grid = ivec2((image_size + 15.0) / 16.0);
   ivec2 rmin = min(grid, max(ivec2(0), ivec2((mean - radius) / 16.0)));
@@ -132,6 +135,7 @@ void main() {
 
   vec3 color = sh_to_color(i, normalize(p - camera_center));
   float opacity = 1.0 / (1.0 + exp(-opacity_logits[i]));
+  if (isnan(opacity)) { cull(i); return; }  // before the key is written: nothing to draw
   projected[i].mean_radius_depth = vec4(mean, radius, v.z);
   projected[i].conic_opacity = vec4(conic, opacity);
   projected[i].color = vec4(color, 1.0);

@@ -157,6 +157,33 @@ TEST_F(Gl, InstancedAndExpandedQuadsGiveTheSameImage) {
   EXPECT_EQ(instanced.pixels, expanded.pixels);  // same fragments, same blending order
 }
 
+TEST_F(Gl, NonFiniteSplatsAreCulledLikeTheReference) {
+  const SplatScene good = two_splats();
+  ASSERT_TRUE(renderer->set_scene(good).ok());
+  ASSERT_TRUE(renderer->render(front_camera(40, 30)).ok());
+  const cine::Image expected = renderer->read_image(4);
+  // The same two splats plus three broken ones: NaN position, NaN opacity, infinite scale.
+  SplatScene bad;
+  bad.resize(5, 1);
+  for (size_t i = 0; i < 5; ++i) {
+    const size_t src = i % 2;
+    std::copy_n(&good.positions[3 * src], 3, &bad.positions[3 * i]);
+    std::copy_n(&good.log_scales[3 * src], 3, &bad.log_scales[3 * i]);
+    std::copy_n(good.sh_of(src), 3 * good.sh_per_channel(), bad.sh_of(i));
+    bad.opacity_logits[i] = good.opacity_logits[src];
+  }
+  bad.positions[3 * 2] = std::nanf("");
+  bad.opacity_logits[3] = std::nanf("");
+  bad.log_scales[3 * 4] = INFINITY;
+  ASSERT_TRUE(renderer->set_scene(bad).ok());
+  ASSERT_TRUE(renderer->render(front_camera(40, 30)).ok());
+  const cine::Image got = renderer->read_image(4);
+  for (float v : got.pixels) ASSERT_TRUE(std::isfinite(v));
+  // Splats 0 and 1 are the good pair; the copies 2..4 are culled, so the image matches up to the
+  // order of equal-depth duplicates (none survive).
+  for (size_t i = 0; i < got.pixels.size(); ++i) ASSERT_NEAR(got.pixels[i], expected.pixels[i], 1e-6f) << i;
+}
+
 TEST_F(Gl, EmptySceneIsBackground) {
   ASSERT_TRUE(renderer->set_scene(SplatScene{}).ok());
   cine::gpu::RenderSettings s;
