@@ -14,6 +14,7 @@ class CpuRenderer final : public FrameRenderer {
     scene_ = &scene;
     return ok_status();
   }
+  Status update_pose(const SplatScene& posed) override { return set_scene(posed); }
   Result<FrameOutput> render(const Camera& camera, const Eigen::Vector3f& background) override {
     RenderOptions opt;
     opt.background = background;
@@ -35,6 +36,9 @@ class GpuRenderer final : public FrameRenderer {
   GpuRenderer(std::unique_ptr<gpu::GlContext> ctx, std::unique_ptr<gpu::SplatRenderer> r)
       : ctx_(std::move(ctx)), renderer_(std::move(r)) {}
   Status set_scene(const SplatScene& scene) override { return renderer_->set_scene(scene); }
+  Status update_pose(const SplatScene& posed) override {
+    return renderer_->update_dynamic(posed.positions, posed.rotations);
+  }
   Result<FrameOutput> render(const Camera& camera, const Eigen::Vector3f& background) override {
     gpu::RenderSettings s;
     s.background = background;
