@@ -1,32 +1,95 @@
 #include "cine/apply.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cstring>
+#include <vector>
 
 #include "cine/parallel.h"
 
 namespace cine {
 
 namespace {
-inline void apply_one(size_t i, const float* __restrict rp, const float* __restrict rq, const int* __restrict cl,
-                      const ClusterPose* __restrict poses, float* __restrict op, float* __restrict oq) {
-  const ClusterPose& P = poses[cl[i]];
-  const float x = rp[3 * i], y = rp[3 * i + 1], z = rp[3 * i + 2];
-  op[3 * i + 0] = x + (P.d[0] * x + P.d[1] * y + P.d[2] * z + P.t[0]);
-  op[3 * i + 1] = y + (P.d[3] * x + P.d[4] * y + P.d[5] * z + P.t[1]);
-  op[3 * i + 2] = z + (P.d[6] * x + P.d[7] * y + P.d[8] * z + P.t[2]);
+// Four floats in one SSE/NEON register (GCC/Clang vector extension: portable, no intrinsics).
+typedef float v4 __attribute__((vector_size(16)));
+typedef int i4 __attribute__((vector_size(16)));
+
+inline v4 load4(const float* p) {
+  v4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4(float* p, v4 v) { std::memcpy(p, &v, sizeof v); }
+#if defined(__clang__)
+#define CINE_SHUF(v, a, b, c, d) __builtin_shufflevector(v, v, a, b, c, d)
+#else
+#define CINE_SHUF(v, a, b, c, d) __builtin_shuffle(v, i4{a, b, c, d})
+#endif
+
+// One cluster's pose re-laid for the vector loop: the columns of D and t (lane 3 zero), and the
+// quaternion product's four coefficient vectors with the Hamilton signs baked in, so that
+//   q = A0 b + S1 b[1,0,3,2] + S2 b[2,3,0,1] + S3 b[3,2,1,0]
+// evaluates, lane by lane, the same products summed in the same order as the scalar formula
+// (adding a negated product is bitwise the same as subtracting it; -ffp-contract=off).
+struct alignas(64) PoseVec {
+  v4 c0, c1, c2, t;
+  v4 a0, s1, s2, s3;
+};
+
+PoseVec pose_vec(const ClusterPose& P) {
+  PoseVec v;
+  v.c0 = v4{P.d[0], P.d[3], P.d[6], 0.0f};
+  v.c1 = v4{P.d[1], P.d[4], P.d[7], 0.0f};
+  v.c2 = v4{P.d[2], P.d[5], P.d[8], 0.0f};
+  v.t = v4{P.t[0], P.t[1], P.t[2], 0.0f};
   const float aw = P.q[0], ax = P.q[1], ay = P.q[2], az = P.q[3];
-  const float bw = rq[4 * i], bx = rq[4 * i + 1], by = rq[4 * i + 2], bz = rq[4 * i + 3];
-  oq[4 * i + 0] = aw * bw - ax * bx - ay * by - az * bz;
-  oq[4 * i + 1] = aw * bx + ax * bw + ay * bz - az * by;
-  oq[4 * i + 2] = aw * by - ax * bz + ay * bw + az * bx;
-  oq[4 * i + 3] = aw * bz + ax * by - ay * bx + az * bw;
+  v.a0 = v4{aw, aw, aw, aw};
+  v.s1 = v4{-ax, ax, -ax, ax};
+  v.s2 = v4{-ay, ay, ay, -ay};
+  v.s3 = v4{-az, -az, az, az};
+  return v;
+}
+
+inline v4 rotate_quat(const PoseVec& P, v4 b) {
+  return ((P.a0 * b + P.s1 * CINE_SHUF(b, 1, 0, 3, 2)) + P.s2 * CINE_SHUF(b, 2, 3, 0, 1)) + P.s3 * CINE_SHUF(b, 3, 2, 1, 0);
+}
+inline v4 move_point(const PoseVec& P, v4 p) {
+  return p + (((P.c0 * CINE_SHUF(p, 0, 0, 0, 0) + P.c1 * CINE_SHUF(p, 1, 1, 1, 1)) + P.c2 * CINE_SHUF(p, 2, 2, 2, 2)) + P.t);
+}
+
+
+// Gaussians [b, e) of one parallel chunk. Gaussians of one cluster mostly come in runs (the
+// clustering follows the scene's spatial order), so the pose is re-laid only when the cluster
+// changes (a per-call table of all K poses was slower: it does not stay in L2 for K ~ 10^4).
+void apply_range(size_t b, size_t e, const float* __restrict rp, const float* __restrict rq, const int* __restrict cl,
+                 const ClusterPose* __restrict poses, float* __restrict op, float* __restrict oq) {
+  int cur = cl[b];
+  PoseVec Q = pose_vec(poses[cur]);
+  // Positions are 3 floats: a 4-float load/store reaches one float into the next Gaussian, which
+  // the next iteration overwrites; the chunk's last Gaussian goes through a bounded copy so that
+  // no thread writes outside its chunk and nothing reads past the arrays.
+  for (size_t i = b; i + 1 < e; ++i) {
+    if (cl[i] != cur) cur = cl[i], Q = pose_vec(poses[cur]);
+    store4(op + 3 * i, move_point(Q, load4(rp + 3 * i)));
+    store4(oq + 4 * i, rotate_quat(Q, load4(rq + 4 * i)));
+  }
+  const size_t i = e - 1;
+  if (cl[i] != cur) cur = cl[i], Q = pose_vec(poses[cur]);
+  const float in[4] = {rp[3 * i], rp[3 * i + 1], rp[3 * i + 2], 0.0f};
+  float outp[4];
+  store4(outp, move_point(Q, load4(in)));
+  std::memcpy(op + 3 * i, outp, 3 * sizeof(float));
+  store4(oq + 4 * i, rotate_quat(Q, load4(rq + 4 * i)));
 }
 }  // namespace
 
+// 4-wide float vectors, bitwise equal to the scalar formula of apply.h.
 void apply_cluster_poses(size_t n, const float* rest_positions, const float* rest_rotations, const int* cluster_of,
                          const ClusterPose* poses, float* out_positions, float* out_rotations) {
-  parallel_for(n, 32768, [&](size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) apply_one(i, rest_positions, rest_rotations, cluster_of, poses, out_positions, out_rotations);
+  if (n == 0) return;
+  // 2^16 Gaussians (3.8 MB moved) per chunk: few chunks, evenly shared by the threads.
+  parallel_for(n, 65536, [=](size_t b, size_t e) {
+    apply_range(b, e, rest_positions, rest_rotations, cluster_of, poses, out_positions, out_rotations);
   });
 }
 

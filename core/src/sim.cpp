@@ -441,17 +441,23 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
     apply_A(v, Ap);
     for (int j = 0; j < N; ++j) r[j] = rhs[j] - Ap[j], z[j] = diag_inv[j] * r[j], p[j] = z[j];
     const double rhs_norm2 = std::max(dot(rhs, rhs), 1e-300);
-    double rz = dot(r, z);
-    for (int it = 0; it < std::max(50, 3 * N) && dot(r, r) > 1e-14 * rhs_norm2; ++it) {
+    double rz = dot(r, z), rr = dot(r, r);
+    for (int it = 0; it < std::max(50, 3 * N) && rr > 1e-14 * rhs_norm2; ++it) {
       apply_A(p, Ap);
       const double pAp = dot(p, Ap);
       if (!(pAp > 0)) break;
       const double alpha = rz / pAp;
-      for (int j = 0; j < N; ++j) v[j] += alpha * p[j], r[j] -= alpha * Ap[j];
-      for (int j = 0; j < N; ++j) z[j] = diag_inv[j] * r[j];
-      const double rz2 = dot(r, z);
+      // One pass for the update, the preconditioner and both dot products (each summed in index
+      // order, as separate passes would: the same bits, a third of the memory traffic).
+      double rz2 = 0, rr2 = 0;
+      for (int j = 0; j < N; ++j) {
+        v[j] += alpha * p[j], r[j] -= alpha * Ap[j];
+        z[j] = diag_inv[j] * r[j];
+        rz2 += r[j].dot(z[j]);
+        rr2 += r[j].dot(r[j]);
+      }
       const double beta = rz2 / rz;
-      rz = rz2;
+      rz = rz2, rr = rr2;
       for (int j = 0; j < N; ++j) p[j] = z[j] + beta * p[j];
     }
     for (int j = 0; j < N; ++j) {
