@@ -50,11 +50,23 @@ double value_noise(const Vec3d& p, double t, uint64_t seed, int channel, bool sm
   return smooth_time ? (1 - ut) * acc_t[0] + ut * acc_t[1] : acc_t[0];
 }
 
-double value_noise_1d(double t, uint64_t seed) {
+// lattice(0, 0, 0, t, seed, channel) in two parts: the hash up to the time coordinate depends
+// only on the seed (computed once per field), the rest per call. The same bits as lattice().
+uint64_t lattice_prefix_xyz0(uint64_t seed) {
+  uint64_t h = mix64(seed ^ 0x5bd1e995ull);
+  for (int a = 0; a < 3; ++a) h = mix64(h ^ uint64_t(0));
+  return h;
+}
+double lattice_t(uint64_t prefix, int64_t t, int channel) {
+  const uint64_t h = mix64(mix64(prefix ^ uint64_t(t)) ^ uint64_t(channel));
+  return 2.0 * to_unit_double(h) - 1.0;
+}
+
+double value_noise_1d_prefixed(double t, uint64_t prefix) {
   const double ft = std::floor(t);
   const int64_t it = int64_t(ft);
   const double u = fade(t - ft);
-  return (1 - u) * lattice(0, 0, 0, it, seed, 7) + u * lattice(0, 0, 0, it + 1, seed, 7);
+  return (1 - u) * lattice_t(prefix, it, 7) + u * lattice_t(prefix, it + 1, 7);
 }
 
 Vec3d safe_normalized(const Vec3d& v) {
@@ -78,11 +90,12 @@ Vec3d raw_field(const CompiledField& cf, const Vec3d& p, double t, bool baked) {
   const FieldSpec& s = cf.spec;
   switch (s.type) {
     case FieldType::wind: {
-      const Vec3d d = safe_normalized(s.direction);
+      const Vec3d d = cf.derived ? cf.unit_direction : safe_normalized(s.direction);
       double g = 0;
       if (s.gust > 0) {
         const double along = s.gust_wavelength > 0 ? p.dot(d) / s.gust_wavelength : 0.0;
-        g = s.gust * value_noise_1d(t * s.gust_frequency - along, s.seed);
+        const uint64_t prefix = cf.derived ? cf.gust_hash : lattice_prefix_xyz0(s.seed);
+        g = s.gust * value_noise_1d_prefixed(t * s.gust_frequency - along, prefix);
       }
       return d * (1.0 + g);
     }
@@ -367,6 +380,11 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
         cf.fit_error = std::sqrt(err / double(m));
         break;
       }
+    }
+    if (s.type == FieldType::wind) {
+      cf.unit_direction = safe_normalized(s.direction);
+      cf.gust_hash = lattice_prefix_xyz0(s.seed);
+      cf.derived = true;
     }
     set.fields.push_back(std::move(cf));
   }

@@ -423,7 +423,8 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
       diag[j] = d;
       diag_inv[j] = d.inverse();
       rhs[j] = M * s.velocity[k] + h * (e.f_ext + e.f_rest_el + e.f_graph_el + e.f_rest_damp_rot);
-      v[j] = s.velocity[k];
+      // Warm start: the velocity changes smoothly, so last step's change is a good guess.
+      v[j] = s.velocity_change.size() == K ? Vec3d(s.velocity[k] + s.velocity_change[k]) : s.velocity[k];
     }
     auto apply_A = [&](const std::vector<Vec3d>& x, std::vector<Vec3d>& y) {
       for (int j = 0; j < N; ++j) y[j] = diag[j] * x[j];
@@ -460,8 +461,10 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
       rz = rz2, rr = rr2;
       for (int j = 0; j < N; ++j) p[j] = z[j] + beta * p[j];
     }
+    out.velocity_change.resize(K, Vec3d::Zero());
     for (int j = 0; j < N; ++j) {
       const size_t k = moving[j];
+      out.velocity_change[k] = v[j] - s.velocity[k];
       out.velocity[k] = v[j];
       out.position[k] = s.position[k] + h * out.velocity[k];
     }

@@ -95,6 +95,10 @@ struct CompiledField {
   std::vector<Vec3d> rbf_weights;
   double rbf_width = 1.0;
   double fit_error = 0.0;   // RMS force error at the arrows after fitting (scene force units)
+  // wind: derived once by compile_fields for eval's hot path (false: eval derives them per point).
+  bool derived = false;
+  Vec3d unit_direction = Vec3d::UnitX();
+  uint64_t gust_hash = 0;   // the gust noise's lattice hash up to its time coordinate
 
   Vec3d eval(const Vec3d& p, double t) const;      // strength * region weight * field
   Vec3d eval_unbaked(const Vec3d& p, double t) const;  // painted/mlp through the net itself

@@ -107,6 +107,9 @@ struct SimState {
   std::vector<Eigen::Quaterniond> rotation;    // (K) orientation relative to rest
   std::vector<Vec3d> angular_momentum;         // (K) world frame, about the centre of mass
   std::vector<uint8_t> active;                 // (K) simulated this step (frozen clusters cost nothing)
+  // (K) v - v_prev of the last implicit step: where the next step's conjugate gradients start
+  // (a warm start; the solve still runs to its tolerance, so results agree to it). Empty: zero.
+  std::vector<Vec3d> velocity_change;
 };
 
 SimState rest_state(const PhysicsModel& model);
