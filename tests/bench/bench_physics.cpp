@@ -4,7 +4,9 @@
 // a field touching ~10% of the scene vs a global one; accuracy of the clustered simulation against
 // the per-Gaussian one at small dt (the trusted reference); the orientation-restoring choice.
 // Prints medians and ratios, writes JSON to --json. Usage: bench_physics [--json out.json] [--runs N]
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -25,6 +27,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+// CPU seconds of all threads of this process: what the work costs, whatever else the shared
+// machine runs (wall time there depends on how many other jobs compete for the 2 cores).
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 cine::SplatScene plant_grid(int count) {
   cine::SplatScene all;
@@ -157,34 +166,36 @@ int main(int argc, char** argv) {
     std::vector<cine::ClusterPose> poses(model->cluster_count());
     for (size_t k = 0; k < poses.size(); ++k) poses[k].t[0] = 1e-3f * float(k % 7), poses[k].q[1] = 0.01f;
     std::vector<float> op(3 * n), oq(4 * n);
-    std::vector<double> tapply;
+    // Copy bandwidth: 256 MiB buffers, memcpy on one thread and a parallel chunked copy. The
+    // machine is shared and its load changes from second to second, so each repetition times the
+    // update and both copies back to back, and the ratio is the median of the per-repetition ratios.
+    const size_t cb = size_t(256) << 20;
+    std::vector<char> src(cb, 1), dst(cb, 0);
+    const double bytes = double(cine::apply_bytes_per_gaussian()) * double(n);
+    std::vector<double> tapply, tcopy, tpar, ratios;
     for (int r = 0; r < runs + 1; ++r) {
       auto t = Clock::now();
       cine::apply_cluster_poses(n, big.positions.data(), big.rotations.data(), model->clustering.label.data(), poses.data(), op.data(), oq.data());
-      if (r > 0) tapply.push_back(seconds_since(t));  // first run: page faults of the outputs
-    }
-    const double bytes = double(cine::apply_bytes_per_gaussian()) * double(n);
-    const double apply_gbs = bytes / median(tapply) / 1e9;
-    // Copy bandwidth: 256 MiB buffers, memcpy on one thread and a parallel chunked copy.
-    const size_t cb = size_t(256) << 20;
-    std::vector<char> src(cb, 1), dst(cb, 0);
-    std::vector<double> tcopy, tpar;
-    for (int r = 0; r < runs + 1; ++r) {
-      auto t = Clock::now();
+      const double ta = seconds_since(t);
+      t = Clock::now();
       std::memcpy(dst.data(), src.data(), cb);
-      if (r > 0) tcopy.push_back(seconds_since(t));
+      const double tc = seconds_since(t);
       t = Clock::now();
       cine::parallel_for(cb, size_t(4) << 20, [&](size_t b0, size_t e0) { std::memcpy(dst.data() + b0, src.data() + b0, e0 - b0); });
-      if (r > 0) tpar.push_back(seconds_since(t));
+      const double tp = seconds_since(t);
+      if (r == 0) continue;  // first run: page faults of the outputs
+      tapply.push_back(ta), tcopy.push_back(tc), tpar.push_back(tp);
+      ratios.push_back((bytes / ta) / std::max(2.0 * double(cb) / tc, 2.0 * double(cb) / tp));
     }
+    const double apply_gbs = bytes / median(tapply) / 1e9;
     const double copy_gbs = 2.0 * double(cb) / median(tcopy) / 1e9, par_gbs = 2.0 * double(cb) / median(tpar) / 1e9;
-    const double best_copy = std::max(copy_gbs, par_gbs);
-    std::printf("pose update, %zu Gaussians, %zu bytes each (read pos 12 + rot 16 + cluster 4, write 12 + 16): median %.4f s = %.2f GB/s; copy bandwidth memcpy %.2f GB/s, parallel copy %.2f GB/s; ratio %.2f of the best copy [target >= 0.5: %s]\n",
-                n, cine::apply_bytes_per_gaussian(), median(tapply), apply_gbs, copy_gbs, par_gbs, apply_gbs / best_copy,
-                apply_gbs / best_copy >= 0.5 ? "met" : "MISSED");
+    const double ratio = median(ratios);
+    std::printf("pose update, %zu Gaussians, %zu bytes each (read pos 12 + rot 16 + cluster 4, write 12 + 16): median %.4f s = %.2f GB/s; copy bandwidth memcpy %.2f GB/s, parallel copy %.2f GB/s; ratio to the best copy of the same repetition: median %.2f (range %.2f-%.2f) [target >= 0.5: %s]\n",
+                n, cine::apply_bytes_per_gaussian(), median(tapply), apply_gbs, copy_gbs, par_gbs, ratio,
+                *std::min_element(ratios.begin(), ratios.end()), *std::max_element(ratios.begin(), ratios.end()), ratio >= 0.5 ? "met" : "MISSED");
     out["apply"] = {{"gaussians", n}, {"bytes_per_gaussian", cine::apply_bytes_per_gaussian()}, {"median_s", median(tapply)},
                     {"gb_per_s", apply_gbs}, {"memcpy_gb_per_s", copy_gbs}, {"parallel_copy_gb_per_s", par_gbs},
-                    {"ratio_to_copy", apply_gbs / best_copy}};
+                    {"ratio_to_copy", ratio}};
   }
 
   // ---- 48-frame loop on ~1k clusters -------------------------------------------------------
@@ -194,19 +205,22 @@ int main(int argc, char** argv) {
       auto in = plant_inputs(voxel);
       in.physics.integrator = integ;
       auto model = cine::build_physics_model(plant, in);
-      std::vector<double> t;
+      std::vector<double> t, cpu;
       bool ok = true;
       std::string msg;
       for (int r = 0; r < runs; ++r) {
         auto s = Clock::now();
+        const double c0 = process_cpu_seconds();
         auto loop = cine::simulate_loop(*model, {48, 24.0, cine::LoopMode::blend});
+        cpu.push_back(process_cpu_seconds() - c0);
         t.push_back(seconds_since(s));
         if (!loop) ok = false, msg = loop.message();
       }
-      std::printf("48-frame loop (forward + backward, blend), %zu Gaussians in %zu clusters, %s: median %.4f s %s [target < 0.1 s: %s]\n",
-                  plant.size(), model->cluster_count(), cine::integrator_name(integ), median(t), ok ? "" : ("FAILED: " + msg.substr(0, 120)).c_str(),
-                  median(t) < 0.1 ? "met" : "MISSED");
-      out["loop48"][cine::integrator_name(integ)] = {{"clusters", model->cluster_count()}, {"median_s", median(t)}, {"ok", ok}};
+      std::printf("48-frame loop (forward + backward, blend), %zu Gaussians in %zu clusters, %s: median %.4f s (min %.4f; CPU %.4f s over all threads) %s [target < 0.1 s: %s]\n",
+                  plant.size(), model->cluster_count(), cine::integrator_name(integ), median(t), *std::min_element(t.begin(), t.end()), median(cpu),
+                  ok ? "" : ("FAILED: " + msg.substr(0, 120)).c_str(), median(t) < 0.1 ? "met" : "MISSED");
+      out["loop48"][cine::integrator_name(integ)] = {{"clusters", model->cluster_count()}, {"median_s", median(t)}, {"min_s", *std::min_element(t.begin(), t.end())},
+                                                     {"cpu_s", median(cpu)}, {"ok", ok}};
       if (integ == cine::Integrator::implicit_euler) full_loop_s = median(t);
     }
   }
