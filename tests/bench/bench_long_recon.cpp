@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   const int w = train->front().camera.width;
   // Iterations sized to the budget unless given: about what 2 unloaded cores do at this size.
   if (iterations <= 0) iterations = int(minutes * 60.0 * (w <= 200 ? 12.0 : 4.0));
-  if (init_points == 0) init_points = w <= 200 ? 20000 : 40000;
+  if (init_points == 0) init_points = w <= 200 ? 10000 : 20000;
   r::TrainConfig c;
   c.iterations = iterations;
   c.background = ds->background;

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "cine/log.h"
+#include "cine/parallel.h"
 #include "cine/recon/checkpoint.h"
 
 namespace cine::recon {
@@ -65,8 +66,19 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
     for (size_t i = views.size(); i > 1; --i) std::swap(t.order[i - 1], t.order[t.rng.below(i)]);
     t.order_pos = 0;
   }
-  const TrainView& view = views[t.order[t.order_pos++]];
+  const uint32_t view_index = t.order[t.order_pos++];
   const int step = t.iteration + 1;  // 1-based as in 3DGS
+  const bool coarse = c.coarse_factor > 1 && step <= int(c.coarse_fraction * float(c.iterations));
+  if (coarse && t.coarse_views.size() != views.size()) {
+    t.coarse_views.resize(views.size());
+    parallel_for(views.size(), 1, [&](size_t b, size_t e) {
+      for (size_t i = b; i < e; ++i)
+        t.coarse_views[i] = TrainView{views[i].name, views[i].camera.downscaled(c.coarse_factor),
+                                      downscale(views[i].image, c.coarse_factor)};
+    });
+  }
+  if (!coarse && !t.coarse_views.empty()) t.coarse_views = {};
+  const TrainView& view = coarse ? t.coarse_views[view_index] : views[view_index];
   // 2. Forward, loss, backward.
   RasterSettings rs;
   rs.background = c.background;

@@ -51,6 +51,11 @@ struct TrainConfig {
   // 5e-5 for L2, whose gradient 2·|error| is about 4x smaller than L1's at the errors that matter.
   float densify_grad_threshold = 0.f;
   float extent = 0.f;          // 0 = from the cameras, as 3DGS's cameras_extent
+  // Coarse-to-fine: the first coarse_fraction of the iterations render and compare at 1/coarse_factor
+  // of the resolution (images box-downscaled), about coarse_factor² cheaper while the scene is a fog
+  // of large Gaussians. coarse_fraction = 0 turns it off.
+  int coarse_factor = 2;
+  float coarse_fraction = 0.3f;
   uint64_t seed = 1;
 };
 
@@ -76,6 +81,7 @@ struct Trainer {
   size_t order_pos = 0;
   float extent = 1.f;
   // Scratch (not state).
+  std::vector<TrainView> coarse_views;  // the views at 1/coarse_factor resolution, made on first use
   ForwardState forward;
   SplatGradients grads;
   std::vector<float> dl_dimage, mean2d_grad;
