@@ -5,7 +5,7 @@
 # (default /tmp/opensplat) against Debian's libtorch-dev and libopencv-dev; none of its code is
 # committed here.
 #   scripts/peer_opensplat.sh [--size 200] [--iterations 2000] [--points 10000] [--work /tmp/opensplat]
-# OPENSPLAT_GIT overrides where the sources are cloned from (e.g. a local mirror).
+# OPENSPLAT_GIT, NANOFLANN_GIT, CXXOPTS_GIT override where sources are cloned from (e.g. local mirrors).
 # Prints OpenSplat's iterations/s and held-out PSNR; writes out/bench/peer_opensplat.json.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -36,7 +36,21 @@ mkdir -p "$work"
 if [[ ! -d "$work/src/.git" ]]; then
   git clone "${OPENSPLAT_GIT:-https://github.com/pierotofy/OpenSplat}" "$work/src"
 fi
-# 2. Build (CPU only: no CUDA toolkit -> OpenSplat's CMake falls back to CPU).
+# 2. Build (CPU only: no CUDA toolkit -> OpenSplat's CMake falls back to CPU). Its FetchContent
+#    dependencies are provided locally so the build needs no network at configure time: nanoflann
+#    v1.5.5 and cxxopts v3.2.0 cloned at their tags (NANOFLANN_GIT / CXXOPTS_GIT override the URLs),
+#    nlohmann_json from Debian's nlohmann-json3-dev through a tiny interface-target shim.
+deps="$work/deps"
+mkdir -p "$deps"
+[[ -d "$deps/nanoflann" ]] || git clone -q --branch v1.5.5 "${NANOFLANN_GIT:-https://github.com/jlblancoc/nanoflann}" "$deps/nanoflann"
+[[ -d "$deps/cxxopts" ]] || git clone -q --branch v3.2.0 "${CXXOPTS_GIT:-https://github.com/jarro2783/cxxopts}" "$deps/cxxopts"
+mkdir -p "$deps/nlohmann_json"
+cat > "$deps/nlohmann_json/CMakeLists.txt" <<'CM'
+cmake_minimum_required(VERSION 3.16)
+project(nlohmann_json_shim CXX)
+add_library(nlohmann_json INTERFACE)
+add_library(nlohmann_json::nlohmann_json ALIAS nlohmann_json)
+CM
 if [[ ! -x "$work/build/opensplat" ]]; then
   torch_dir=$(python3 - <<'PY'
 import glob
@@ -44,7 +58,9 @@ c = glob.glob('/usr/lib/*/cmake/Torch') + glob.glob('/usr/share/cmake/Torch') + 
 print(c[0] if c else '')
 PY
 )
-  cmake -S "$work/src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DGPU_RUNTIME=CPU ${torch_dir:+-DTorch_DIR=$torch_dir}
+  cmake -S "$work/src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DGPU_RUNTIME=CPU ${torch_dir:+-DTorch_DIR=$torch_dir} \
+    -DFETCHCONTENT_SOURCE_DIR_NANOFLANN="$deps/nanoflann" -DFETCHCONTENT_SOURCE_DIR_CXXOPTS="$deps/cxxopts" \
+    -DFETCHCONTENT_SOURCE_DIR_NLOHMANN_JSON="$deps/nlohmann_json" -DFETCHCONTENT_FULLY_DISCONNECTED=ON
   cmake --build "$work/build" -j"$(nproc)"
 fi
 
