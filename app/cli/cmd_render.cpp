@@ -9,9 +9,9 @@
 #include <sstream>
 #include <vector>
 
+#include "cine/dataset.h"
 #include "cine/default_view.h"
 #include "cine/log.h"
-#include "cine/nerf_camera.h"
 #include "cine/splat_io.h"
 #include "cine/raster_cpu.h"
 #include "command.h"
@@ -69,7 +69,7 @@ void run_render(const RenderArgs& args) {
 
   cine::Camera camera;
   if (!args.transforms.empty()) {
-    auto cam = cine::nerf_camera(args.transforms, args.frame, size ? size->first : 0, size ? size->second : 0);
+    auto cam = cine::transforms_frame_camera(args.transforms, args.frame, size ? size->first : 0, size ? size->second : 0);
     if (!cam) return report_error("--transforms: " + cam.message());
     camera = *cam;
   } else {
@@ -127,7 +127,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render one view of a splat file to a PNG (GPU renderer; --cpu for the reference)");
   cmd->add_option("file", args->file, "Splat file (.ply, .splat, compressed .ply)")->required();
   cmd->add_option("--out,-o", args->out, "Output PNG (RGB)")->required();
-  cmd->add_option("--transforms", args->transforms, "NeRF-synthetic camera file (transforms_*.json)");
+  cmd->add_option("--transforms", args->transforms, "NeRF-synthetic or instant-ngp camera file (transforms*.json)");
   cmd->add_option("--frame", args->frame, "Frame index in --transforms (default 0)");
   cmd->add_option("--look-at", args->look_at, "Camera as eye,target,up (9 numbers, world units)");
   cmd->add_option("--fov", args->fov, "Vertical field of view in degrees for --look-at and the default view (default 40)");

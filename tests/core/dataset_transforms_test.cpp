@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <fstream>
 
 #include "cine/dataset.h"
@@ -140,6 +141,75 @@ TEST(Transforms, JsonErrorsNameFileAndPath) {
   d = load_dataset(dir);
   ASSERT_FALSE(d.ok());
   EXPECT_NE(d.message().find("transforms_train.json: malformed JSON at byte"), std::string::npos) << d.message();
+}
+
+// One frame's camera for rendering (cinesplat-cli render --transforms F --frame N).
+TEST(TransformsFrameCamera, LegoFrameZeroFromRealFile) {
+  CINE_REQUIRE_SHARED(json, "nerf_synthetic/lego/transforms_train.json");
+  auto cam = transforms_frame_camera(json, 0);
+  ASSERT_TRUE(cam.ok()) << cam.message();
+  EXPECT_EQ(cam->width, 800);  // from the PNG header of ./train/r_1.png
+  EXPECT_EQ(cam->height, 800);
+  const double angle_x = 0.6911112070083618;
+  EXPECT_NEAR(cam->fx, 0.5 * 800 / std::tan(0.5 * angle_x), 1e-3);
+  EXPECT_FLOAT_EQ(cam->cx, 400.f);
+  // transform_matrix of frame 0: the camera centre is its last column, it looks along -(third column).
+  EXPECT_NEAR(cam->center().x(), -1.398659110069275, 1e-5);
+  EXPECT_NEAR(cam->center().y(), 3.5542497634887695, 1e-5);
+  EXPECT_NEAR(cam->center().z(), 1.2888214588165283, 1e-5);
+  const Eigen::Vector3f forward = cam->R.row(2).transpose();
+  EXPECT_NEAR(forward.x(), 0.34696459770202637, 1e-5);
+  EXPECT_NEAR(forward.y(), -0.8817007541656494, 1e-5);
+  // A requested size overrides the PNG's and scales the focal length with the width.
+  auto small = transforms_frame_camera(json, 0, 200, 100);
+  ASSERT_TRUE(small.ok());
+  EXPECT_NEAR(small->fx, cam->fx / 4, 1e-3);
+  EXPECT_FLOAT_EQ(small->cy, 50.f);
+}
+
+TEST(TransformsFrameCamera, ErrorsNameFileAndJsonPath) {
+  const auto dir = test::scratch_dir("frame_camera_errors");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  auto bad_json = transforms_frame_camera(write("a.json", "{\"camera_angle_x\": 0.7, \"frames\": ["), 0);
+  ASSERT_FALSE(bad_json.ok());
+  EXPECT_NE(bad_json.message().find("a.json: malformed JSON at byte"), std::string::npos) << bad_json.message();
+  auto no_frame = transforms_frame_camera(write("b.json", "{\"camera_angle_x\": 0.7, \"frames\": []}"), 3);
+  ASSERT_FALSE(no_frame.ok());
+  EXPECT_NE(no_frame.message().find("b.json: /frames/3: no such frame (the file has 0 frames)"), std::string::npos) << no_frame.message();
+  auto bad_matrix = transforms_frame_camera(
+      write("c.json", "{\"camera_angle_x\": 0.7, \"frames\": [{\"transform_matrix\": [[1,0,0,0],[0,1,0,0],[0,0,\"x\",0],[0,0,0,1]]}]}"), 0);
+  ASSERT_FALSE(bad_matrix.ok());
+  EXPECT_NE(bad_matrix.message().find("c.json: /frames/0/transform_matrix/2/2: expected a number"), std::string::npos)
+      << bad_matrix.message();
+  auto no_angle = transforms_frame_camera(
+      write("d.json", "{\"frames\": [{\"transform_matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}]}"), 0);
+  ASSERT_FALSE(no_angle.ok());
+  EXPECT_NE(no_angle.message().find("d.json: /frames/0: no focal length: expected fl_x or camera_angle_x"), std::string::npos)
+      << no_angle.message();
+  // No image next to it: 800 x 800.
+  auto ok = transforms_frame_camera(write("e.json", "{\"camera_angle_x\": 0.7, \"frames\": [{\"file_path\": \"./none\", "
+                                        "\"transform_matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}]}"), 0);
+  ASSERT_TRUE(ok.ok()) << ok.message();
+  EXPECT_EQ(ok->width, 800);
+}
+
+// instant-ngp intrinsics in pixels belong to the file's w x h; a frame whose image is absent still has a camera.
+TEST(TransformsFrameCamera, PixelIntrinsicsScaleWithTheRequestedSize) {
+  const auto json = make_ngp("ngp_frame_camera") / "transforms.json";
+  auto own = transforms_frame_camera(json, 1);  // images/b.png is missing
+  ASSERT_TRUE(own.ok()) << own.message();
+  EXPECT_EQ(own->width, 8);
+  EXPECT_EQ(own->height, 6);
+  EXPECT_FLOAT_EQ(own->fx, 10.f);
+  EXPECT_FLOAT_EQ(own->cy, 2.5f);
+  auto twice = transforms_frame_camera(json, 2, 16, 12);
+  ASSERT_TRUE(twice.ok()) << twice.message();
+  EXPECT_FLOAT_EQ(twice->fx, 40.f);  // the frame's own fl_x 20, at twice the size
+  EXPECT_FLOAT_EQ(twice->fy, 22.f);
+  EXPECT_FLOAT_EQ(twice->cx, 9.f);
 }
 
 }  // namespace

@@ -46,4 +46,13 @@ Result<Dataset> load_dataset(const std::filesystem::path& path, const DatasetOpt
 // The view's image as RGB float, downscaled as the dataset says, alpha composited on the background.
 Result<Image> load_view_image(const Dataset& dataset, const DatasetView& view);
 
+// The camera of frames[frame] of a transforms file (NeRF-synthetic or instant-ngp), read as
+// load_dataset reads it, for rendering one view: the frame's image need not exist. Size: width x
+// height if both > 0; else the frame's w/h in the file; else the size in the header of its image
+// (file_path, + ".png" without an image extension) when that file exists; else 800 x 800.
+// camera_angle_x gives fx = 0.5 W / tan(0.5 camera_angle_x) at that size (fy = fx unless
+// camera_angle_y), the principal point at the image centre; pixel intrinsics (fl_x, cx, ...) are
+// scaled from the frame's own size. Errors name the file and the JSON path.
+Result<Camera> transforms_frame_camera(const std::filesystem::path& json_path, int frame, int width = 0, int height = 0);
+
 }  // namespace cine
