@@ -54,6 +54,17 @@ V3 perpendicular(const V3& v) {
   return v.cross(h).normalized();
 }
 
+// Calls body(radial, tangent) for points `spacing` apart around a horizontal circle of radius r;
+// odd rings start half a step on, so that neighbouring rings interleave.
+template <class Body>
+void around_ring(float r, float spacing, int ring, Body&& body) {
+  const int around = int(std::ceil(2.0 * kPi * r / spacing));
+  for (int j = 0; j < around; ++j) {
+    const double th = 2.0 * kPi * (double(j) + 0.5 * (ring % 2)) / around;
+    body(V3(fcos(th), fsin(th), 0.f), V3(-fsin(th), fcos(th), 0.f));
+  }
+}
+
 class Builder {
  public:
   explicit Builder(uint32_t seed) : rng(seed, 0x706c616e74ull /* "plant" */) {}
@@ -110,53 +121,40 @@ void add_pot(Builder& b) {
   for (int i = 0; i <= rings; ++i) {
     const float z = kPotWallTop * float(i) / float(rings);
     const float r = kPotBottomR + slope * z;
-    const int around = int(std::ceil(2.0 * kPi * r / spacing));
-    const double offset = 0.5 * (i % 2);
-    for (int j = 0; j < around; ++j) {
-      const double th = 2.0 * kPi * (double(j) + offset) / around;
-      const V3 radial(fcos(th), fsin(th), 0.f), tangent(-fsin(th), fcos(th), 0.f);
+    around_ring(r, spacing, i, [&](const V3& radial, const V3& tangent) {
       const V3 n = (radial - slope * V3::UnitZ()).normalized();
       const V3 along = n.cross(tangent);  // up the wall
       // Slightly darker towards the foot and in the rim's shadow.
       const float ao = 0.82f + 0.18f * std::min(1.f, z / 0.05f) - (z > kRimBottom - 0.02f ? 0.12f : 0.f);
       b.add(V3(r * radial.x(), r * radial.y(), z), tangent, along, 0.8f * spacing, 0.8f * spacing, 0.0012f,
             b.jitter(terracotta * (b.shade(n) * ao), 0.035f), 0.99f);
-    }
+    });
   }
   // Rim: outer band, top annulus, inner wall down to the soil.
   const int band_rings = int(std::ceil((kRimTop - kRimBottom) / spacing));
   for (int i = 0; i <= band_rings; ++i) {
     const float z = kRimBottom + (kRimTop - kRimBottom) * float(i) / float(band_rings);
-    const int around = int(std::ceil(2.0 * kPi * kRimOuterR / spacing));
-    for (int j = 0; j < around; ++j) {
-      const double th = 2.0 * kPi * (double(j) + 0.5 * (i % 2)) / around;
-      const V3 radial(fcos(th), fsin(th), 0.f), tangent(-fsin(th), fcos(th), 0.f);
+    around_ring(kRimOuterR, spacing, i, [&](const V3& radial, const V3& tangent) {
       b.add(V3(kRimOuterR * radial.x(), kRimOuterR * radial.y(), z), tangent, V3::UnitZ(), 0.8f * spacing, 0.8f * spacing,
             0.0012f, b.jitter(terracotta * 1.04f * b.shade(radial), 0.03f), 0.99f);
-    }
+    });
   }
   const int top_rings = int(std::ceil((kRimOuterR - kRimInnerR) / spacing));
   for (int i = 0; i <= top_rings; ++i) {
     const float r = kRimInnerR + (kRimOuterR - kRimInnerR) * float(i) / float(top_rings);
-    const int around = int(std::ceil(2.0 * kPi * r / spacing));
-    for (int j = 0; j < around; ++j) {
-      const double th = 2.0 * kPi * (double(j) + 0.5 * (i % 2)) / around;
-      const V3 radial(fcos(th), fsin(th), 0.f), tangent(-fsin(th), fcos(th), 0.f);
+    around_ring(r, spacing, i, [&](const V3& radial, const V3& tangent) {
       b.add(V3(r * radial.x(), r * radial.y(), kRimTop), tangent, radial, 0.8f * spacing, 0.8f * spacing, 0.0012f,
             b.jitter(terracotta * 1.06f * b.shade(V3::UnitZ()), 0.03f), 0.99f);
-    }
+    });
   }
   const int inner_rings = int(std::ceil((kRimTop - kSoilZ) / spacing));
   for (int i = 0; i <= inner_rings; ++i) {
     const float z = kSoilZ + (kRimTop - kSoilZ) * float(i) / float(inner_rings);
-    const int around = int(std::ceil(2.0 * kPi * kRimInnerR / spacing));
-    for (int j = 0; j < around; ++j) {
-      const double th = 2.0 * kPi * (double(j) + 0.5 * (i % 2)) / around;
-      const V3 radial(fcos(th), fsin(th), 0.f), tangent(-fsin(th), fcos(th), 0.f);
+    around_ring(kRimInnerR, spacing, i, [&](const V3& radial, const V3& tangent) {
       const float depth_shadow = 0.55f + 0.45f * (z - kSoilZ) / (kRimTop - kSoilZ);
       b.add(V3(kRimInnerR * radial.x(), kRimInnerR * radial.y(), z), tangent, V3::UnitZ(), 0.8f * spacing,
             0.8f * spacing, 0.0012f, b.jitter(terracotta * (depth_shadow * b.shade(-radial, 0.55f)), 0.03f), 0.99f);
-    }
+    });
   }
 }
 
