@@ -73,13 +73,27 @@ class Bytes {
   size_t pos_ = 0;
 };
 
-Status read_cameras_bin(const fs::path& path, ColmapModel& m) {
+// A binary model file opened after its leading uint64 count of records, checked against the bytes
+// left (each record is at least min_bytes long); `record` names one in messages ("camera").
+struct CountedFile {
+  Bytes bytes;
+  uint64_t count = 0;
+};
+
+Result<CountedFile> open_counted(const fs::path& path, const std::string& record, uint64_t min_bytes) {
   auto data = read_whole(path);
   if (!data) return data.error();
-  Bytes b(path.string(), std::move(*data));
-  uint64_t n = 0;
-  if (!b.get(n)) return b.truncated("the camera count");
-  if (!b.fits(n, 24)) return b.too_many(n, "cameras");
+  CountedFile f{Bytes(path.string(), std::move(*data))};
+  if (!f.bytes.get(f.count)) return f.bytes.truncated("the " + record + " count");
+  if (!f.bytes.fits(f.count, min_bytes)) return f.bytes.too_many(f.count, record + "s");
+  return f;
+}
+
+Status read_cameras_bin(const fs::path& path, ColmapModel& m) {
+  auto file = open_counted(path, "camera", 24);
+  if (!file) return file.error();
+  Bytes& b = file->bytes;
+  const uint64_t n = file->count;
   for (uint64_t i = 0; i < n; ++i) {
     ColmapCamera c;
     int32_t model_id = 0;
@@ -101,12 +115,10 @@ Status read_cameras_bin(const fs::path& path, ColmapModel& m) {
 }
 
 Status read_images_bin(const fs::path& path, ColmapModel& m) {
-  auto data = read_whole(path);
-  if (!data) return data.error();
-  Bytes b(path.string(), std::move(*data));
-  uint64_t n = 0;
-  if (!b.get(n)) return b.truncated("the image count");
-  if (!b.fits(n, 4 + 56 + 4 + 1 + 8)) return b.too_many(n, "images");
+  auto file = open_counted(path, "image", 4 + 56 + 4 + 1 + 8);
+  if (!file) return file.error();
+  Bytes& b = file->bytes;
+  const uint64_t n = file->count;
   for (uint64_t i = 0; i < n; ++i) {
     ColmapImage im;
     if (!b.get(im.id)) return b.truncated("image " + std::to_string(i));
@@ -130,12 +142,10 @@ Status read_images_bin(const fs::path& path, ColmapModel& m) {
 }
 
 Status read_points_bin(const fs::path& path, ColmapModel& m) {
-  auto data = read_whole(path);
-  if (!data) return data.error();
-  Bytes b(path.string(), std::move(*data));
-  uint64_t n = 0;
-  if (!b.get(n)) return b.truncated("the point count");
-  if (!b.fits(n, 8 + 24 + 3 + 8 + 8)) return b.too_many(n, "points");
+  auto file = open_counted(path, "point", 8 + 24 + 3 + 8 + 8);
+  if (!file) return file.error();
+  Bytes& b = file->bytes;
+  const uint64_t n = file->count;
   m.points.reserve(size_t(n));
   for (uint64_t i = 0; i < n; ++i) {
     ColmapPoint p;
