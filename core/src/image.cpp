@@ -12,24 +12,30 @@
 
 namespace cine {
 
+namespace {
+
+// stb's decoded samples (8 or 16 bit, w x h x c) as floats in [0, 1]; frees them.
+template <class Sample>
+Result<Image> take_decoded(Sample* data, const std::string& path, int w, int h, int c, float max_sample) {
+  if (!data) return fail(path, ": cannot decode image: ", stbi_failure_reason());
+  Image img(w, h, c);
+  for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(data[i]) / max_sample;
+  stbi_image_free(data);
+  return img;
+}
+
+}  // namespace
+
 Result<Image> read_image(const std::filesystem::path& path) {
   int w = 0, h = 0, c = 0;
   const std::string p = path.string();
   if (!std::filesystem::exists(path)) return fail(p, ": image file does not exist");
   if (stbi_is_16_bit(p.c_str())) {
     stbi_us* data = stbi_load_16(p.c_str(), &w, &h, &c, 0);
-    if (!data) return fail(p, ": cannot decode image: ", stbi_failure_reason());
-    Image img(w, h, c);
-    for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(data[i]) / 65535.f;
-    stbi_image_free(data);
-    return img;
+    return take_decoded(data, p, w, h, c, 65535.f);
   }
   stbi_uc* data = stbi_load(p.c_str(), &w, &h, &c, 0);
-  if (!data) return fail(p, ": cannot decode image: ", stbi_failure_reason());
-  Image img(w, h, c);
-  for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(data[i]) / 255.f;
-  stbi_image_free(data);
-  return img;
+  return take_decoded(data, p, w, h, c, 255.f);
 }
 
 std::vector<uint8_t> to_rgb8(const Image& image) {
