@@ -65,9 +65,9 @@ TEST(Corruption, CompressedAndDotSplatMutations) {
   // The header and the first chunks and vertices of the real file: a small compressed PLY.
   std::string bytes = test::read_bytes(guitar);
   const size_t header = bytes.find("end_header\n") + 11;
-  std::string small = bytes.substr(0, header);
-  small.replace(small.find("element chunk 355"), 17, "element chunk 1");
-  small.replace(small.find("element vertex 90854"), 20, "element vertex 200");
+  std::string small = test::replace_first(
+      test::replace_first(bytes.substr(0, header), "element chunk 355", "element chunk 1"), "element vertex 90854",
+      "element vertex 200");
   small += bytes.substr(header, 18 * 4) + bytes.substr(header + 355 * 18 * 4, 200 * 16);
   const fs::path p = dir / "small.compressed.ply";
   test::write_bytes(p, small);

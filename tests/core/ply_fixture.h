@@ -1,6 +1,8 @@
 #pragma once
 // Test-only PLY writing in layouts our writer never produces (ASCII, big-endian, doubles, shuffled
 // property order, extra properties and elements), to check the reader against known values.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <bit>
 #include <cstdint>
@@ -125,6 +127,15 @@ inline std::string write_test_ply(const SplatScene& s, const PlyLayout& L) {
 inline void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+// `text` with its first `from` replaced by `to`, for damaging a fixture; a `from` that is not there
+// fails the test (the edit would silently test nothing).
+inline std::string replace_first(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in the fixture";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
 }
 
 inline std::string read_bytes(const std::filesystem::path& path) {

@@ -124,14 +124,10 @@ TEST(Ply, BadInputGivesClearErrors) {
   EXPECT_NE(e.find("byte " + std::to_string(header + 100)), std::string::npos) << e;
   EXPECT_NE(e.find("truncated"), std::string::npos) << e;
 
-  std::string huge = good;
-  huge.replace(huge.find("element vertex 4"), 16, "element vertex 1000000000000");
-  e = read_error("huge.ply", huge);
+  e = read_error("huge.ply", test::replace_first(good, "element vertex 4", "element vertex 1000000000000"));
   EXPECT_NE(e.find("promises 1000000000000 rows"), std::string::npos) << e;
 
-  std::string list = good;
-  list.replace(list.find("property float x\n"), 17, "property list uchar float x\n");
-  e = read_error("list.ply", list);
+  e = read_error("list.ply", test::replace_first(good, "property float x\n", "property list uchar float x\n"));
   EXPECT_NE(e.find("vertex property 'x' is a list"), std::string::npos) << e;
 
   SplatScene nan_scene = s;
@@ -156,21 +152,15 @@ TEST(Ply, BadInputGivesClearErrors) {
   e = read_error("noend.ply", no_end);
   EXPECT_NE(e.find("not terminated by 'end_header'"), std::string::npos) << e;
 
-  std::string missing = good;
-  missing.replace(missing.find("property float opacity\n"), 23, "property float opacitx\n");
-  e = read_error("missing.ply", missing);
+  e = read_error("missing.ply", test::replace_first(good, "property float opacity\n", "property float opacitx\n"));
   EXPECT_NE(e.find("vertex properties missing: opacity"), std::string::npos) << e;
 
-  std::string bad_type = good;
-  bad_type.replace(bad_type.find("property float x\n"), 17, "property flaot x\n");
-  e = read_error("badtype.ply", bad_type);
+  e = read_error("badtype.ply", test::replace_first(good, "property float x\n", "property flaot x\n"));
   EXPECT_NE(e.find("header line"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown property type 'flaot'"), std::string::npos) << e;
 
   const SplatScene d1 = test::random_scene(2, 1);
-  std::string odd_rest = test::write_test_ply(d1, {"ascii"});
-  odd_rest.replace(odd_rest.find("property float f_rest_8\n"), 24, "");
-  e = read_error("rest.ply", odd_rest);
+  e = read_error("rest.ply", test::replace_first(test::write_test_ply(d1, {"ascii"}), "property float f_rest_8\n", ""));
   EXPECT_NE(e.find("8 f_rest properties do not match"), std::string::npos) << e;
 
   std::string ascii = test::write_test_ply(s, {"ascii"});
