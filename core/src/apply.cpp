@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 #include <vector>
 
@@ -22,11 +23,13 @@ inline v4 load4(const float* p) {
 inline void store4(float* p, v4 v) { std::memcpy(p, &v, sizeof v); }
 #if defined(__clang__)
 #define CINE_SHUF(v, a, b, c, d) __builtin_shufflevector(v, v, a, b, c, d)
+#define CINE_SHUF2(u, v, a, b, c, d) __builtin_shufflevector(u, v, a, b, c, d)
 #else
 #define CINE_SHUF(v, a, b, c, d) __builtin_shuffle(v, i4{a, b, c, d})
+#define CINE_SHUF2(u, v, a, b, c, d) __builtin_shuffle(u, v, i4{a, b, c, d})
 #endif
 
-// One cluster's pose re-laid for the vector loop: the columns of D and t (lane 3 zero), and the
+// One cluster's pose re-laid for the vector loop: the columns of D and t (lane 3 unused), and the
 // quaternion product's four coefficient vectors with the Hamilton signs baked in, so that
 //   q = A0 b + S1 b[1,0,3,2] + S2 b[2,3,0,1] + S3 b[3,2,1,0]
 // evaluates, lane by lane, the same products summed in the same order as the scalar formula
@@ -36,17 +39,22 @@ struct alignas(64) PoseVec {
   v4 a0, s1, s2, s3;
 };
 
+// From the 64-byte ClusterPose with four 16-byte loads and shuffles (it runs once per run of one
+// cluster's Gaussians). Lane 3 of the columns is don't-care: it only reaches the float that the
+// next Gaussian overwrites. Multiplying by +-1 is exact, so the signs are those of v4{-ax, ...}.
 PoseVec pose_vec(const ClusterPose& P) {
+  const v4 r0 = load4(P.d), r1 = load4(P.d + 4), r2 = load4(P.d + 8);  // d0-3, d4-7, d8 t0 t1 t2
+  static_assert(offsetof(ClusterPose, t) == offsetof(ClusterPose, d) + 9 * sizeof(float), "t follows d");
+  const v4 q = load4(P.q);
   PoseVec v;
-  v.c0 = v4{P.d[0], P.d[3], P.d[6], 0.0f};
-  v.c1 = v4{P.d[1], P.d[4], P.d[7], 0.0f};
-  v.c2 = v4{P.d[2], P.d[5], P.d[8], 0.0f};
-  v.t = v4{P.t[0], P.t[1], P.t[2], 0.0f};
-  const float aw = P.q[0], ax = P.q[1], ay = P.q[2], az = P.q[3];
-  v.a0 = v4{aw, aw, aw, aw};
-  v.s1 = v4{-ax, ax, -ax, ax};
-  v.s2 = v4{-ay, ay, ay, -ay};
-  v.s3 = v4{-az, -az, az, az};
+  v.c0 = CINE_SHUF2(r0, r1, 0, 3, 6, 7);
+  v.c1 = CINE_SHUF2(r0, r1, 1, 4, 7, 7);
+  v.c2 = CINE_SHUF2(CINE_SHUF2(r0, r1, 2, 5, 2, 5), r2, 0, 1, 4, 4);
+  v.t = CINE_SHUF(r2, 1, 2, 3, 3);
+  v.a0 = CINE_SHUF(q, 0, 0, 0, 0);
+  v.s1 = CINE_SHUF(q, 1, 1, 1, 1) * v4{-1.0f, 1.0f, -1.0f, 1.0f};
+  v.s2 = CINE_SHUF(q, 2, 2, 2, 2) * v4{-1.0f, 1.0f, 1.0f, -1.0f};
+  v.s3 = CINE_SHUF(q, 3, 3, 3, 3) * v4{-1.0f, -1.0f, 1.0f, 1.0f};
   return v;
 }
 
