@@ -24,7 +24,7 @@ struct Options {
   std::string dataset, out, loss = "l2", background, resume, checkpoint, eval_json;
   int iterations = 7000, downscale = 1, holdout = 8, checkpoint_every = 0, sh_degree = 3, progress_every = 100;
   float shape_lambda = 0.f;
-  size_t init_points = 50000, max_gaussians = 1000000;
+  size_t init_points = 0, max_gaussians = 1000000;  // init_points 0 = by image size
   uint64_t seed = 1;
 };
 
@@ -66,7 +66,9 @@ void run(const Options& o) {
   c.sh_degree = o.sh_degree;
   c.seed = o.seed;
   c.densify.max_gaussians = o.max_gaussians;
-  r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train_views, o.init_points, o.seed), *train_views, c);
+  const int width = train_views->front().camera.width;
+  const size_t init_points = o.init_points > 0 ? o.init_points : width <= 200 ? 10000 : width <= 400 ? 20000 : 50000;
+  r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train_views, init_points, o.seed), *train_views, c);
   if (!o.resume.empty()) {
     if (auto s = r::load_checkpoint(o.resume, t); !s) return cine::cli::report_error(s.message());
     std::snprintf(msg, sizeof msg, "resumed %s at iteration %d", o.resume.c_str(), t.iteration);
@@ -120,7 +122,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "Write a checkpoint every N iterations (0 = never)");
   cmd->add_option("--checkpoint", o->checkpoint, "Checkpoint path (default OUT.ckpt)");
   cmd->add_option("--eval-json", o->eval_json, "Held-out evaluation JSON (default OUT.eval.json)");
-  cmd->add_option("--init-points", o->init_points, "Random initial points when the dataset has no sparse points");
+  cmd->add_option("--init-points", o->init_points, "Random initial points when the dataset has no sparse points (default: 10k up to 200 px wide, 20k up to 400, else 50k)");
   cmd->add_option("--max-gaussians", o->max_gaussians, "Cap on the number of Gaussians");
   cmd->add_option("--sh-degree", o->sh_degree, "Final SH degree 0..3")->check(CLI::Range(0, 3));
   cmd->add_option("--seed", o->seed, "Random seed (initialisation, view order, splits)");
