@@ -5,17 +5,19 @@
 # (default /tmp/opensplat) against Debian's libtorch-dev and libopencv-dev; none of its code is
 # committed here.
 #   scripts/peer_opensplat.sh [--size 200] [--iterations 2000] [--points 10000] [--work /tmp/opensplat]
+#                             [--opensplat-args "--num-downscales 0"]
 # OPENSPLAT_GIT, NANOFLANN_GIT, CXXOPTS_GIT override where sources are cloned from (e.g. local mirrors).
 # Prints OpenSplat's iterations/s and held-out PSNR; writes out/bench/peer_opensplat.json.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-size=200 iterations=2000 points=10000 work=/tmp/opensplat
+size=200 iterations=2000 points=10000 work=/tmp/opensplat extra=""
 while (($#)); do
   case "$1" in
     --size) size="$2"; shift 2 ;;
     --iterations) iterations="$2"; shift 2 ;;
     --points) points="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
+    --opensplat-args) extra="$2"; shift 2 ;;  # e.g. "--num-downscales 0" (train at full size)
     *) echo "peer_opensplat: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -100,7 +102,7 @@ PY
 
 # 4. Train on the CPU, timed; then score with our eval on the held-out views.
 start=$(date +%s.%N)
-"$work/build/opensplat" "$project" --cpu --keep-crs -n "$iterations" -o "$work/opensplat_${size}.ply" \
+"$work/build/opensplat" "$project" --cpu --keep-crs -n "$iterations" $extra -o "$work/opensplat_${size}.ply" \
   | tee "$work/opensplat_${size}.log" | grep -E "Step [0-9]+0{2}:" || true
 end=$(date +%s.%N)
 secs=$(python3 -c "print($end - $start)")
