@@ -101,11 +101,13 @@ json.dump({"camera_model": "OPENCV", "frames": frames, "ply_file_path": "points.
 PY
 
 # 4. Train on the CPU, timed; then score with our eval on the held-out views.
+rm -f "$work/opensplat_${size}.ply"  # never score a stale result
 start=$(date +%s.%N)
 "$work/build/opensplat" "$project" --cpu --keep-crs -n "$iterations" $extra -o "$work/opensplat_${size}.ply" \
   | tee "$work/opensplat_${size}.log" | grep -E "Step [0-9]+0{2}:" || true
 end=$(date +%s.%N)
 secs=$(python3 -c "print($end - $start)")
+[[ -f "$work/opensplat_${size}.ply" ]] || { echo "peer_opensplat: OpenSplat wrote no PLY (see $work/opensplat_${size}.log)" >&2; exit 1; }
 mkdir -p "$root/out/bench"
 "$root/build/app/cinesplat-cli" eval "$work/opensplat_${size}.ply" "$lego" --split train --holdout 8 \
   --downscale "$downscale" --output "$root/out/bench/peer_opensplat.json" | tail -1
