@@ -42,7 +42,9 @@ for out in theirs.ply theirs.compressed.ply; do
   rc=$?
   [[ $rc -eq 0 ]] || die "splat-transform exited $rc converting our PLY to $out: $(tail -5 "$log")"
   [[ -s "$tmp/$out" ]] || die "splat-transform wrote no $out"
-  if grep -qiE "warn|error|invalid|unsupported" "$log"; then die "splat-transform complained: $(grep -iE 'warn|error|invalid|unsupported' "$log" | head -3)"; fi
+  # Its progress lines ("▸ [1/2] Input PATH") echo our paths, which may contain any word: skip them.
+  complaints="$(grep -v '^▸ \[' "$log" | grep -iwE 'warn(ing)?|error|invalid|unsupported' | head -3)"
+  [[ -z "$complaints" ]] || die "splat-transform complained: $complaints"
   json="$("$cli" -q info --json "$tmp/$out")" || die "cinesplat-cli cannot read splat-transform's $out"
   grep -q '"count": 1000,' <<<"$json" || die "$out does not hold 1000 Gaussians: $json"
   grep -q '"sh_degree": 3,' <<<"$json" || die "$out lost SH degree 3"
