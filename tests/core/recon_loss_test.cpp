@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "cine/recon/losses.h"
-#include "cine/recon/rng.h"
+#include "cine/rng.h"
 #include "recon_test_scenes.h"
 
 namespace {
@@ -13,7 +13,7 @@ namespace r = cine::recon;
 
 cine::Image noise(int w, int h, uint64_t seed) {
   cine::Image im(w, h, 3);
-  r::Rng rng(seed);
+  cine::Rng rng(seed);
   for (float& p : im.pixels) p = float(rng.uniform(0.1, 0.9));
   return im;
 }

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "cine/camera.h"
-#include "cine/recon/rng.h"
+#include "cine/rng.h"
 #include "cine/scene.h"
 
 namespace cine::test {
@@ -13,7 +13,7 @@ namespace cine::test {
 // n Gaussians in a cube of half-size `spread` around the origin, scales around `scale`, opacity in
 // [0.35, 0.8] (clear of the 0.99 clamp), SH degree `degree` with small random coefficients.
 inline SplatScene random_scene(size_t n, uint64_t seed, float spread = 0.5f, float scale = 0.2f, int degree = 3) {
-  recon::Rng rng(seed);
+  cine::Rng rng(seed);
   SplatScene s;
   s.resize(n, degree);
   const int K = s.sh_per_channel();

@@ -62,7 +62,7 @@ TEST(ReconRasterizer, BitwiseIdenticalAtAnyThreadCount) {
   r::RasterSettings rs;
   rs.background = Vec3f(0.1f, 0.2f, 0.3f);
   std::vector<float> w(80 * 80 * 3);
-  r::Rng rng(3);
+  cine::Rng rng(3);
   for (float& x : w) x = float(rng.uniform(-1.0, 1.0));
   std::vector<float> image[3];
   r::SplatGradients grads[3];
@@ -176,7 +176,7 @@ TEST(ReconDensify, CloneSplitPruneCounts) {
   for (size_t i : {0, 1}) stats.grad_accum[i] = 1.f, stats.denom[i] = 2.f;
   r::DensifyConfig dc;
   dc.extent = 1.f;
-  r::Rng rng(1);
+  cine::Rng rng(1);
   const r::DensifyReport rep = r::densify_and_prune(s, adam, stats, dc, rng);
   EXPECT_EQ(rep.cloned, 1u);
   EXPECT_EQ(rep.split, 1u);

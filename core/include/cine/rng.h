@@ -2,6 +2,7 @@
 // Seeded random numbers whose outputs are the same on every platform, mapped to numbers by our own
 // code (std distributions are implementation-defined and differ between standard libraries, so
 // they would break bit-identical results across machines).
+#include <cmath>
 #include <cstdint>
 
 namespace cine {
@@ -24,13 +25,26 @@ inline uint64_t splitmix64(uint64_t& state) {
 // [0, 1) from the top 53 bits.
 constexpr double to_unit_double(uint64_t bits) { return double(bits >> 11) * (1.0 / 9007199254740992.0); }
 
-// A counter-based double generator (physics: noise fields, MLP initialisation).
-struct Rng {
-  uint64_t state;
-  explicit Rng(uint64_t seed) : state(seed) {}
-  uint64_t next() { return mix64(state += 0x9e3779b97f4a7c15ull); }
+// SplitMix64 as a double generator (physics: noise fields, MLP initialisation; reconstruction:
+// initial points, view order). The state is one integer, so checkpoints can save and restore it.
+class Rng {
+ public:
+  explicit Rng(uint64_t seed = 1) : state_(seed) {}
+  uint64_t next() { return splitmix64(state_); }
   double uniform() { return to_unit_double(next()); }                       // [0, 1)
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  // Uniform integer in [0, n), n >= 1 (modulo; bias below 2^-40 for our sizes).
+  uint64_t below(uint64_t n) { return next() % n; }
+  // Standard normal by Box-Muller, one value per call.
+  double normal() {
+    const double u1 = 1.0 - uniform(), u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
+  uint64_t state() const { return state_; }
+  void set_state(uint64_t s) { state_ = s; }
+
+ private:
+  uint64_t state_;
 };
 
 // PCG32 (O'Neill 2014, XSH-RR) seeded through SplitMix64: a fast float generator (procedural scenes).

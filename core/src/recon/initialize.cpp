@@ -5,7 +5,7 @@
 #include <nanoflann.hpp>
 
 #include "cine/parallel.h"
-#include "cine/recon/rng.h"
+#include "cine/rng.h"
 
 namespace cine::recon {
 namespace {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "cine/recon/adam.h"
-#include "cine/recon/rng.h"
+#include "cine/rng.h"
 #include "cine/scene.h"
 
 namespace cine::recon {

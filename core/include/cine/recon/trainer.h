@@ -18,7 +18,7 @@
 #include "cine/recon/densify.h"
 #include "cine/recon/losses.h"
 #include "cine/recon/rasterizer.h"
-#include "cine/recon/rng.h"
+#include "cine/rng.h"
 #include "cine/result.h"
 #include "cine/scene.h"
 
