@@ -5,4 +5,5 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$root"
 scripts/setup.sh
 cd "${CINE_BUILD_DIR:-build}"
+rm -rf test-tmp  # scratch folders of earlier runs
 ctest --output-on-failure --parallel "$(nproc)" --timeout 600 "$@"

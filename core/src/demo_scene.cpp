@@ -305,4 +305,24 @@ SplatScene make_demo_plant(uint32_t seed) {
   return b.finish();
 }
 
+SplatScene make_demo_plant_grid(int count) {
+  SplatScene all;
+  for (int k = 0; k < count; ++k) {
+    SplatScene p = make_demo_plant(uint32_t(k + 1));
+    const float dx = 0.32f * float(k % 5) - 0.64f, dy = 0.32f * float(k / 5) - 0.16f;
+    for (size_t i = 0; i < p.size(); ++i) {
+      p.positions[3 * i] += dx;
+      p.positions[3 * i + 1] += dy;
+    }
+    all.sh_degree = p.sh_degree;
+    auto append = [](std::vector<float>& to, const std::vector<float>& from) { to.insert(to.end(), from.begin(), from.end()); };
+    append(all.positions, p.positions);
+    append(all.log_scales, p.log_scales);
+    append(all.rotations, p.rotations);
+    append(all.opacity_logits, p.opacity_logits);
+    append(all.sh, p.sh);
+  }
+  return all;
+}
+
 }  // namespace cine

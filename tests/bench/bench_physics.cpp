@@ -35,21 +35,6 @@ double process_cpu_seconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-cine::SplatScene plant_grid(int count) {
-  cine::SplatScene all;
-  for (int k = 0; k < count; ++k) {
-    cine::SplatScene p = cine::make_demo_plant(uint32_t(k + 1));
-    const float dx = 0.32f * float(k % 5) - 0.64f, dy = 0.32f * float(k / 5) - 0.16f;
-    for (size_t i = 0; i < p.size(); ++i) p.positions[3 * i] += dx, p.positions[3 * i + 1] += dy;
-    all.positions.insert(all.positions.end(), p.positions.begin(), p.positions.end());
-    all.log_scales.insert(all.log_scales.end(), p.log_scales.begin(), p.log_scales.end());
-    all.rotations.insert(all.rotations.end(), p.rotations.begin(), p.rotations.end());
-    all.opacity_logits.insert(all.opacity_logits.end(), p.opacity_logits.begin(), p.opacity_logits.end());
-    all.sh.insert(all.sh.end(), p.sh.begin(), p.sh.end());
-  }
-  return all;
-}
-
 cine::FieldSpec plant_wind(double strength) {
   cine::FieldSpec f;
   f.type = cine::FieldType::wind;
@@ -147,7 +132,7 @@ int main(int argc, char** argv) {
                          {"mass_s", median(ms)}, {"clustering_s", median(cl)}, {"bodies_graph_s", median(bg)}};
   }
   {
-    const cine::SplatScene big = plant_grid(10);
+    const cine::SplatScene big = cine::make_demo_plant_grid(10);
     std::vector<double> tot, cl;
     Build b;
     const int big_runs = std::max(1, std::min(runs, 3));

@@ -16,24 +16,6 @@
 
 namespace {
 
-cine::SplatScene plant_grid(int count) {
-  cine::SplatScene all;
-  for (int k = 0; k < count; ++k) {
-    cine::SplatScene p = cine::make_demo_plant(uint32_t(k + 1));
-    const float dx = 0.32f * float(k % 5) - 0.64f, dy = 0.32f * float(k / 5) - 0.16f;
-    for (size_t i = 0; i < p.size(); ++i) {
-      p.positions[3 * i] += dx;
-      p.positions[3 * i + 1] += dy;
-    }
-    all.positions.insert(all.positions.end(), p.positions.begin(), p.positions.end());
-    all.log_scales.insert(all.log_scales.end(), p.log_scales.begin(), p.log_scales.end());
-    all.rotations.insert(all.rotations.end(), p.rotations.begin(), p.rotations.end());
-    all.opacity_logits.insert(all.opacity_logits.end(), p.opacity_logits.begin(), p.opacity_logits.end());
-    all.sh.insert(all.sh.end(), p.sh.begin(), p.sh.end());
-  }
-  return all;
-}
-
 struct Row {
   std::string name;
   size_t gaussians = 0, visible = 0, pairs = 0;
@@ -77,7 +59,7 @@ int main(int argc, char** argv) {
   }
   std::vector<Row> rows;
   rows.push_back(measure("plant_100k", cine::make_demo_plant(1), runs));
-  rows.push_back(measure("plants_1m", plant_grid(10), 3));
+  rows.push_back(measure("plants_1m", cine::make_demo_plant_grid(10), 3));
 
   std::printf("CPU reference render, 800x800, %d threads, median of runs (seconds)\n", cine::thread_count());
   std::printf("%-12s %9s %9s %10s %5s %10s %10s %10s %10s %11s\n", "scene", "gaussians", "visible", "tile-pairs", "runs",

@@ -66,3 +66,19 @@ TEST(Rng, SameSeedSameSequenceUniformInRange) {
 
 }  // namespace
 }  // namespace cine
+
+namespace cine {
+namespace {
+
+TEST(DemoScene, PlantGridHoldsEveryPlantSideBySide) {
+  const SplatScene one = make_demo_plant(1), grid = make_demo_plant_grid(2);
+  ASSERT_TRUE(grid.consistent());
+  EXPECT_EQ(grid.size(), one.size() + make_demo_plant(2).size());
+  // The first plant is shifted by (-0.64, -0.16, 0) and otherwise unchanged.
+  EXPECT_FLOAT_EQ(grid.positions[0], one.positions[0] - 0.64f);
+  EXPECT_FLOAT_EQ(grid.positions[2], one.positions[2]);
+  EXPECT_EQ(grid.sh[5], one.sh[5]);
+}
+
+}  // namespace
+}  // namespace cine

@@ -1,6 +1,9 @@
 #include "test_support.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <string>
 
 namespace cine::test {
 
@@ -15,7 +18,9 @@ std::filesystem::path source_path(const std::string& relative) {
 }
 
 std::filesystem::path scratch_dir(const std::string& name) {
-  std::filesystem::path p = std::filesystem::path(CINE_TEST_TMP_DIR) / name;
+  // ctest runs each test in its own process, two at a time: the process id keeps two tests that
+  // ask for the same name (e.g. through a shared helper) out of each other's files.
+  std::filesystem::path p = std::filesystem::path(CINE_TEST_TMP_DIR) / (name + "." + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;

@@ -12,7 +12,8 @@ std::filesystem::path shared_data(const std::string& relative);
 // A path inside the repository (assets/, tests/data/ ...).
 std::filesystem::path source_path(const std::string& relative);
 
-// A fresh, empty scratch folder for one test, under the build tree.
+// A fresh, empty scratch folder for one test, under the build tree (test-tmp/<name>.<pid>;
+// ./test.sh empties test-tmp before each run).
 std::filesystem::path scratch_dir(const std::string& name);
 
 // Median of a list of timings (seconds); the list is copied.

@@ -11,4 +11,8 @@ namespace cine {
 
 SplatScene make_demo_plant(uint32_t seed = 1);
 
+// `count` plants (seeds 1..count) on a grid of 5 per row, 0.32 m apart: a large scene with the
+// plant's structure, for benchmarks (10 plants ~ 1M Gaussians).
+SplatScene make_demo_plant_grid(int count);
+
 }  // namespace cine
