@@ -269,25 +269,35 @@ Vec3d angular_velocity(const PhysicsModel& m, const SimState& s, size_t k) {
   return safe_inverse(world_inertia(m, s.rotation[k], k)) * s.angular_momentum[k];
 }
 
+namespace {
+// Kinetic energy of cluster k plus the potential of its pull to rest (summed exactly over its
+// Gaussians through the cluster's offset sums).
+double cluster_energy(const PhysicsModel& m, const SimState& s, double k_rest, size_t k) {
+  const Vec3d w = angular_velocity(m, s, k);
+  double e = 0.5 * m.bodies.mass[k] * s.velocity[k].squaredNorm() + 0.5 * w.dot(s.angular_momentum[k]);
+  if (k_rest > 0) {
+    const Mat3 D = s.rotation[k].toRotationMatrix() - Mat3::Identity();
+    const Vec3d dx = s.position[k] - m.bodies.com[k];
+    e += 0.5 * k_rest *
+         (m.bodies.count[k] * dx.squaredNorm() + 2.0 * dx.dot(D * m.bodies.offset_sum[k]) +
+          (D * m.bodies.offset_moment[k] * D.transpose()).trace());
+  }
+  return e;
+}
+
+// Potential energy of graph spring ei.
+double edge_energy(const PhysicsModel& m, const SimState& s, size_t ei) {
+  const GraphEdge& edge = m.graph.edges[ei];
+  const double len = (s.position[edge.a] - s.position[edge.b]).norm();
+  return 0.5 * m.edge_k[ei] * (len - edge.rest_length) * (len - edge.rest_length);
+}
+}  // namespace
+
 double total_energy(const PhysicsModel& m, const SimState& s) {
   const Coefficients c = coefficients(m);
   double e = 0;
-  for (size_t k = 0; k < m.cluster_count(); ++k) {
-    const Vec3d w = angular_velocity(m, s, k);
-    e += 0.5 * m.bodies.mass[k] * s.velocity[k].squaredNorm() + 0.5 * w.dot(s.angular_momentum[k]);
-    if (c.k_rest > 0) {
-      const Mat3 D = s.rotation[k].toRotationMatrix() - Mat3::Identity();
-      const Vec3d dx = s.position[k] - m.bodies.com[k];
-      e += 0.5 * c.k_rest *
-           (m.bodies.count[k] * dx.squaredNorm() + 2.0 * dx.dot(D * m.bodies.offset_sum[k]) +
-            (D * m.bodies.offset_moment[k] * D.transpose()).trace());
-    }
-  }
-  for (size_t ei = 0; ei < m.graph.edges.size(); ++ei) {
-    const GraphEdge& edge = m.graph.edges[ei];
-    const double len = (s.position[edge.a] - s.position[edge.b]).norm();
-    e += 0.5 * m.edge_k[ei] * (len - edge.rest_length) * (len - edge.rest_length);
-  }
+  for (size_t k = 0; k < m.cluster_count(); ++k) e += cluster_energy(m, s, c.k_rest, k);
+  for (size_t ei = 0; ei < m.graph.edges.size(); ++ei) e += edge_energy(m, s, ei);
   return e;
 }
 
@@ -299,23 +309,14 @@ double moving_energy(const PhysicsModel& m, const SimState& s, const std::vector
   const Coefficients c = coefficients(m);
   double e = 0;
   for (uint32_t k : moving) {
-    const Vec3d w = angular_velocity(m, s, k);
-    e += 0.5 * m.bodies.mass[k] * s.velocity[k].squaredNorm() + 0.5 * w.dot(s.angular_momentum[k]);
-    if (c.k_rest > 0) {
-      const Mat3 D = s.rotation[k].toRotationMatrix() - Mat3::Identity();
-      const Vec3d dx = s.position[k] - m.bodies.com[k];
-      e += 0.5 * c.k_rest *
-           (m.bodies.count[k] * dx.squaredNorm() + 2.0 * dx.dot(D * m.bodies.offset_sum[k]) +
-            (D * m.bodies.offset_moment[k] * D.transpose()).trace());
-    }
+    e += cluster_energy(m, s, c.k_rest, k);
     for (uint32_t q = m.graph.incident_start[k]; q < m.graph.incident_start[k + 1]; ++q) {
       const uint32_t ei = m.graph.incident[q];
       const GraphEdge& edge = m.graph.edges[ei];
       const uint32_t o = edge.a == k ? edge.b : edge.a;
       const bool other_moving = s.active[o] && !m.pinned[o];
       if (other_moving && o < k) continue;  // counted from its other end
-      const double len = (s.position[edge.a] - s.position[edge.b]).norm();
-      e += 0.5 * m.edge_k[ei] * (len - edge.rest_length) * (len - edge.rest_length);
+      e += edge_energy(m, s, ei);
     }
   }
   return e;
