@@ -36,7 +36,7 @@ void run_animate(const AnimateArgs& args) {
   const cine::Camera camera =
       p.camera.automatic ? cine::three_quarter_view(cine::robust_bounds(run->scene), w, h, p.camera.fov_y_deg, p.camera.up)
                          : cine::Camera::look_at(p.camera.eye, p.camera.target, p.camera.up, p.camera.fov_y_deg, w, h);
-  cine::SplatScene posed = run->scene;
+  cine::SplatScene posed = run->playback;
   auto renderer = cine::cli::FrameRenderer::create(args.cpu);
   if (auto st = renderer->set_scene(posed); !st) return report_error(st.message());
 

@@ -31,7 +31,12 @@ void run_simulate(const SimulateArgs& args) {
   auto run = cine::cli::run_project(args.project, args.frames);
   if (!run) return report_error(run.message());
   const int N = run->loop.frames;
-  cine::SplatScene posed = run->scene;
+  cine::SplatScene posed = run->playback;  // playback order
+  cine::SplatScene out = run->scene;        // file order, what is written
+  auto pose_in_file_order = [&](int f) {
+    cine::cli::pose_frame(*run, f, posed);
+    cine::scatter_pose(run->order.source, posed, out);
+  };
   if (!args.out.empty()) {
     cine::cli::ProgressLine progress("write " + args.out);
     auto st = cine::write_file_atomic(args.out, [&](std::ostream& os) -> cine::Status {
@@ -44,9 +49,9 @@ void run_simulate(const SimulateArgs& args) {
       put<float>(os, float(run->model.params.dt));           // simulated seconds per frame
       put<uint32_t>(os, 0);                                  // reserved
       for (int f = 0; f < N; ++f) {
-        cine::cli::pose_frame(*run, f, posed);
-        os.write(reinterpret_cast<const char*>(posed.positions.data()), std::streamsize(posed.positions.size() * 4));
-        os.write(reinterpret_cast<const char*>(posed.rotations.data()), std::streamsize(posed.rotations.size() * 4));
+        pose_in_file_order(f);
+        os.write(reinterpret_cast<const char*>(out.positions.data()), std::streamsize(out.positions.size() * 4));
+        os.write(reinterpret_cast<const char*>(out.rotations.data()), std::streamsize(out.rotations.size() * 4));
         progress.update(f + 1, N);
       }
       return cine::ok_status();
@@ -59,10 +64,10 @@ void run_simulate(const SimulateArgs& args) {
     if (ec) return report_error(args.ply_dir + ": cannot create the folder: " + ec.message());
     cine::cli::ProgressLine progress("write " + args.ply_dir);
     for (int f = 0; f < N; ++f) {
-      cine::cli::pose_frame(*run, f, posed);
+      pose_in_file_order(f);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04d.ply", f);
-      if (auto st = cine::write_splat_ply(std::filesystem::path(args.ply_dir) / name, posed); !st)
+      if (auto st = cine::write_splat_ply(std::filesystem::path(args.ply_dir) / name, out); !st)
         return report_error(st.message());
       progress.update(f + 1, N);
     }
@@ -71,9 +76,9 @@ void run_simulate(const SimulateArgs& args) {
   double max_disp = 0;
   for (int f = 0; f < N; f += std::max(1, N / 12)) {
     cine::cli::pose_frame(*run, f, posed);
+    const auto& rest = run->playback.positions;
     for (size_t i = 0; i < 3 * posed.size(); i += 3) {
-      const double dx = posed.positions[i] - run->scene.positions[i], dy = posed.positions[i + 1] - run->scene.positions[i + 1],
-                   dz = posed.positions[i + 2] - run->scene.positions[i + 2];
+      const double dx = posed.positions[i] - rest[i], dy = posed.positions[i + 1] - rest[i + 1], dz = posed.positions[i + 2] - rest[i + 2];
       max_disp = std::max(max_disp, std::sqrt(dx * dx + dy * dy + dz * dz));
     }
   }

@@ -36,6 +36,8 @@ Result<PhysicsRun> run_project(const std::filesystem::path& project_path, int fr
   auto model = build_physics_model(run.scene, run.project.model);
   if (!model) return fail(project_path.filename().string(), ": ", model.message());
   run.model = std::move(*model);
+  run.order = order_by_cluster(run.model.clustering.label, run.model.cluster_count());
+  run.playback = gathered(run.scene, run.order.source);
   const auto t1 = std::chrono::steady_clock::now();
   run.build_s = std::chrono::duration<double>(t1 - t0).count();
   size_t influenced = 0, pinned = 0;
@@ -53,8 +55,8 @@ Result<PhysicsRun> run_project(const std::filesystem::path& project_path, int fr
 }
 
 void pose_frame(const PhysicsRun& run, int frame, SplatScene& out) {
-  apply_cluster_poses(run.scene.size(), run.scene.positions.data(), run.scene.rotations.data(),
-                      run.model.clustering.label.data(), run.loop.poses[size_t(frame)].data(), out.positions.data(),
+  apply_cluster_poses(run.playback.size(), run.playback.positions.data(), run.playback.rotations.data(),
+                      run.order.cluster_of.data(), run.loop.poses[size_t(frame)].data(), out.positions.data(),
                       out.rotations.data());
 }
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "cine/cluster_order.h"
 #include "cine/loop.h"
 #include "cine/project.h"
 #include "cine/scene.h"
@@ -14,8 +15,10 @@ namespace cine::cli {
 struct PhysicsRun {
   std::filesystem::path project_path;
   Project project;
-  SplatScene scene;
-  PhysicsModel model;
+  SplatScene scene;     // as the file stores it
+  PhysicsModel model;   // built on `scene`
+  ClusterOrder order;   // playback order: the scene regrouped by cluster (cine/cluster_order.h)
+  SplatScene playback;  // the scene in that order, what renderers get
   LoopTrajectory loop;
   double build_s = 0, simulate_s = 0;
 };
@@ -23,7 +26,7 @@ struct PhysicsRun {
 // Loads and simulates; `frames_override` > 0 replaces the project's loop length.
 Result<PhysicsRun> run_project(const std::filesystem::path& project_path, int frames_override = 0);
 
-// Writes frame f's posed positions and rotations into `out` (a copy of the rest scene).
+// Writes frame f's posed positions and rotations into `out`, a copy of run.playback.
 void pose_frame(const PhysicsRun& run, int frame, SplatScene& out);
 
 // "label: frame i/N, elapsed 1.2 s, ETA 3.4 s" on stderr, at most ~4 times a second and at the end.

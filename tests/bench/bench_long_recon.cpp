@@ -1,7 +1,7 @@
 // Held-out PSNR against wall time for CPU reconstruction of NeRF-synthetic lego (every 8th given view
 // held out). Long: skipped by scripts/bench.sh unless asked for by name.
 //   bench_long_recon [--json PATH] [--size 200] [--minutes 10] [--iterations N] [--eval-every S]
-//                    [--init-points N] [--loss l2|l1ssim] [--dataset PATH]
+//                    [--init-points N] [--loss l2|l1ssim] [--dataset PATH] [--grad-threshold G]
 // Training time excludes the evaluations (the clock stops while held-out views are scored).
 // Prints the curve and the point reached at 5, 10 and 30 minutes; writes them to JSON.
 #include <chrono>
@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   int size = 200, iterations = 0;
   double minutes = 10, eval_every = 30;
   size_t init_points = 0;
+  float grad_threshold = 0.f;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--json") json_path = v;
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
     else if (a == "--init-points") init_points = size_t(std::atol(v.c_str()));
     else if (a == "--loss") loss = v;
     else if (a == "--dataset") dataset_path = v;
+    else if (a == "--grad-threshold") grad_threshold = float(std::atof(v.c_str()));
     else { std::fprintf(stderr, "bench_long_recon: unknown option %s\n", a.c_str()); return 2; }
   }
   if (dataset_path.empty()) dataset_path = cine::test::shared_data("nerf_synthetic/lego").string();
@@ -54,6 +56,7 @@ int main(int argc, char** argv) {
   r::TrainConfig c;
   c.iterations = iterations;
   c.background = ds->background;
+  c.densify_grad_threshold = grad_threshold;
   c.loss = loss == "l1ssim" ? r::PhotoLoss::l1_ssim : r::PhotoLoss::l2;
   r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train, init_points, 1), *train, c);
   std::printf("bench_long_recon: lego %dx%d, %zu train / %zu held-out views, %d iterations, budget %.1f min, %d threads\n",

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cine/apply.h"
+#include "cine/cluster_order.h"
 #include "cine/demo_scene.h"
 #include "cine/loop.h"
 #include "cine/mass.h"
@@ -151,17 +152,26 @@ int main(int argc, char** argv) {
     std::vector<cine::ClusterPose> poses(model->cluster_count());
     for (size_t k = 0; k < poses.size(); ++k) poses[k].t[0] = 1e-3f * float(k % 7), poses[k].q[1] = 0.01f;
     std::vector<float> op(3 * n), oq(4 * n);
+    // Playback applies poses to the scene regrouped by cluster (cine/cluster_order.h); the file's
+    // order is timed too, to show what the regrouping buys.
+    const cine::ClusterOrder order = cine::order_by_cluster(model->clustering.label, model->cluster_count());
+    const cine::SplatScene playback = cine::gathered(big, order.source);
+    size_t runs_of_one_cluster = 1;
+    for (size_t i = 1; i < n; ++i) runs_of_one_cluster += model->clustering.label[i] != model->clustering.label[i - 1];
     // Copy bandwidth: 256 MiB buffers, memcpy on one thread and a parallel chunked copy. The
     // machine is shared and its load changes from second to second, so each repetition times the
     // update and both copies back to back, and the ratio is the median of the per-repetition ratios.
     const size_t cb = size_t(256) << 20;
     std::vector<char> src(cb, 1), dst(cb, 0);
     const double bytes = double(cine::apply_bytes_per_gaussian()) * double(n);
-    std::vector<double> tapply, tcopy, tpar, ratios;
+    std::vector<double> tapply, tfile, tcopy, tpar, ratios;
     for (int r = 0; r < runs + 1; ++r) {
       auto t = Clock::now();
-      cine::apply_cluster_poses(n, big.positions.data(), big.rotations.data(), model->clustering.label.data(), poses.data(), op.data(), oq.data());
+      cine::apply_cluster_poses(n, playback.positions.data(), playback.rotations.data(), order.cluster_of.data(), poses.data(), op.data(), oq.data());
       const double ta = seconds_since(t);
+      t = Clock::now();
+      cine::apply_cluster_poses(n, big.positions.data(), big.rotations.data(), model->clustering.label.data(), poses.data(), op.data(), oq.data());
+      const double tf = seconds_since(t);
       t = Clock::now();
       std::memcpy(dst.data(), src.data(), cb);
       const double tc = seconds_since(t);
@@ -169,18 +179,24 @@ int main(int argc, char** argv) {
       cine::parallel_for(cb, size_t(4) << 20, [&](size_t b0, size_t e0) { std::memcpy(dst.data() + b0, src.data() + b0, e0 - b0); });
       const double tp = seconds_since(t);
       if (r == 0) continue;  // first run: page faults of the outputs
-      tapply.push_back(ta), tcopy.push_back(tc), tpar.push_back(tp);
+      tapply.push_back(ta), tfile.push_back(tf), tcopy.push_back(tc), tpar.push_back(tp);
       ratios.push_back((bytes / ta) / std::max(2.0 * double(cb) / tc, 2.0 * double(cb) / tp));
     }
-    const double apply_gbs = bytes / median(tapply) / 1e9;
+    const double apply_gbs = bytes / median(tapply) / 1e9, file_gbs = bytes / median(tfile) / 1e9;
     const double copy_gbs = 2.0 * double(cb) / median(tcopy) / 1e9, par_gbs = 2.0 * double(cb) / median(tpar) / 1e9;
     const double ratio = median(ratios);
-    std::printf("pose update, %zu Gaussians, %zu bytes each (read pos 12 + rot 16 + cluster 4, write 12 + 16): median %.4f s = %.2f GB/s; copy bandwidth memcpy %.2f GB/s, parallel copy %.2f GB/s; ratio to the best copy of the same repetition: median %.2f (range %.2f-%.2f) [target >= 0.5: %s]\n",
-                n, cine::apply_bytes_per_gaussian(), median(tapply), apply_gbs, copy_gbs, par_gbs, ratio,
-                *std::min_element(ratios.begin(), ratios.end()), *std::max_element(ratios.begin(), ratios.end()), ratio >= 0.5 ? "met" : "MISSED");
+    std::printf("pose update, %zu Gaussians in %zu clusters, %zu bytes each (read pos 12 + rot 16 + cluster 4, write 12 + 16), %s path:\n"
+                "  playback (cluster) order: median %.4f s = %.2f GB/s\n"
+                "  file order (%zu runs of one cluster, mean %.1f Gaussians): median %.4f s = %.2f GB/s\n"
+                "  copy bandwidth: memcpy %.2f GB/s, parallel copy %.2f GB/s\n"
+                "  playback ratio to the best copy of the same repetition: median %.2f (range %.2f-%.2f) [target >= 0.5: %s]\n",
+                n, model->cluster_count(), cine::apply_bytes_per_gaussian(), __builtin_cpu_supports("avx2") ? "AVX2" : "4-wide",
+                median(tapply), apply_gbs, runs_of_one_cluster, double(n) / double(runs_of_one_cluster), median(tfile), file_gbs,
+                copy_gbs, par_gbs, ratio, *std::min_element(ratios.begin(), ratios.end()),
+                *std::max_element(ratios.begin(), ratios.end()), ratio >= 0.5 ? "met" : "MISSED");
     out["apply"] = {{"gaussians", n}, {"bytes_per_gaussian", cine::apply_bytes_per_gaussian()}, {"median_s", median(tapply)},
-                    {"gb_per_s", apply_gbs}, {"memcpy_gb_per_s", copy_gbs}, {"parallel_copy_gb_per_s", par_gbs},
-                    {"ratio_to_copy", ratio}};
+                    {"gb_per_s", apply_gbs}, {"file_order_gb_per_s", file_gbs}, {"file_order_mean_run", double(n) / double(runs_of_one_cluster)},
+                    {"memcpy_gb_per_s", copy_gbs}, {"parallel_copy_gb_per_s", par_gbs}, {"ratio_to_copy", ratio}};
   }
 
   // ---- 48-frame loop on ~1k clusters -------------------------------------------------------

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "cine/apply.h"
+#include "cine/cluster_order.h"
 #include "cine/loop.h"
 #include "cine/parallel.h"
 #include "cine/sim.h"
@@ -354,6 +355,69 @@ TEST(PhysicsApply, FastPathMatchesReference) {
     const double qn = Eigen::Vector4d(qf[4 * i], qf[4 * i + 1], qf[4 * i + 2], qf[4 * i + 3]).norm();
     ASSERT_NEAR(qn, 1.0, 1e-5);
   }
+}
+
+// The AVX2 path (two Gaussians per register) and the 4-wide path give the same bits, for runs of
+// every length, chunk-boundary tails and tiny arrays (the pair loop's over-reads and over-writes
+// must stay inside the arrays and be overwritten).
+TEST(PhysicsApply, WidePathMatchesPortableBitwise) {
+  for (size_t n : {size_t(1), size_t(2), size_t(3), size_t(4), size_t(5), size_t(7), size_t(70000), size_t(131075)}) {
+    const auto scene = blob_scene(n, 5, {-2, -2, -2}, {2, 2, 2});
+    std::vector<int> cl(n);
+    cine::Rng rng(11);
+    int k = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (rng.uniform(0, 1) < 0.3) k = int(rng.below(23));  // runs of random length, some of one
+      cl[i] = k;
+    }
+    std::vector<cine::ClusterPose> poses(23);
+    for (auto& p : poses) {
+      for (float& d : p.d) d = float(rng.uniform(-0.3, 0.3));
+      for (float& t : p.t) t = float(rng.uniform(-1, 1));
+      for (float& q : p.q) q = float(rng.uniform(-1, 1));
+    }
+    // Guard floats after the arrays catch writes past the end.
+    std::vector<float> pa(3 * n + 8, 7.f), qa(4 * n + 8, 7.f), pb(3 * n + 8, 7.f), qb(4 * n + 8, 7.f);
+    cine::apply_cluster_poses(n, scene.positions.data(), scene.rotations.data(), cl.data(), poses.data(), pa.data(), qa.data());
+    cine::apply_cluster_poses_portable(n, scene.positions.data(), scene.rotations.data(), cl.data(), poses.data(), pb.data(), qb.data());
+    ASSERT_EQ(0, std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(float))) << "n = " << n;
+    ASSERT_EQ(0, std::memcmp(qa.data(), qb.data(), qa.size() * sizeof(float))) << "n = " << n;
+    for (size_t j = 0; j < 8; ++j) {
+      ASSERT_EQ(pa[3 * n + j], 7.f) << "write past the positions, n = " << n;
+      ASSERT_EQ(qa[4 * n + j], 7.f) << "write past the rotations, n = " << n;
+    }
+  }
+}
+
+// Playback regroups the Gaussians by cluster; posing the regrouped copy and scattering back gives
+// exactly what posing the file's order gives, and the regrouping is a stable sort.
+TEST(PhysicsApply, ClusterOrderPosesTheSameScene) {
+  const size_t n = 3001, K = 17;
+  const auto scene = blob_scene(n, 9, {-1, -1, -1}, {1, 1, 1});
+  std::vector<int> cl(n);
+  for (size_t i = 0; i < n; ++i) cl[i] = int((i * 13 + i / 7) % K);
+  const cine::ClusterOrder order = cine::order_by_cluster(cl, K);
+  ASSERT_EQ(order.source.size(), n);
+  for (size_t j = 1; j < n; ++j) {
+    ASSERT_LE(order.cluster_of[j - 1], order.cluster_of[j]);
+    if (order.cluster_of[j - 1] == order.cluster_of[j]) {
+      ASSERT_LT(order.source[j - 1], order.source[j]) << "not stable";
+    }
+  }
+  for (size_t j = 0; j < n; ++j) ASSERT_EQ(order.cluster_of[j], cl[order.source[j]]);
+  std::vector<cine::ClusterPose> poses(K);
+  for (size_t k = 0; k < K; ++k) poses[k].t[0] = 0.1f * float(k), poses[k].d[1] = 0.01f * float(k), poses[k].q[2] = 0.02f * float(k);
+  const cine::SplatScene playback = cine::gathered(scene, order.source);
+  ASSERT_EQ(playback.size(), n);
+  ASSERT_EQ(0, std::memcmp(&playback.sh[0], &scene.sh[size_t(order.source[0]) * playback.sh.size() / n], 3 * sizeof(float)));
+  cine::SplatScene posed = playback, back = scene, direct = scene;
+  cine::apply_cluster_poses(n, playback.positions.data(), playback.rotations.data(), order.cluster_of.data(), poses.data(),
+                            posed.positions.data(), posed.rotations.data());
+  cine::scatter_pose(order.source, posed, back);
+  cine::apply_cluster_poses(n, scene.positions.data(), scene.rotations.data(), cl.data(), poses.data(), direct.positions.data(),
+                            direct.rotations.data());
+  EXPECT_EQ(back.positions, direct.positions);
+  EXPECT_EQ(back.rotations, direct.rotations);
 }
 
 }  // namespace

@@ -24,6 +24,11 @@ struct alignas(64) ClusterPose {
 void apply_cluster_poses(size_t n, const float* rest_positions, const float* rest_rotations, const int* cluster_of,
                          const ClusterPose* poses, float* out_positions, float* out_rotations);
 
+// The same without the AVX2 path (what a CPU without AVX2 runs); gives the same bits as the above.
+void apply_cluster_poses_portable(size_t n, const float* rest_positions, const float* rest_rotations,
+                                  const int* cluster_of, const ClusterPose* poses, float* out_positions,
+                                  float* out_rotations);
+
 // Trusted reference (double, one Gaussian at a time, no threads) for tests.
 void apply_cluster_poses_reference(size_t n, const float* rest_positions, const float* rest_rotations,
                                    const int* cluster_of, const ClusterPose* poses, float* out_positions,
