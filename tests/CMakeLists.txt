@@ -44,6 +44,10 @@ add_test(NAME cli_info_convert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/info_convert_test.sh $<TARGET_FILE:cinesplat-cli>
                  ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-tmp/cli_info_convert ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_info_convert PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77)
+add_test(NAME cli_reconstruct_eval
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reconstruct_eval_test.sh $<TARGET_FILE:cinesplat-cli>
+                 ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-tmp/cli_reconstruct_eval)
+set_tests_properties(cli_reconstruct_eval PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # Interop: @playcanvas/splat-transform (npm) reads our PLY (skips without npm, network or shared data).
 add_test(NAME interop_splat_transform

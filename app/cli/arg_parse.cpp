@@ -26,6 +26,27 @@ Result<std::vector<float>> parse_numbers(const std::string& option, const std::s
   return v;
 }
 
+Result<Vec3f> parse_colour(const std::string& option, const std::string& text) {
+  auto v = parse_numbers(option, text, 3);
+  if (!v) return v.error();
+  for (float c : *v)
+    if (c < 0.f || c > 1.f) return cine::fail(option, ": expected r,g,b with components in [0, 1], found '", text, "'");
+  return Vec3f((*v)[0], (*v)[1], (*v)[2]);
+}
+
+Result<Vec3f> parse_direction(const std::string& option, const std::string& text) {
+  auto v = parse_numbers(option, text, 3);
+  if (!v) return v.error();
+  const Vec3f d((*v)[0], (*v)[1], (*v)[2]);
+  if (d.norm() < 1e-9f) return cine::fail(option, ": expected a direction x,y,z, found the zero vector '", text, "'");
+  return d;
+}
+
+Status check_fov(const std::string& option, float degrees) {
+  if (degrees > 0.f && degrees < 180.f) return ok_status();
+  return cine::fail(option, ": expected degrees in (0, 180), found ", degrees);
+}
+
 Result<std::pair<int, int>> parse_size(const std::string& text) {
   int w = 0, h = 0;
   char x = 0, extra = 0;

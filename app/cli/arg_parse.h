@@ -1,15 +1,23 @@
 #pragma once
-// Option values shared by several subcommands: "a,b,c" number lists and "WxH" sizes.
+// Option values shared by several subcommands: "a,b,c" number lists, colours, directions, "WxH"
+// sizes and fields of view; every error names the option and what was expected.
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "cine/result.h"
+#include "cine/scene.h"
 
 namespace cine::cli {
 
 // "a,b,c" -> exactly n finite numbers, or an error naming the option.
 Result<std::vector<float>> parse_numbers(const std::string& option, const std::string& text, size_t n);
+// "r,g,b" with every component in [0, 1].
+Result<Vec3f> parse_colour(const std::string& option, const std::string& text);
+// "x,y,z", not the zero vector (an up direction).
+Result<Vec3f> parse_direction(const std::string& option, const std::string& text);
+// Degrees in (0, 180).
+Status check_fov(const std::string& option, float degrees);
 // "WxH" with 1 <= W, H <= 16384, or an error naming --size.
 Result<std::pair<int, int>> parse_size(const std::string& text);
 

@@ -8,6 +8,7 @@
 #include "cine/recon/dataset_views.h"
 #include "cine/recon/evaluate.h"
 #include "cine/splat_io.h"
+#include "arg_parse.h"
 #include "command.h"
 
 namespace {
@@ -26,12 +27,9 @@ void run(const Options& o) {
   dopt.split = o.split;
   dopt.downscale = o.downscale;
   if (!o.background.empty()) {
-    std::istringstream in(o.background);
-    char a = 0, b = 0;
-    float x, y, z;
-    if (!(in >> x >> a >> y >> b >> z) || a != ',' || b != ',')
-      return cine::cli::report_error("--background: expected r,g,b, found '" + o.background + "'");
-    dopt.background = cine::Vec3f(x, y, z);
+    auto background = cine::cli::parse_colour("--background", o.background);
+    if (!background) return cine::cli::report_error(background.message());
+    dopt.background = *background;
   }
   auto ds = cine::load_dataset(o.dataset, dopt);
   if (!ds) return cine::cli::report_error(ds.message());

@@ -40,22 +40,20 @@ void run_orbit(const OrbitArgs& args) {
   using cine::cli::report_error;
   if (args.frames < 1 || args.frames > 100000) return report_error("--frames: expected 1..100000, found " + std::to_string(args.frames));
   if (!(args.fps > 0 && args.fps <= 1000)) return report_error("--fps: expected (0, 1000], found " + std::to_string(args.fps));
-  if (!(args.fov > 0.f && args.fov < 180.f)) return report_error("--fov: expected degrees in (0, 180), found " + std::to_string(args.fov));
+  if (auto st = cine::cli::check_fov("--fov", args.fov); !st) return report_error(st.message());
   auto size = cine::cli::parse_size(args.size);
   if (!size) return report_error(size.message());
-  auto bg = cine::cli::parse_numbers("--background", args.background, 3);
-  if (!bg) return report_error(bg.message());
-  auto up = cine::cli::parse_numbers("--up", args.up, 3);
-  if (!up) return report_error(up.message());
-  const Eigen::Vector3f upv((*up)[0], (*up)[1], (*up)[2]);
-  if (upv.norm() < 1e-9f) return report_error("--up: the up vector is zero");
+  auto background = cine::cli::parse_colour("--background", args.background);
+  if (!background) return report_error(background.message());
+  auto upv = cine::cli::parse_direction("--up", args.up);
+  if (!upv) return report_error(upv.message());
   auto format = cine::gpu::video_format_for_path(args.out);
   if (!format) return report_error("--out: " + format.message());
   auto scene = cine::read_splat_file(args.file);
   if (!scene) return report_error(scene.message());
 
   const auto [w, h] = *size;
-  const cine::OrbitCamera orbit = cine::OrbitCamera::framing(cine::robust_bounds(*scene), w, h, args.fov, upv);
+  const cine::OrbitCamera orbit = cine::OrbitCamera::framing(cine::robust_bounds(*scene), w, h, args.fov, *upv);
   auto renderer = cine::cli::FrameRenderer::create(args.cpu);
   if (auto st = renderer->set_scene(*scene); !st) return report_error(st.message());
   cine::log::info("orbit: " + std::to_string(args.frames) + " frames of " + std::to_string(w) + "x" + std::to_string(h) +
@@ -68,9 +66,8 @@ void run_orbit(const OrbitArgs& args) {
   options.on_progress = print_progress;
   cine::gpu::VideoEncoder encoder;
   cine::Status st = encoder.open(args.out, *format, w, h, args.fps, options);
-  const Eigen::Vector3f background((*bg)[0], (*bg)[1], (*bg)[2]);
   for (int i = 0; st.ok() && i < args.frames; ++i) {
-    auto frame = renderer->render(cine::turntable_camera(orbit, i, args.frames, w, h), background);
+    auto frame = renderer->render(cine::turntable_camera(orbit, i, args.frames, w, h), *background);
     if (!frame) {
       st = frame.error();
       break;

@@ -12,6 +12,7 @@
 #include "cine/recon/dataset_views.h"
 #include "cine/recon/evaluate.h"
 #include "cine/recon/trainer.h"
+#include "arg_parse.h"
 #include "command.h"
 #include "interrupt.h"
 
@@ -20,26 +21,20 @@ namespace {
 struct Options {
   std::string dataset, out, loss = "l2", background, resume, checkpoint, eval_json;
   int iterations = 7000, downscale = 1, holdout = 8, checkpoint_every = 0, sh_degree = 3, progress_every = 100;
-  float shape_lambda = 0.f;
+  float shape_lambda = 0.f, densify_threshold = 0.f;  // 0 = the trainer's default for the loss
   size_t init_points = 0, max_gaussians = 1000000;  // init_points 0 = by image size
   uint64_t seed = 1;
 };
-
-bool parse_rgb(const std::string& s, cine::Vec3f& out) {
-  std::istringstream in(s);
-  char c1 = 0, c2 = 0;
-  float r, g, b;
-  if (!(in >> r >> c1 >> g >> c2 >> b) || c1 != ',' || c2 != ',') return false;
-  out = cine::Vec3f(r, g, b);
-  return true;
-}
 
 void run(const Options& o) {
   namespace r = cine::recon;
   cine::DatasetOptions dopt;
   dopt.downscale = o.downscale;
-  if (!o.background.empty() && !parse_rgb(o.background, dopt.background))
-    return cine::cli::report_error("--background: expected r,g,b in [0,1], found '" + o.background + "'");
+  if (!o.background.empty()) {
+    auto background = cine::cli::parse_colour("--background", o.background);
+    if (!background) return cine::cli::report_error(background.message());
+    dopt.background = *background;
+  }
   if (o.loss != "l2" && o.loss != "l1ssim") return cine::cli::report_error("--loss: expected l2 or l1ssim, found '" + o.loss + "'");
   auto ds = cine::load_dataset(o.dataset, dopt);
   if (!ds) return cine::cli::report_error(ds.message());
@@ -63,6 +58,7 @@ void run(const Options& o) {
   c.sh_degree = o.sh_degree;
   c.seed = o.seed;
   c.densify.max_gaussians = o.max_gaussians;
+  c.densify_grad_threshold = o.densify_threshold;
   const int width = train_views->front().camera.width;
   const size_t init_points = o.init_points > 0 ? o.init_points : width <= 200 ? 10000 : width <= 400 ? 20000 : 50000;
   r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train_views, init_points, o.seed), *train_views, c);
@@ -91,9 +87,10 @@ void run(const Options& o) {
   if (auto s = cine::write_splat_ply(o.out, r::exported_scene(t)); !s) return cine::cli::report_error(s.message());
   if (interrupted) {
     if (auto s = r::save_checkpoint(lo.checkpoint_path, t); !s) return cine::cli::report_error(s.message());
-    std::snprintf(msg, sizeof msg, "interrupted at iteration %d: saved %s and checkpoint %s", t.iteration, o.out.c_str(),
-                  lo.checkpoint_path.string().c_str());
+    std::snprintf(msg, sizeof msg, "interrupted at iteration %d: saved %s and checkpoint %s (continue with --resume)",
+                  t.iteration, o.out.c_str(), lo.checkpoint_path.string().c_str());
     cine::log::info(msg);
+    return cine::cli::set_exit_code(130);  // as a shell reports Ctrl-C; no evaluation of a partial run
   }
   if (!trained) return cine::cli::report_error(trained.message());
   if (!test_views->empty()) {
@@ -124,6 +121,9 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--checkpoint", o->checkpoint, "Checkpoint path (default OUT.ckpt)");
   cmd->add_option("--eval-json", o->eval_json, "Held-out evaluation JSON (default OUT.eval.json)");
   cmd->add_option("--init-points", o->init_points, "Random initial points when the dataset has no sparse points (default: 10k up to 200 px wide, 20k up to 400, else 50k)");
+  cmd->add_option("--densify-threshold", o->densify_threshold,
+                  "Mean view-space gradient above which a Gaussian is cloned or split (default: 2e-5 for l2, 2e-4 for l1ssim)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-gaussians", o->max_gaussians, "Cap on the number of Gaussians");
   cmd->add_option("--sh-degree", o->sh_degree, "Final SH degree 0..3")->check(CLI::Range(0, 3));
   cmd->add_option("--seed", o->seed, "Random seed (initialisation, view order, splits)");

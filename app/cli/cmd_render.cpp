@@ -53,10 +53,8 @@ void run_render(const RenderArgs& args) {
   using cine::cli::report_error;
   auto scene = cine::read_splat_file(args.file);
   if (!scene) return report_error(scene.message());
-  auto bg = parse_numbers("--background", args.background, 3);
-  if (!bg) return report_error(bg.message());
-  for (float c : *bg)
-    if (c < 0.f || c > 1.f) return report_error("--background: components must be in [0, 1], found '" + args.background + "'");
+  auto background = cine::cli::parse_colour("--background", args.background);
+  if (!background) return report_error(background.message());
 
   std::optional<std::pair<int, int>> size;
   if (!args.size.empty()) {
@@ -74,9 +72,7 @@ void run_render(const RenderArgs& args) {
     camera = *cam;
   } else {
     const auto [w, h] = size.value_or(std::pair{800, 800});
-    if (!(args.fov > 0.f && args.fov < 180.f)) return report_error("--fov: expected degrees in (0, 180), found " + std::to_string(args.fov));
-    auto up = parse_numbers("--up", args.up, 3);
-    if (!up) return report_error(up.message());
+    if (auto st = cine::cli::check_fov("--fov", args.fov); !st) return report_error(st.message());
     if (!args.look_at.empty()) {
       auto v = parse_numbers("--look-at", args.look_at, 9);
       if (!v) return report_error(v.message());
@@ -85,19 +81,18 @@ void run_render(const RenderArgs& args) {
       if (upv.norm() < 1e-9f) return report_error("--look-at: the up vector is zero");
       camera = cine::Camera::look_at(eye, target, upv, args.fov, w, h);
     } else {
-      const Eigen::Vector3f upv((*up)[0], (*up)[1], (*up)[2]);
-      if (upv.norm() < 1e-9f) return report_error("--up: the up vector is zero");
-      camera = cine::three_quarter_view(cine::robust_bounds(*scene), w, h, args.fov, upv);
+      auto upv = cine::cli::parse_direction("--up", args.up);
+      if (!upv) return report_error(upv.message());
+      camera = cine::three_quarter_view(cine::robust_bounds(*scene), w, h, args.fov, *upv);
     }
   }
 
-  const Eigen::Vector3f background((*bg)[0], (*bg)[1], (*bg)[2]);
   const auto t0 = std::chrono::steady_clock::now();
   if (!args.depth_out.empty()) {
     // Expected depth is computed by the CPU reference only.
     if (!args.cpu) cine::log::info("--depth: using the CPU reference renderer (the GPU renderer has no depth output)");
     cine::RenderOptions options;
-    options.background = background;
+    options.background = *background;
     const cine::RenderResult result = cine::render_cpu(*scene, camera, options);
     if (auto st = cine::write_png(args.out, result.color); !st) return report_error("--out: " + st.message());
     if (!args.alpha_out.empty())
@@ -111,7 +106,7 @@ void run_render(const RenderArgs& args) {
   }
   auto renderer = cine::cli::FrameRenderer::create(args.cpu);
   if (auto st = renderer->set_scene(*scene); !st) return report_error(st.message());
-  auto frame = renderer->render(camera, background);
+  auto frame = renderer->render(camera, *background);
   if (!frame) return report_error(frame.message());
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (auto st = cine::write_png(args.out, frame->color); !st) return report_error("--out: " + st.message());

@@ -149,11 +149,28 @@ TEST(ReconTrain, ResumeFromCheckpointEqualsUninterruptedRun) {
   EXPECT_TRUE(same_bits(resumed.adam.v.log_scales, straight.adam.v.log_scales));
 
   // A damaged checkpoint is refused with the file and byte offset named, leaving the trainer as it was.
-  std::ofstream(dir / "bad.bin", std::ios::binary) << "CINECKPT\x01\x00\x00\x00garbage";
+  std::ofstream(dir / "bad.bin", std::ios::binary) << "CINECKPT\x02\x00\x00\x00garbage";
   const auto bad = r::load_checkpoint(dir / "bad.bin", resumed);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.message().find("bad.bin: byte"), std::string::npos) << bad.message();
   EXPECT_EQ(resumed.iteration, 50);
+
+  // Other training options would silently give another result: refused, naming each option.
+  r::TrainConfig other = c;
+  other.loss = r::PhotoLoss::l1_ssim;
+  other.seed = 9;
+  r::Trainer mismatched = r::make_trainer(init, views, other);
+  const auto refused = r::load_checkpoint(dir / "ckpt.bin", mismatched);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("loss: checkpoint l2, this run l1ssim"), std::string::npos) << refused.message();
+  EXPECT_NE(refused.message().find("seed: checkpoint " + std::to_string(c.seed) + ", this run 9"), std::string::npos) << refused.message();
+  EXPECT_EQ(mismatched.iteration, 0);
+  // A longer run is allowed (with a warning): the schedule then follows the new count.
+  r::TrainConfig longer = c;
+  longer.iterations = 80;
+  r::Trainer extended = r::make_trainer(init, views, longer);
+  ASSERT_TRUE(r::load_checkpoint(dir / "ckpt.bin", extended).ok());
+  EXPECT_EQ(extended.iteration, 23);
 }
 
 TEST(ReconDensify, CloneSplitPruneCounts) {

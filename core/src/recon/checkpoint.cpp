@@ -3,16 +3,40 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <sstream>
+#include <vector>
 #include <string>
 
 #include "cine/atomic_file.h"
+#include "cine/log.h"
 #include "cine/recon/trainer.h"
 
 namespace cine::recon {
 namespace {
 
 constexpr char kMagic[8] = {'C', 'I', 'N', 'E', 'C', 'K', 'P', 'T'};
-constexpr uint32_t kVersion = 1;
+// Version 2 added the training options (describe_options) after the version.
+constexpr uint32_t kVersion = 2;
+
+// The option lines that differ between a checkpoint and this run, as "name: checkpoint X, this run Y".
+std::vector<std::string> option_differences(const std::string& saved, const std::string& current) {
+  auto parse = [](const std::string& text) {
+    std::map<std::string, std::string> m;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+      if (const size_t eq = line.find('='); eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 1);
+    return m;
+  };
+  const auto a = parse(saved), b = parse(current);
+  std::vector<std::string> out;
+  for (const auto& [name, value] : b) {
+    const auto it = a.find(name);
+    const std::string old = it == a.end() ? "(absent)" : it->second;
+    if (old != value) out.push_back(name + ": checkpoint " + old + ", this run " + value);
+  }
+  return out;
+}
 
 template <class T>
 void put(std::string& out, const T& v) {
@@ -63,6 +87,9 @@ Status save_checkpoint(const std::filesystem::path& path, const Trainer& t) {
   std::string out;
   out.append(kMagic, 8);
   put(out, kVersion);
+  const std::string options = describe_options(t.config);
+  put(out, uint64_t(options.size()));
+  out += options;
   put(out, int32_t(t.iteration));
   put(out, uint64_t(t.rng.state()));
   put(out, t.extent);
@@ -89,6 +116,24 @@ Status load_checkpoint(const std::filesystem::path& path, Trainer& t) {
   uint32_t version = 0;
   if (Status s = r.get(version, "version"); !s) return s;
   if (version != kVersion) return fail(path.string(), ": byte 8: expected version ", kVersion, ", found ", version);
+  uint64_t options_size = 0;
+  if (Status s = r.get(options_size, "training options size"); !s) return s;
+  if (options_size > data.size() - r.pos)
+    return fail(path.string(), ": byte ", r.pos - 8, ": training options size ", options_size, " exceeds the file");
+  const std::string saved_options = data.substr(r.pos, options_size);
+  r.pos += options_size;
+  // A resume must train as the interrupted run would have; only a longer or shorter run is allowed
+  // (its schedule then differs from the original's, which the warning says).
+  std::vector<std::string> differ = option_differences(saved_options, describe_options(t.config));
+  std::string iterations_note;
+  std::erase_if(differ, [&](const std::string& d) { return d.rfind("iterations:", 0) == 0 && (iterations_note = d, true); });
+  if (!differ.empty()) {
+    std::string list;
+    for (const auto& d : differ) list += (list.empty() ? "" : "; ") + d;
+    return fail(path.string(), ": made with other training options (", list, "); resume with the options it was made with");
+  }
+  if (!iterations_note.empty())
+    log::warning(path.string() + ": " + iterations_note + "; the schedule follows the new count, so the result differs from an uninterrupted run of either length");
   int32_t iteration = 0, degree = 0;
   uint64_t rng_state = 0, order_pos = 0, n = 0;
   int64_t step = 0;

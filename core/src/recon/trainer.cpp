@@ -11,6 +11,30 @@
 
 namespace cine::recon {
 
+std::string describe_options(const TrainConfig& c) {
+  std::string out;
+  char line[96];
+  auto put = [&](const char* name, double v) {
+    std::snprintf(line, sizeof line, "%s=%.9g\n", name, v);
+    out += line;
+  };
+  put("iterations", c.iterations);
+  put("background.r", c.background.x()), put("background.g", c.background.y()), put("background.b", c.background.z());
+  out += c.loss == PhotoLoss::l2 ? "loss=l2\n" : "loss=l1ssim\n";
+  put("ssim_weight", c.ssim_weight), put("shape_lambda", c.shape_lambda);
+  put("sh_degree", c.sh_degree), put("sh_interval", c.sh_interval);
+  put("lr.position", c.lr.position), put("lr.sh_dc", c.lr.sh_dc), put("lr.sh_rest", c.lr.sh_rest);
+  put("lr.opacity", c.lr.opacity), put("lr.scaling", c.lr.scaling), put("lr.rotation", c.lr.rotation);
+  put("position_lr_final", c.position_lr_final);
+  put("densify_from", c.densify_from), put("densify_until", c.densify_until), put("densify_interval", c.densify_interval);
+  put("opacity_reset_interval", c.opacity_reset_interval), put("densify_grad_threshold", c.densify_grad_threshold);
+  put("percent_dense", c.densify.percent_dense), put("min_opacity", c.densify.min_opacity);
+  put("max_screen_size", c.densify.max_screen_size), put("max_world_scale", c.densify.max_world_scale);
+  put("max_gaussians", double(c.densify.max_gaussians)), put("extent", c.extent);
+  put("coarse_factor", c.coarse_factor), put("coarse_fraction", c.coarse_fraction), put("seed", double(c.seed));
+  return out;
+}
+
 Schedule resolve_schedule(const TrainConfig& c) {
   const int it = std::max(1, c.iterations);
   Schedule s;

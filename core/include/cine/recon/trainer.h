@@ -59,6 +59,10 @@ struct TrainConfig {
   uint64_t seed = 1;
 };
 
+// "name=value" lines of every option that shapes the training trajectory (checkpoints store them so
+// that a resume with other options is refused instead of silently giving another result).
+std::string describe_options(const TrainConfig& config);
+
 // The schedule a config resolves to for its iteration count.
 struct Schedule {
   int sh_interval, densify_from, densify_until, densify_interval, opacity_reset_interval;
