@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "cine/parallel.h"
 
@@ -37,6 +38,7 @@ Result<SkinningWeights> skinning_weights(const SplatScene& rest, const PhysicsMo
 
   SkinningWeights w;
   w.gaussian_count = n;
+  w.cluster_count = K;
   w.cluster.resize(n * kN);
   w.weight.resize(n * kN);
   const Graph& g = model.graph;
@@ -81,6 +83,7 @@ Result<SkinningWeights> skinning_weights(const SplatScene& rest, const PhysicsMo
 SkinningWeights gathered(const SkinningWeights& w, const std::vector<uint32_t>& source) {
   SkinningWeights out;
   out.gaussian_count = source.size();
+  out.cluster_count = w.cluster_count;
   out.cluster.resize(source.size() * kN);
   out.weight.resize(source.size() * kN);
   for (size_t j = 0; j < source.size(); ++j)
@@ -91,27 +94,52 @@ SkinningWeights gathered(const SkinningWeights& w, const std::vector<uint32_t>& 
   return out;
 }
 
+namespace {
+// Four floats in one SSE/NEON register (GCC/Clang vector extension, as in apply.cpp).
+typedef float v4 __attribute__((vector_size(16)));
+inline v4 load4(const float* p) {
+  v4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline float sum4(v4 v) { return ((v[0] + v[1]) + v[2]) + v[3]; }
+
+// One cluster's pose re-laid once per call for the blend: the columns of D, t, and the quaternion
+// (lane 3 of the columns and t is 0).
+struct alignas(16) BlendPose {
+  v4 c0, c1, c2, t, q;
+};
+BlendPose blend_pose(const ClusterPose& P) {
+  return {v4{P.d[0], P.d[3], P.d[6], 0}, v4{P.d[1], P.d[4], P.d[7], 0}, v4{P.d[2], P.d[5], P.d[8], 0},
+          v4{P.t[0], P.t[1], P.t[2], 0}, load4(P.q)};
+}
+}  // namespace
+
 void apply_skinned_poses(size_t n, const float* rest_positions, const float* rest_rotations, const SkinningWeights& w,
                          const ClusterPose* poses, float* out_positions, float* out_rotations) {
   if (n == 0) return;
+  std::vector<BlendPose> table(w.cluster_count);
+  for (size_t k = 0; k < w.cluster_count; ++k) table[k] = blend_pose(poses[k]);
+  const BlendPose* T = table.data();
   const int32_t* cl = w.cluster.data();
   const float* wt = w.weight.data();
   parallel_for(n, 16384, [=](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
       const float x = rest_positions[3 * i], y = rest_positions[3 * i + 1], z = rest_positions[3 * i + 2];
-      const float* qo = poses[cl[i * kN]].q;
-      float m[3] = {0, 0, 0}, q[4] = {0, 0, 0, 0};
-      for (int s = 0; s < kN; ++s) {
-        const float ws = wt[i * kN + size_t(s)];
-        const ClusterPose& P = poses[cl[i * kN + size_t(s)]];
-        for (int r = 0; r < 3; ++r) m[r] += ws * (((P.d[3 * r] * x + P.d[3 * r + 1] * y) + P.d[3 * r + 2] * z) + P.t[r]);
-        const float dot = P.q[0] * qo[0] + P.q[1] * qo[1] + P.q[2] * qo[2] + P.q[3] * qo[3];
-        const float sw = dot < 0 ? -ws : ws;
-        for (int a = 0; a < 4; ++a) q[a] += sw * P.q[a];
+      const int32_t* ci = cl + i * kN;
+      const float* wi = wt + i * kN;
+      // The own cluster first: it sets the hemisphere, so it needs no sign test.
+      const BlendPose& O = T[ci[0]];
+      const v4 qo = O.q;
+      v4 m = wi[0] * (((O.c0 * x + O.c1 * y) + O.c2 * z) + O.t), q = wi[0] * qo;
+      for (int s = 1; s < kN; ++s) {
+        const float ws = wi[s];
+        const BlendPose& P = T[ci[s]];
+        m += ws * (((P.c0 * x + P.c1 * y) + P.c2 * z) + P.t);
+        q += (sum4(P.q * qo) < 0 ? -ws : ws) * P.q;
       }
       // Divide (not multiply by the reciprocal) so that a single unit quaternion stays bit for bit.
-      const float norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-      for (int a = 0; a < 4; ++a) q[a] /= norm;
+      q /= std::sqrt(sum4(q * q));
       out_positions[3 * i] = x + m[0];
       out_positions[3 * i + 1] = y + m[1];
       out_positions[3 * i + 2] = z + m[2];

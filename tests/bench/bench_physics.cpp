@@ -2,7 +2,9 @@
 // plants (~1M); a 48-frame loop (forward + backward) on ~1k clusters per integrator; the
 // per-Gaussian pose update's GB/s against this machine's copy bandwidth measured in the same run;
 // a field touching ~10% of the scene vs a global one; accuracy of the clustered simulation against
-// the per-Gaussian one at small dt (the trusted reference); the orientation-restoring choice.
+// the per-Gaussian one at small dt (the trusted reference); the orientation-restoring choice;
+// the local kNN cluster graph vs the global all-pairs one; skinned (blend of neighbouring cluster
+// transforms) vs rigid posing, error and cost.
 // Prints medians and ratios, writes JSON to --json. Usage: bench_physics [--json out.json] [--runs N]
 #include <algorithm>
 #include <chrono>
@@ -18,10 +20,12 @@
 #include "cine/apply.h"
 #include "cine/cluster_order.h"
 #include "cine/demo_scene.h"
+#include "cine/graph.h"
 #include "cine/loop.h"
 #include "cine/mass.h"
 #include "cine/parallel.h"
 #include "cine/sim.h"
+#include "cine/skinning.h"
 #include "test_support.h"
 
 namespace {
@@ -83,25 +87,51 @@ Build time_build(const cine::SplatScene& scene, const cine::ModelInputs& in) {
 
 double median(std::vector<double> v) { return cine::test::median(std::move(v)); }
 
-// RMS over Gaussians and frames of the distance between two posed trajectories, and the RMS
-// displacement of the reference from rest.
-std::pair<double, double> rms_error(const cine::SplatScene& scene, const cine::PhysicsModel& ma,
-                                    const cine::LoopTrajectory& a, const cine::PhysicsModel& mb,
-                                    const cine::LoopTrajectory& b) {
+// How a trajectory's poses move the scene's Gaussians: rigidly with their cluster, or skinned
+// (blend of neighbouring cluster transforms, cine/skinning.h) when `skin` is set.
+struct Posing {
+  const cine::PhysicsModel* model = nullptr;
+  const cine::SkinningWeights* skin = nullptr;
+};
+void pose_scene(const cine::SplatScene& scene, const Posing& how, const std::vector<cine::ClusterPose>& poses, float* p, float* q) {
+  if (how.skin) cine::apply_skinned_poses(scene.size(), scene.positions.data(), scene.rotations.data(), *how.skin, poses.data(), p, q);
+  else cine::apply_cluster_poses(scene.size(), scene.positions.data(), scene.rotations.data(), how.model->clustering.label.data(), poses.data(), p, q);
+}
+
+// Trajectory a against the reference b, RMS over frames: the distance of every Gaussian
+// (`position`, with the reference's RMS displacement from rest `displacement`), and the error of
+// the vector between the two ends of every Gaussian-level neighbour pair (`local`, with the
+// reference's RMS change of those vectors `local_motion`): the local deformation, where rigid
+// clusters put their seams and skinning should help.
+struct Errors {
+  double position = 0, displacement = 0, local = 0, local_motion = 0;
+};
+Errors rms_error(const cine::SplatScene& scene, const cine::Graph& pairs, const Posing& how_a, const cine::LoopTrajectory& a,
+                 const Posing& how_b, const cine::LoopTrajectory& b) {
   const size_t n = scene.size();
   std::vector<float> pa(3 * n), pb(3 * n), qa(4 * n), qb(4 * n);
-  double err = 0, disp = 0;
-  size_t count = 0;
+  Errors e;
+  size_t count = 0, pair_count = 0;
+  const float* r = scene.positions.data();
   for (size_t f = 0; f < a.poses.size(); ++f) {
-    cine::apply_cluster_poses(n, scene.positions.data(), scene.rotations.data(), ma.clustering.label.data(), a.poses[f].data(), pa.data(), qa.data());
-    cine::apply_cluster_poses(n, scene.positions.data(), scene.rotations.data(), mb.clustering.label.data(), b.poses[f].data(), pb.data(), qb.data());
+    pose_scene(scene, how_a, a.poses[f], pa.data(), qa.data());
+    pose_scene(scene, how_b, b.poses[f], pb.data(), qb.data());
     for (size_t i = 0; i < 3 * n; ++i) {
-      err += double(pa[i] - pb[i]) * double(pa[i] - pb[i]);
-      disp += double(pb[i] - scene.positions[i]) * double(pb[i] - scene.positions[i]);
+      e.position += double(pa[i] - pb[i]) * double(pa[i] - pb[i]);
+      e.displacement += double(pb[i] - r[i]) * double(pb[i] - r[i]);
     }
-    count += n;
+    for (const cine::GraphEdge& g : pairs.edges)
+      for (int c = 0; c < 3; ++c) {
+        const size_t i = 3 * g.a + size_t(c), j = 3 * g.b + size_t(c);
+        const double da = double(pa[i]) - pa[j], db = double(pb[i]) - pb[j], d0 = double(r[i]) - r[j];
+        e.local += (da - db) * (da - db);
+        e.local_motion += (db - d0) * (db - d0);
+      }
+    count += n, pair_count += pairs.edges.size();
   }
-  return {std::sqrt(err / double(count)), std::sqrt(disp / double(count))};
+  e.position = std::sqrt(e.position / double(count)), e.displacement = std::sqrt(e.displacement / double(count));
+  e.local = std::sqrt(e.local / double(pair_count)), e.local_motion = std::sqrt(e.local_motion / double(pair_count));
+  return e;
 }
 
 }  // namespace
@@ -226,6 +256,68 @@ int main(int argc, char** argv) {
     }
   }
 
+  // ---- local (kNN) vs global (all-pairs) cluster graph on the plant ---------------------------
+  {
+    for (auto mode : {cine::GraphMode::knn, cine::GraphMode::global}) {
+      auto in = plant_inputs(voxel);
+      in.graph.mode = mode;
+      std::vector<double> tb, tl;
+      cine::Result<cine::PhysicsModel> model = cine::fail("not built");
+      for (int r = 0; r < runs; ++r) {
+        auto s = Clock::now();
+        model = cine::build_physics_model(plant, in);
+        tb.push_back(seconds_since(s));
+      }
+      bool ok = true;
+      for (int r = 0; r < runs; ++r) {
+        auto s = Clock::now();
+        auto loop = cine::simulate_loop(*model, {48, 24.0, cine::LoopMode::blend});
+        tl.push_back(seconds_since(s));
+        ok = ok && bool(loop);
+      }
+      const char* name = mode == cine::GraphMode::knn ? "knn" : "global";
+      std::printf("cluster graph %-6s (plant, %zu clusters): %7zu edges, model build median %.3f s, 48-frame loop median %.4f s%s\n", name,
+                  model->cluster_count(), model->graph.edges.size(), median(tb), median(tl), ok ? "" : " FAILED");
+      out["graph_mode"][name] = {{"clusters", model->cluster_count()}, {"edges", model->graph.edges.size()},
+                                 {"build_median_s", median(tb)}, {"loop48_median_s", median(tl)}, {"ok", ok}};
+    }
+  }
+
+  // ---- skinned vs rigid pose update on the plant (97k Gaussians) -------------------------------
+  {
+    const auto model = *cine::build_physics_model(plant, plant_inputs(voxel));
+    const auto traj = *cine::simulate_loop(model, {48, 24.0, cine::LoopMode::blend});
+    const auto& poses = traj.poses[24];  // mid-loop: the largest motion
+    auto tw = Clock::now();
+    const auto weights = *cine::skinning_weights(plant, model);
+    const double weights_s = seconds_since(tw);
+    // Both in playback (cluster) order, as playback would run them.
+    const cine::ClusterOrder order = cine::order_by_cluster(model.clustering.label, model.cluster_count());
+    const cine::SplatScene playback = cine::gathered(plant, order.source);
+    const cine::SkinningWeights playback_weights = cine::gathered(weights, order.source);
+    const size_t n = plant.size();
+    size_t blended = 0;
+    for (size_t i = 0; i < n; ++i) blended += weights.weight[i * cine::kSkinningInfluences] < 1.0f;
+    std::vector<float> op(3 * n), oq(4 * n);
+    std::vector<double> trigid, tskin, ratios;
+    for (int r = 0; r < 4 * runs + 1; ++r) {
+      auto t = Clock::now();
+      cine::apply_cluster_poses(n, playback.positions.data(), playback.rotations.data(), order.cluster_of.data(), poses.data(), op.data(), oq.data());
+      const double a = seconds_since(t);
+      t = Clock::now();
+      cine::apply_skinned_poses(n, playback.positions.data(), playback.rotations.data(), playback_weights, poses.data(), op.data(), oq.data());
+      const double b = seconds_since(t);
+      if (r == 0) continue;  // first run: page faults of the outputs
+      trigid.push_back(a), tskin.push_back(b), ratios.push_back(b / a);
+    }
+    const double ns_rigid = 1e9 * median(trigid) / double(n), ns_skin = 1e9 * median(tskin) / double(n);
+    std::printf("pose update, plant %zu Gaussians (%.1f%% blend more than one cluster; weights built in %.3f s): rigid %.2f ns/Gaussian, "
+                "skinned (%d influences) %.2f ns/Gaussian: %.1fx the rigid cost (median of per-repetition ratios)\n",
+                n, 100.0 * double(blended) / double(n), weights_s, ns_rigid, cine::kSkinningInfluences, ns_skin, median(ratios));
+    out["skinning_cost"] = {{"gaussians", n}, {"blended_fraction", double(blended) / double(n)}, {"weights_s", weights_s},
+                            {"rigid_ns_per_gaussian", ns_rigid}, {"skinned_ns_per_gaussian", ns_skin}, {"ratio", median(ratios)}};
+  }
+
   // ---- a field reaching ~10% of the scene -----------------------------------------------------
   {
     auto in = plant_inputs(voxel);
@@ -265,8 +357,10 @@ int main(int argc, char** argv) {
       sub.opacity_logits.push_back(plant.opacity_logits[i]);
       sub.sh.insert(sub.sh.end(), &plant.sh[3 * i], &plant.sh[3 * i + 3]);
     }
-    auto make = [&](bool per_gaussian, int substeps, cine::ForceSampling sampling, bool restore) {
+    auto make = [&](bool per_gaussian, int substeps, cine::ForceSampling sampling, bool restore,
+                    cine::GraphMode graph = cine::GraphMode::knn) {
       auto in = plant_inputs(voxel);
+      in.graph.mode = graph;
       in.per_gaussian = per_gaussian;
       in.physics.steps_per_frame = substeps;
       in.physics.sampling = sampling;
@@ -278,25 +372,52 @@ int main(int argc, char** argv) {
     const auto ref_model = make(true, 10, cine::ForceSampling::per_gaussian, true);
     const auto ref = *cine::simulate_loop(ref_model, lp);
     const double ref_s = seconds_since(t0);
-    struct Case { const char* name; bool per_g; int sub; cine::ForceSampling samp; bool restore; };
+    struct Case { const char* name; bool per_g; int sub; cine::ForceSampling samp; bool restore; cine::GraphMode graph = cine::GraphMode::knn; };
     const Case cases[] = {
         {"clustered, dt=0.1, sigma-point forces (default)", false, 1, cine::ForceSampling::sigma_points, true},
         {"clustered, dt=0.1, per-Gaussian forces", false, 1, cine::ForceSampling::per_gaussian, true},
         {"clustered, dt=0.01, per-Gaussian forces", false, 10, cine::ForceSampling::per_gaussian, true},
         {"per-Gaussian, dt=0.1", true, 1, cine::ForceSampling::per_gaussian, true},
         {"clustered, dt=0.1, no orientation restore", false, 1, cine::ForceSampling::sigma_points, false},
+        {"clustered, dt=0.1, global (all-pairs) cluster graph", false, 1, cine::ForceSampling::sigma_points, true, cine::GraphMode::global},
     };
-    std::printf("accuracy vs per-Gaussian reference (%zu Gaussians, dt = 0.01, %.2f s): RMS position error over 48 forward frames\n", sub.size(), ref_s);
+    // Neighbour pairs for the local error: the Gaussian-level kNN graph (positions only).
+    const cine::Graph pairs = cine::gaussian_graph(sub, 8, 0.0, voxel);
+    std::printf("accuracy vs per-Gaussian reference (%zu Gaussians, dt = 0.01, %.2f s): RMS position error over 48 forward frames;\n"
+                "  local: RMS error of the vectors between %zu neighbour pairs (%% of the reference's RMS change of them)\n",
+                sub.size(), ref_s, pairs.edges.size());
+    auto report = [&](const char* name, const cine::PhysicsModel& m, const Errors& e, double s) {
+      std::printf("  %-52s %5zu clusters: RMS error %.3e (%.1f%% of the reference's RMS displacement %.3e), local %.1f%%", name,
+                  m.cluster_count(), e.position, 100 * e.position / e.displacement, e.displacement, 100 * e.local / e.local_motion);
+      if (s > 0) std::printf(", %.4f s (%.0fx faster)", s, ref_s / s);
+      std::printf("\n");
+      out["accuracy"].push_back({{"case", name}, {"clusters", m.cluster_count()}, {"edges", m.graph.edges.size()}, {"rms_error", e.position},
+                                 {"reference_rms_displacement", e.displacement}, {"local_rms_error", e.local},
+                                 {"reference_local_rms_motion", e.local_motion}, {"seconds", s}, {"speedup", s > 0 ? ref_s / s : 0.0}});
+    };
     for (const Case& c : cases) {
-      const auto m = make(c.per_g, c.sub, c.samp, c.restore);
+      const auto m = make(c.per_g, c.sub, c.samp, c.restore, c.graph);
       auto t = Clock::now();
       const auto traj = *cine::simulate_loop(m, lp);
       const double s = seconds_since(t);
-      const auto [err, disp] = rms_error(sub, m, traj, ref_model, ref);
-      std::printf("  %-48s %5zu clusters: RMS error %.3e (%.1f%% of the reference's RMS displacement %.3e), %.4f s (%.0fx faster)\n",
-                  c.name, m.cluster_count(), err, 100 * err / disp, disp, s, ref_s / s);
-      out["accuracy"].push_back({{"case", c.name}, {"clusters", m.cluster_count()}, {"rms_error", err}, {"reference_rms_displacement", disp},
-                                 {"seconds", s}, {"speedup", ref_s / s}});
+      const Errors e = rms_error(sub, pairs, {&m}, traj, {&ref_model}, ref);
+      report(c.name, m, e, s);
+    }
+    // delta_i of eq. 15 the other way: the default clustered trajectory, each Gaussian posed by the
+    // blend of its own and its neighbouring clusters' transforms (cine/skinning.h) instead of its
+    // own cluster's alone, at four kernel widths (in voxels; 0.25 is SkinningParams' default).
+    {
+      const auto m = make(false, 1, cine::ForceSampling::sigma_points, true);
+      const auto traj = *cine::simulate_loop(m, lp);
+      for (double sigma : {0.15, 0.25, 0.5, 1.0}) {
+        cine::SkinningParams sp;
+        sp.sigma_voxels = sigma;
+        const auto w = *cine::skinning_weights(sub, m, sp);
+        char name[96];
+        std::snprintf(name, sizeof name, "clustered + skinning, sigma = %.2f voxel", sigma);
+        report(name, m, rms_error(sub, pairs, {&m, &w}, traj, {&ref_model}, ref), 0.0);
+        out["accuracy"].back()["sigma_voxels"] = sigma;
+      }
     }
     // The orientation choice: how far clusters turn in the loop with and without the restoring torque.
     for (bool restore : {true, false}) {

@@ -16,7 +16,7 @@
 namespace cine {
 
 struct SkinningParams {
-  double sigma_voxels = 0.5;  // kernel width sigma = sigma_voxels x the clustering's voxel size
+  double sigma_voxels = 0.25;  // kernel width sigma = sigma_voxels x the clustering's voxel size (bench: 0.25 beats 0.5, 1)
 };
 
 // A fixed number of influences per Gaussian: the own cluster first, then the neighbours with the
@@ -25,6 +25,7 @@ constexpr int kSkinningInfluences = 4;
 
 struct SkinningWeights {
   size_t gaussian_count = 0;
+  size_t cluster_count = 0;      // poses that apply_skinned_poses reads
   std::vector<int32_t> cluster;  // (n x kSkinningInfluences) cluster ids
   std::vector<float> weight;     // (n x kSkinningInfluences)
 };
@@ -45,7 +46,7 @@ SkinningWeights gathered(const SkinningWeights& w, const std::vector<uint32_t>& 
 //   p = p0 + sum_k w_k (D_k p0 + t_k)              (= sum_k w_k (p0 + D_k p0 + t_k) as the weights sum to 1,
 //                                                    written so that identity poses give p0 exactly)
 //   q = normalise(sum_k w_k s_k q_k) * q0         (s_k = +-1 puts q_k in the own cluster's hemisphere)
-// rest_positions (n x 3), rest_rotations (n x 4); writes out_positions (n x 3), out_rotations (n x 4).
+// rest_positions (n x 3), rest_rotations (n x 4), poses (w.cluster_count); writes out_positions (n x 3), out_rotations (n x 4).
 void apply_skinned_poses(size_t n, const float* rest_positions, const float* rest_rotations, const SkinningWeights& w,
                          const ClusterPose* poses, float* out_positions, float* out_rotations);
 
