@@ -38,6 +38,11 @@ Result<PhysicsRun> run_project(const std::filesystem::path& project_path, int fr
   run.model = std::move(*model);
   run.order = order_by_cluster(run.model.clustering.label, run.model.cluster_count());
   run.playback = gathered(run.scene, run.order.source);
+  if (run.project.posing.skinned) {
+    auto skin = skinning_weights(run.scene, run.model, run.project.posing.skinning);
+    if (!skin) return fail(project_path.filename().string(), ": /posing: ", skin.message());
+    run.skin = gathered(*skin, run.order.source);
+  }
   const auto t1 = std::chrono::steady_clock::now();
   run.build_s = std::chrono::duration<double>(t1 - t0).count();
   size_t influenced = 0, pinned = 0;
@@ -55,6 +60,11 @@ Result<PhysicsRun> run_project(const std::filesystem::path& project_path, int fr
 }
 
 void pose_frame(const PhysicsRun& run, int frame, SplatScene& out) {
+  if (run.project.posing.skinned) {
+    apply_skinned_poses(run.playback.size(), run.playback.positions.data(), run.playback.rotations.data(), run.skin,
+                        run.loop.poses[size_t(frame)].data(), out.positions.data(), out.rotations.data());
+    return;
+  }
   apply_cluster_poses(run.playback.size(), run.playback.positions.data(), run.playback.rotations.data(),
                       run.order.cluster_of.data(), run.loop.poses[size_t(frame)].data(), out.positions.data(),
                       out.rotations.data());

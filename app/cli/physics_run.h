@@ -9,6 +9,7 @@
 #include "cine/loop.h"
 #include "cine/project.h"
 #include "cine/scene.h"
+#include "cine/skinning.h"
 
 namespace cine::cli {
 
@@ -19,6 +20,7 @@ struct PhysicsRun {
   PhysicsModel model;   // built on `scene`
   ClusterOrder order;   // playback order: the scene regrouped by cluster (cine/cluster_order.h)
   SplatScene playback;  // the scene in that order, what renderers get
+  SkinningWeights skin; // in playback order; empty unless the project's posing is "skinned"
   LoopTrajectory loop;
   double build_s = 0, simulate_s = 0;
 };

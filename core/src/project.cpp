@@ -260,7 +260,7 @@ Result<Project> project_from_json(const json& j, const std::string& label) {
   Project p;
   Reader top(label, j, "");
   CINE_TRY(top.object_check({"format", "version", "scene", "physics", "clustering", "graph", "fields", "anchors",
-                             "pinned_clusters", "loop", "camera", "render", "export"}));
+                             "pinned_clusters", "loop", "posing", "camera", "render", "export"}));
   std::string format;
   CINE_TRY(top.string("format", format, true));
   if (format != "cinesplat-project") return top.error("/format", "expected \"cinesplat-project\"", j.at("format"));
@@ -370,6 +370,14 @@ Result<Project> project_from_json(const json& j, const std::string& label) {
     CINE_TRY(r.choice("mode", mode, {"blend", "pingpong", "forward"}));
     p.loop.mode = LoopMode(mode);
   }
+  if (top.has("posing")) {
+    Reader r(label, j.at("posing"), "/posing");
+    CINE_TRY(r.object_check({"mode", "sigma_voxels"}));
+    int mode = p.posing.skinned ? 1 : 0;
+    CINE_TRY(r.choice("mode", mode, {"rigid", "skinned"}));
+    p.posing.skinned = mode == 1;
+    CINE_TRY(r.number("sigma_voxels", p.posing.skinning.sigma_voxels, 0, 100, true));
+  }
   if (top.has("camera")) {
     Reader r(label, j.at("camera"), "/camera");
     CINE_TRY(r.object_check({"mode", "eye", "target", "up", "fov_y_deg"}));
@@ -441,6 +449,7 @@ json project_to_json(const Project& p) {
   }
   j["pinned_clusters"] = p.model.pinned_clusters;
   j["loop"] = {{"frames", p.loop.frames}, {"fps", p.loop.fps}, {"mode", loop_mode_name(p.loop.mode)}};
+  j["posing"] = {{"mode", p.posing.skinned ? "skinned" : "rigid"}, {"sigma_voxels", p.posing.skinning.sigma_voxels}};
   j["camera"] = {{"mode", p.camera.automatic ? "auto" : "look_at"}, {"eye", vecf(p.camera.eye)},
                  {"target", vecf(p.camera.target)}, {"up", vecf(p.camera.up)}, {"fov_y_deg", double(p.camera.fov_y_deg)}};
   j["render"] = {{"width", p.render.width}, {"height", p.render.height}, {"background", vecf(p.render.background)}};

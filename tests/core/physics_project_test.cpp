@@ -58,6 +58,12 @@ TEST(PhysicsProject, BadValuesNameTheJsonPathAndTheExpectation) {
   j = minimal();
   j["anchors"] = json::parse(R"([{"shape": "box", "min": [0,0,0], "max": [1,-1,1]}])");
   EXPECT_NE(error_of(j).find("/anchors/0/max: expected max >= min"), std::string::npos) << error_of(j);
+  j = minimal();
+  j["posing"] = {{"mode", "smooth"}};
+  EXPECT_EQ(error_of(j), "plant.cine.json: /posing/mode: expected one of \"rigid\", \"skinned\", found \"smooth\"");
+  j = minimal();
+  j["posing"] = {{"mode", "skinned"}, {"sigma_voxels", 0}};
+  EXPECT_NE(error_of(j).find("plant.cine.json: /posing/sigma_voxels: expected a number in (0, 100]"), std::string::npos) << error_of(j);
 }
 
 TEST(PhysicsProject, SyntaxErrorNamesTheByte) {
@@ -105,6 +111,8 @@ TEST(PhysicsProject, WriteThenReadRoundTrips) {
   p.model.anchors = {box, ball};
   p.model.pinned_clusters = {3, 5};
   p.loop = {36, 30.0, cine::LoopMode::pingpong};
+  p.posing.skinned = true;
+  p.posing.skinning.sigma_voxels = 0.4;
   p.camera.automatic = false;
   p.render.width = 640;
   p.export_settings.path = "out/loop.gif";
@@ -114,6 +122,8 @@ TEST(PhysicsProject, WriteThenReadRoundTrips) {
   ASSERT_TRUE(back) << back.message();
   EXPECT_EQ(cine::project_to_json(*back), cine::project_to_json(p));
   EXPECT_EQ(back->model.fields[3].seed, 1234567890123ull);
+  EXPECT_TRUE(back->posing.skinned);
+  EXPECT_EQ(back->posing.skinning.sigma_voxels, 0.4);
   EXPECT_EQ(back->model.fields[1].arrows.size(), 2u);
   EXPECT_EQ(cine::project_relative(dir / "p.cine.json", back->scene), dir / "scenes/plant.ply");
 }

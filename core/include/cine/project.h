@@ -11,6 +11,7 @@
 #include "cine/loop.h"
 #include "cine/result.h"
 #include "cine/sim.h"
+#include "cine/skinning.h"
 
 namespace cine {
 
@@ -32,11 +33,18 @@ struct ExportSettings {
   int crf = 18;
 };
 
+// How the simulated cluster poses move the Gaussians (docs/physics.md, choice 2).
+struct PosingSettings {
+  bool skinned = false;     // false (default): each Gaussian follows its own cluster rigidly
+  SkinningParams skinning;  // kernel width of the blend when skinned
+};
+
 struct Project {
   int version = kProjectVersion;
   std::string scene;                          // splat file, relative to the project file's folder
   ModelInputs model;                          // physics, clustering, graph, fields, anchors, pins
   LoopParams loop;
+  PosingSettings posing;
   CameraSettings camera;
   RenderSettings render;
   ExportSettings export_settings;
