@@ -4,20 +4,25 @@
 # `cinesplat-cli eval` on the held-out views. OpenSplat is fetched and built OUTSIDE the repository
 # (default /tmp/opensplat) against Debian's libtorch-dev and libopencv-dev; none of its code is
 # committed here.
-#   scripts/peer_opensplat.sh [--size 200] [--iterations 2000] [--points 10000] [--work /tmp/opensplat]
-#                             [--opensplat-args "--num-downscales 0"]
+#   scripts/peer_opensplat.sh [--size 200] [--iterations 600] [--points 10000] [--work /tmp/opensplat]
+#                             [--opensplat-args "..."] [--no-ours]
+# OpenSplat trains at full size throughout, with its 30k-iteration schedule scaled to --iterations
+# as our trainer scales 3DGS's (refine from N/20 every 100 steps, SH degree every N/30, opacity reset
+# every max(1000, N/10)); --opensplat-args replaces these flags. Then, in the same run, our trainer
+# (bench_long_recon) trains for the same wall time on the same views, and both are printed side by side.
 # OPENSPLAT_GIT, NANOFLANN_GIT, CXXOPTS_GIT override where sources are cloned from (e.g. local mirrors).
 # Prints OpenSplat's iterations/s and held-out PSNR; writes out/bench/peer_opensplat.json.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-size=200 iterations=2000 points=10000 work=/tmp/opensplat extra=""
+size=200 iterations=600 points=10000 work=/tmp/opensplat extra="" ours=1
 while (($#)); do
   case "$1" in
     --size) size="$2"; shift 2 ;;
     --iterations) iterations="$2"; shift 2 ;;
     --points) points="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
-    --opensplat-args) extra="$2"; shift 2 ;;  # e.g. "--num-downscales 0" (train at full size)
+    --opensplat-args) extra="$2"; shift 2 ;;
+    --no-ours) ours=0; shift ;;
     *) echo "peer_opensplat: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -101,6 +106,13 @@ json.dump({"camera_model": "OPENCV", "frames": frames, "ply_file_path": "points.
 PY
 
 # 4. Train on the CPU, timed; then score with our eval on the held-out views.
+if [[ -z "$extra" ]]; then
+  refine=100
+  reset=$(( (iterations / 10 > 1000 ? iterations / 10 : 1000) / refine ))
+  extra="--num-downscales 0 --warmup-length $((iterations / 20)) --refine-every $refine --reset-alpha-every $reset
+         --sh-degree-interval $((iterations / 30 > 1 ? iterations / 30 : 1)) --stop-screen-size-at $((iterations / 2))"
+fi
+echo "OpenSplat: $iterations iterations, $extra"
 rm -f "$work/opensplat_${size}.ply"  # never score a stale result
 start=$(date +%s.%N)
 "$work/build/opensplat" "$project" --cpu --keep-crs -n "$iterations" $extra -o "$work/opensplat_${size}.ply" \
@@ -119,4 +131,19 @@ j.update({"peer": "OpenSplat CPU", "wall_seconds": secs, "iterations": its, "ite
 json.dump(j, open(p, "w"), indent=2)
 print("OpenSplat CPU: %d iterations in %.1f s (%.2f it/s), held-out PSNR %.2f dB, SSIM %.4f" %
       (its, secs, its / secs, j["mean_psnr"], j["mean_ssim"]))
+PY
+
+# 5. Ours for the same wall time (its schedule sized to that time), same views and initial count.
+((ours)) || exit 0
+minutes=$(python3 -c "print($secs / 60)")
+"$root/build/bench/bench_long_recon" --size "$size" --minutes "$minutes" --init-points "$points" \
+  --eval-every "$(python3 -c "print(max(10, $secs / 6))")" --json "$root/out/bench/peer_ours.json" | tail -4
+python3 - "$root/out/bench/peer_opensplat.json" "$root/out/bench/peer_ours.json" <<'PY'
+import json, sys
+a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+print("same data, %s px, same wall time %.0f s:" % (b["width"], a["wall_seconds"]))
+print("  OpenSplat CPU  %6d iterations  %6.2f it/s  held-out PSNR %.2f dB  SSIM %.4f" %
+      (a["iterations"], a["iterations_per_second"], a["mean_psnr"], a["mean_ssim"]))
+print("  cinesplat      %6d iterations  %6.2f it/s  held-out PSNR %.2f dB  SSIM %.4f" %
+      (b["iterations"], b["iterations_per_second"], b["final_psnr"], b["final_ssim"]))
 PY

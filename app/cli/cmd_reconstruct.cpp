@@ -9,8 +9,8 @@
 #include "cine/log.h"
 #include "cine/ply.h"
 #include "cine/recon/checkpoint.h"
-#include "cine/recon/dataset_views.h"
 #include "cine/recon/evaluate.h"
+#include "cine/recon/reconstruction.h"
 #include "cine/recon/trainer.h"
 #include "arg_parse.h"
 #include "command.h"
@@ -28,48 +28,37 @@ struct Options {
 
 void run(const Options& o) {
   namespace r = cine::recon;
-  cine::DatasetOptions dopt;
-  dopt.downscale = o.downscale;
+  r::ReconstructOptions ro;
+  ro.dataset = o.dataset;
+  ro.dataset_options.downscale = o.downscale;
   if (!o.background.empty()) {
     auto background = cine::cli::parse_colour("--background", o.background);
     if (!background) return cine::cli::report_error(background.message());
-    dopt.background = *background;
+    ro.dataset_options.background = *background;
   }
   if (o.loss != "l2" && o.loss != "l1ssim") return cine::cli::report_error("--loss: expected l2 or l1ssim, found '" + o.loss + "'");
-  auto ds = cine::load_dataset(o.dataset, dopt);
-  if (!ds) return cine::cli::report_error(ds.message());
-  const r::ViewSplit split = r::split_views(ds->views.size(), o.holdout);
-  if (split.train.empty()) return cine::cli::report_error(o.dataset + ": no views left to train on");
-  auto train_views = r::load_views(*ds, split.train);
-  if (!train_views) return cine::cli::report_error(train_views.message());
-  auto test_views = r::load_views(*ds, split.test);
-  if (!test_views) return cine::cli::report_error(test_views.message());
-  char msg[256];
-  std::snprintf(msg, sizeof msg, "%s (%s): %zu training views, %zu held out, %dx%d", o.dataset.c_str(), ds->kind.c_str(),
-                train_views->size(), test_views->size(), train_views->front().camera.width,
-                train_views->front().camera.height);
-  cine::log::info(msg);
-
-  r::TrainConfig c;
+  ro.holdout = o.holdout;
+  ro.init_points = o.init_points;
+  r::TrainConfig& c = ro.config;
   c.iterations = o.iterations;
-  c.background = ds->background;
   c.loss = o.loss == "l2" ? r::PhotoLoss::l2 : r::PhotoLoss::l1_ssim;
   c.shape_lambda = o.shape_lambda;
   c.sh_degree = o.sh_degree;
   c.seed = o.seed;
   c.densify.max_gaussians = o.max_gaussians;
   c.densify_grad_threshold = o.densify_threshold;
-  const int width = train_views->front().camera.width;
-  const size_t init_points = o.init_points > 0 ? o.init_points : width <= 200 ? 10000 : width <= 400 ? 20000 : 50000;
-  r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train_views, init_points, o.seed), *train_views, c);
+  auto prepared = r::prepare_reconstruction(ro);
+  if (!prepared) return cine::cli::report_error(prepared.message());
+  cine::log::info(prepared->summary);
+  r::Trainer& t = prepared->trainer;
+  const auto& train_views = prepared->train;
+  const auto& test_views = prepared->test;
+  char msg[256];
   if (!o.resume.empty()) {
     if (auto s = r::load_checkpoint(o.resume, t); !s) return cine::cli::report_error(s.message());
     std::snprintf(msg, sizeof msg, "resumed %s at iteration %d", o.resume.c_str(), t.iteration);
     cine::log::info(msg);
   }
-  std::snprintf(msg, sizeof msg, "%zu initial Gaussians (%s), extent %.3f, %d iterations", t.params.size(),
-                ds->points.empty() ? "random" : "sparse points", t.extent, c.iterations);
-  cine::log::info(msg);
 
   r::TrainLoopOptions lo;
   lo.progress_every = o.progress_every;
@@ -80,7 +69,7 @@ void run(const Options& o) {
   {
     const cine::cli::SigintScope sigint;
     lo.stop = sigint.flag();
-    trained = r::train(t, *train_views, lo);
+    trained = r::train(t, train_views, lo);
     interrupted = sigint.interrupted();
   }
   // Whatever happened, save what we have: a usable PLY (and a checkpoint when interrupted).
@@ -93,8 +82,8 @@ void run(const Options& o) {
     return cine::cli::set_exit_code(130);  // as a shell reports Ctrl-C; no evaluation of a partial run
   }
   if (!trained) return cine::cli::report_error(trained.message());
-  if (!test_views->empty()) {
-    const r::Evaluation e = r::evaluate(r::exported_scene(t), *test_views, c.background);
+  if (!test_views.empty()) {
+    const r::Evaluation e = r::evaluate(r::exported_scene(t), test_views, t.config.background);
     std::printf("held-out views: %zu  PSNR %.3f dB  SSIM %.4f  (%zu Gaussians, %d iterations)\n", e.views.size(),
                 e.mean_psnr, e.mean_ssim, t.params.size(), t.iteration);
     const std::string path = o.eval_json.empty() ? o.out + ".eval.json" : o.eval_json;

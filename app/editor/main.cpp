@@ -1,8 +1,11 @@
 // cinesplat: the interactive editor (GLFW window + Dear ImGui) over the same core as the CLI.
-//   cinesplat [SCENE.ply] [--up x,y,z] [--screenshot out.png [--frames N]]
-// Shows the scene with the GPU splat renderer; drag to rotate, wheel to zoom. --screenshot renders N
-// frames (default 5), saves the window's framebuffer (scene + panels) and exits, for checks under
-// Xvfb.
+//   cinesplat [SCENE.ply] [--up x,y,z] [--open-dataset DIR [--downscale N] [--iterations N]]
+//             [--screenshot out.png [--frames N]]
+// Shows the scene with the GPU splat renderer; drag to rotate, wheel to zoom. The Open-dataset
+// panel (or --open-dataset, which starts it at once) reconstructs a scene from posed images on a
+// worker thread while the viewer shows it forming. --screenshot renders N frames (default 5; after a
+// started reconstruction has finished), saves the window's framebuffer (scene + panels) and exits,
+// for checks under Xvfb.
 #include <glad/gl.h>
 // glad first: it provides the GL declarations GLFW would otherwise pull from the system.
 #include <GLFW/glfw3.h>
@@ -10,32 +13,42 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <array>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "cine/default_view.h"
 #include "cine/gpu/gl_context.h"
 #include "cine/gpu/splat_renderer.h"
 #include "cine/image.h"
 #include "cine/splat_io.h"
+#include "cine/recon/training_job.h"
 #include "cine/ui/orbit_controls.h"
+#include "cine/ui/reconstruct_panel.h"
 #include "cine/ui/viewer_panels.h"
 
 namespace {
 
 struct EditorArgs {
-  std::string scene, screenshot;
-  int frames = 5;
+  std::string scene, screenshot, dataset;
+  int frames = 5, downscale = 4, iterations = 3000;
   Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
 };
 
+constexpr const char* kUsage =
+    "cinesplat [SCENE.ply] [--up x,y,z] [--open-dataset DIR [--downscale N] [--iterations N]] "
+    "[--screenshot out.png [--frames N]]";
+
 int usage(const char* why) {
   std::fprintf(stderr,
-               "cinesplat: error: %s\nusage: cinesplat [SCENE.ply] [--up x,y,z] [--screenshot out.png [--frames N]]\n",
-               why);
+               "cinesplat: error: %s\nusage: %s\n",
+               why, kUsage);
   return 2;
 }
 
@@ -54,16 +67,21 @@ std::optional<EditorArgs> parse_args(int argc, char** argv, int& exit_code) {
       const char* v = value("--screenshot");
       if (!v) return std::nullopt;
       a.screenshot = v;
-    } else if (arg == "--frames") {
-      const char* v = value("--frames");
+    } else if (arg == "--frames" || arg == "--downscale" || arg == "--iterations") {
+      const char* v = value(arg.c_str());
       if (!v) return std::nullopt;
       char* end = nullptr;
       const long n = std::strtol(v, &end, 10);
-      if (*end || n < 1 || n > 100000) {
-        exit_code = usage("--frames: expected a count 1..100000");
+      const long most = arg == "--downscale" ? 64 : 1000000;
+      if (*end || n < 1 || n > most) {
+        exit_code = usage((arg + ": expected a count 1.." + std::to_string(most)).c_str());
         return std::nullopt;
       }
-      a.frames = int(n);
+      (arg == "--frames" ? a.frames : arg == "--downscale" ? a.downscale : a.iterations) = int(n);
+    } else if (arg == "--open-dataset") {
+      const char* v = value("--open-dataset");
+      if (!v) return std::nullopt;
+      a.dataset = v;
     } else if (arg == "--up") {
       const char* v = value("--up");
       if (!v) return std::nullopt;
@@ -75,7 +93,7 @@ std::optional<EditorArgs> parse_args(int argc, char** argv, int& exit_code) {
       }
       a.up = Eigen::Vector3f(x, y, z).normalized();
     } else if (arg == "-h" || arg == "--help") {
-      std::printf("usage: cinesplat [SCENE.ply] [--up x,y,z] [--screenshot out.png [--frames N]]\n");
+      std::printf("usage: %s\n", kUsage);
       exit_code = 0;
       return std::nullopt;
     } else if (!arg.empty() && arg[0] == '-') {
@@ -109,6 +127,14 @@ class Presenter {
  private:
   GLuint fbo_ = 0, attached_ = 0;
 };
+
+// Everything a splat render depends on, to skip renders of an unchanged view.
+using RenderKey = std::array<float, 16>;
+RenderKey render_key(int w, int h, const cine::OrbitCamera& o, const Eigen::Vector3f& background, int scene_generation) {
+  return {float(w), float(h), o.target.x(), o.target.y(), o.target.z(), o.up.x(), o.up.y(), o.up.z(), o.distance,
+          o.azimuth_deg, o.elevation_deg, o.fov_y_deg, background.x(), background.y(), background.z(),
+          float(scene_generation)};
+}
 
 cine::Status save_back_buffer(const std::string& path, int w, int h) {
   std::vector<uint8_t> rgb(size_t(w) * h * 3);
@@ -167,12 +193,35 @@ int main(int argc, char** argv) {
 
   int fb_w = 0, fb_h = 0;
   glfwGetFramebufferSize(ctx.window(), &fb_w, &fb_h);
-  const cine::Aabb box = scene.size() ? cine::robust_bounds(scene) : cine::Aabb{};
-  const cine::OrbitCamera home = cine::OrbitCamera::framing(box, std::max(fb_w, 1), std::max(fb_h, 1), 40.f, args.up);
+  auto framing = [&](const cine::SplatScene& s) {
+    const cine::Aabb box = s.size() ? cine::robust_bounds(s) : cine::Aabb{};
+    return cine::OrbitCamera::framing(box, std::max(fb_w, 1), std::max(fb_h, 1), 40.f, args.up);
+  };
+  cine::OrbitCamera home = framing(scene);
   cine::OrbitCamera orbit = home;
   cine::ui::ViewSettings view;
-  const cine::ui::SceneInfo info = cine::ui::describe_scene(args.scene, scene, ctx.info().renderer);
+  cine::ui::SceneInfo info = cine::ui::describe_scene(args.scene, scene, ctx.info().renderer);
   Presenter presenter;
+
+  // Open dataset: the form, the running reconstruction and whether its first scene has been framed.
+  cine::ui::ReconstructForm form;
+  form.downscale = args.downscale, form.iterations = args.iterations;
+  std::unique_ptr<cine::recon::TrainingJob> job;
+  std::string form_error;
+  bool job_framed = false;
+  int scene_generation = 0;  // bumped when the viewed scene is replaced
+  RenderKey last_render{};
+  auto start_job = [&] {
+    auto options = cine::ui::reconstruct_options(form);
+    form_error = options ? "" : options.message();
+    if (!options) return;
+    job = std::make_unique<cine::recon::TrainingJob>(std::move(*options), form.output);
+    job_framed = false;
+  };
+  if (!args.dataset.empty()) {
+    form.dataset = args.dataset;
+    start_job();
+  }
 
   int frame = 0;
   while (!ctx.should_close()) {
@@ -192,7 +241,25 @@ int main(int argc, char** argv) {
     }
     cine::ui::scene_panel(info, io.Framerate);
     cine::ui::view_panel(view, orbit, home);
+    const cine::recon::TrainingProgress progress = job ? job->progress() : cine::recon::TrainingProgress{};
+    switch (cine::ui::reconstruct_panel(form, job ? &progress : nullptr, form_error)) {
+      case cine::ui::ReconstructAction::start: start_job(); break;
+      case cine::ui::ReconstructAction::cancel: job->cancel(); break;
+      case cine::ui::ReconstructAction::none: break;
+    }
     ImGui::Render();
+    // The reconstruction's newest scene replaces the viewed one; the first is framed.
+    if (job) {
+      if (auto snapshot = job->take_snapshot()) {
+        if (auto st = (*renderer)->set_scene(*snapshot); !st) {
+          std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
+          return 1;
+        }
+        info = cine::ui::describe_scene(job->output().string(), *snapshot, ctx.info().renderer);
+        ++scene_generation;
+        if (!job_framed) home = framing(*snapshot), orbit = home, job_framed = true;
+      }
+    }
 
     glfwGetFramebufferSize(ctx.window(), &fb_w, &fb_h);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -200,18 +267,28 @@ int main(int argc, char** argv) {
     glClearColor(view.background.x(), view.background.y(), view.background.z(), 1.f);
     glClear(GL_COLOR_BUFFER_BIT);
     if (fb_w > 0 && fb_h > 0) {
-      cine::gpu::RenderSettings settings;
-      settings.background = view.background;
-      if (auto st = (*renderer)->render(orbit.camera(fb_w, fb_h), settings); !st) {
-        std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
-        return 1;
+      // Re-render only when the view or the scene changed: on the software rasterizer a render per
+      // frame would take the CPU from a running reconstruction.
+      const RenderKey key = render_key(fb_w, fb_h, orbit, view.background, scene_generation);
+      if (key != last_render) {
+        cine::gpu::RenderSettings settings;
+        settings.background = view.background;
+        if (auto st = (*renderer)->render(orbit.camera(fb_w, fb_h), settings); !st) {
+          std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
+          return 1;
+        }
+        last_render = key;
       }
       presenter.present((*renderer)->output_texture(), fb_w, fb_h);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb_w, fb_h);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    ++frame;
+    // A screenshot waits for a started reconstruction to finish, then counts its frames (polling
+    // at ~20 Hz meanwhile: screenshot mode has no vsync to pace it).
+    const bool waiting = job && !progress.finished();
+    if (!waiting) ++frame;
+    else if (!args.screenshot.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (!args.screenshot.empty() && frame >= args.frames) {
       glFinish();
       auto st = save_back_buffer(args.screenshot, fb_w, fb_h);

@@ -16,6 +16,7 @@
 #include "cine/parallel.h"
 #include "cine/recon/dataset_views.h"
 #include "cine/recon/evaluate.h"
+#include "cine/recon/reconstruction.h"
 #include "cine/recon/trainer.h"
 #include "test_support.h"
 
@@ -51,8 +52,8 @@ int main(int argc, char** argv) {
   if (!train || !test) { std::fprintf(stderr, "%s\n", (!train ? train.message() : test.message()).c_str()); return 1; }
   const int w = train->front().camera.width;
   // Iterations sized to the budget unless given: about what 2 unloaded cores do at this size.
-  if (iterations <= 0) iterations = int(minutes * 60.0 * (w <= 200 ? 12.0 : 4.0));
-  if (init_points == 0) init_points = w <= 200 ? 10000 : 20000;
+  if (iterations <= 0) iterations = int(minutes * 60.0 * (w <= 200 ? 12.0 : 7.0));
+  if (init_points == 0) init_points = r::default_init_points(w);
   r::TrainConfig c;
   c.iterations = iterations;
   c.background = ds->background;
@@ -90,13 +91,19 @@ int main(int argc, char** argv) {
   if (auto s = r::train(t, *train, o); !s) { std::fprintf(stderr, "%s\n", s.message().c_str()); return 1; }
   const r::Evaluation final_eval = r::evaluate(t.params, *test, c.background, r::active_sh_degree(t), true);
   nlohmann::json marks = nlohmann::json::object();
+  // The point at m minutes: the last evaluation within m minutes of training; a run that finished
+  // its iterations sooner holds its final point from then on.
+  const bool finished = t.iteration == c.iterations;
   for (double m : {5.0, 10.0, 30.0}) {
+    if (m > minutes + 1e-9) break;  // beyond the budget asked for
     nlohmann::json best = nullptr;
     for (const auto& p : curve)
       if (p["seconds"].get<double>() <= m * 60.0 + 1.0) best = p;
-    marks[std::to_string(int(m)) + "min"] = trained_s + 1.0 >= m * 60.0 ? best : nlohmann::json(nullptr);
-    if (trained_s + 1.0 >= m * 60.0 && !best.is_null())
-      std::printf("at %2.0f min: iteration %d, held-out PSNR %.2f dB\n", m, best["iteration"].get<int>(), best["psnr"].get<double>());
+    const bool reached = trained_s + 1.0 >= m * 60.0 || finished;
+    marks[std::to_string(int(m)) + "min"] = reached ? best : nlohmann::json(nullptr);
+    if (reached && !best.is_null())
+      std::printf("at %2.0f min: iteration %d, held-out PSNR %.2f dB%s\n", m, best["iteration"].get<int>(), best["psnr"].get<double>(),
+                  trained_s + 1.0 < m * 60.0 ? " (the run finished sooner)" : "");
     else
       std::printf("at %2.0f min: not reached (run was %.1f min)\n", m, trained_s / 60.0);
   }

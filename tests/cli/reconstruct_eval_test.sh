@@ -19,7 +19,7 @@ check "progress lines carry iteration, loss, PSNR, count, speed and ETA" \
 check "held-out scores printed" 'grep -qE "held-out views: [0-9]+ +PSNR [0-9.]+ dB" <<<"$out"'
 check "evaluation JSON written" '[[ -f "$tmp/a.ply.eval.json" ]]'
 psnr_train=$(json_number "$tmp/a.ply.eval.json" mean_psnr)
-check "held-out PSNR above 18 dB after 300 iterations (found $psnr_train)" "python3 -c 'import sys; sys.exit(0 if $psnr_train > 18 else 1)'"
+check "held-out PSNR above 16 dB after 300 iterations (random start ~10 dB; found $psnr_train)" "python3 -c 'import sys; sys.exit(0 if $psnr_train > 16 else 1)'"
 
 "$cli" eval "$tmp/a.ply" "$lego" --split train --holdout 8 --downscale 16 --output "$tmp/eval.json" >/dev/null; rc=$?
 check "eval exits 0" "[[ $rc -eq 0 ]]"

@@ -134,7 +134,7 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
       DensifyConfig dc = c.densify;
       dc.extent = t.extent;
       dc.grad_threshold = c.densify_grad_threshold > 0.f ? c.densify_grad_threshold
-                          : c.loss == PhotoLoss::l2 ? 5e-5f : 2e-4f;
+                          : c.loss == PhotoLoss::l2 ? 2e-5f : 2e-4f;
       if (step <= t.schedule.opacity_reset_interval) dc.max_screen_size = 0.f;
       else if (dc.max_screen_size <= 0.f) dc.max_screen_size = 20.f;
       info.densify = densify_and_prune(t.params, t.adam, t.stats, dc, t.rng);

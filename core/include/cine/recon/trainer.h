@@ -48,7 +48,8 @@ struct TrainConfig {
   int opacity_reset_interval = -1;
   DensifyConfig densify;       // extent is filled in from the cameras; grad_threshold see below
   // Threshold on the mean view-space gradient; 0 = by loss: 2e-4 (3DGS, for its L1 loss) for l1ssim,
-  // 5e-5 for L2, whose gradient 2·|error| is about 4x smaller than L1's at the errors that matter.
+  // 2e-5 for L2, whose gradient 2·|error| is about 10x smaller than L1's at the errors that matter
+  // (lego 400×400, 3000 iterations: 5e-5 ends at 8k Gaussians and 27.6 dB, 2e-5 at 22k and 29.1 dB).
   float densify_grad_threshold = 0.f;
   float extent = 0.f;          // 0 = from the cameras, as 3DGS's cameras_extent
   // Coarse-to-fine: the first coarse_fraction of the iterations render and compare at 1/coarse_factor

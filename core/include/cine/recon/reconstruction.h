@@ -1,0 +1,38 @@
+#pragma once
+// From a dataset on disk to a trainer ready to run: the dataset loaded, its views split into training
+// and held-out sets (every N-th held out) with their images, and the initial scene (the dataset's
+// sparse points, else random points). Shared by `cinesplat-cli reconstruct` and the editor's
+// Open-dataset action.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cine/dataset.h"
+#include "cine/recon/trainer.h"
+#include "cine/result.h"
+
+namespace cine::recon {
+
+struct ReconstructOptions {
+  std::filesystem::path dataset;
+  DatasetOptions dataset_options;  // downscale, background (the dataset's own when not set)
+  int holdout = 8;                 // every N-th view held out for evaluation; 0 = none
+  TrainConfig config;              // its background is set to the dataset's
+  size_t init_points = 0;          // random initial points; 0 = by image width (below)
+};
+
+// Random initial points when a dataset has no sparse points: 10k up to 200 px wide, 20k up to
+// 400 px, else 50k (enough to cover lego's box at each size without drowning the first iterations).
+size_t default_init_points(int image_width);
+
+struct Reconstruction {
+  std::string kind;                  // the dataset's format
+  std::vector<TrainView> train, test;
+  Trainer trainer;
+  bool from_sparse_points = false;
+  std::string summary;               // one line: dataset, views, size, initial Gaussians
+};
+
+Result<Reconstruction> prepare_reconstruction(const ReconstructOptions& options);
+
+}  // namespace cine::recon

@@ -1,0 +1,39 @@
+#include "cine/recon/reconstruction.h"
+
+#include <cstdio>
+
+#include "cine/recon/dataset_views.h"
+
+namespace cine::recon {
+
+size_t default_init_points(int image_width) { return image_width <= 200 ? 10000 : image_width <= 400 ? 20000 : 50000; }
+
+Result<Reconstruction> prepare_reconstruction(const ReconstructOptions& o) {
+  auto ds = load_dataset(o.dataset, o.dataset_options);
+  if (!ds) return ds.error();
+  const ViewSplit split = split_views(ds->views.size(), o.holdout);
+  if (split.train.empty()) return fail(o.dataset.string(), ": no views left to train on");
+  auto train = load_views(*ds, split.train);
+  if (!train) return train.error();
+  auto test = load_views(*ds, split.test);
+  if (!test) return test.error();
+  Reconstruction r;
+  r.kind = ds->kind;
+  r.train = std::move(*train);
+  r.test = std::move(*test);
+  TrainConfig config = o.config;
+  config.background = ds->background;
+  const int width = r.train.front().camera.width;
+  const size_t points = o.init_points > 0 ? o.init_points : default_init_points(width);
+  r.from_sparse_points = !ds->points.empty();
+  r.trainer = make_trainer(initial_scene(*ds, r.train, points, config.seed), r.train, config);
+  char line[512];
+  std::snprintf(line, sizeof line, "%s (%s): %zu training views, %zu held out, %dx%d; %zu initial Gaussians (%s), extent %.3f",
+                o.dataset.string().c_str(), r.kind.c_str(), r.train.size(), r.test.size(), width,
+                r.train.front().camera.height, r.trainer.params.size(), r.from_sparse_points ? "sparse points" : "random",
+                r.trainer.extent);
+  r.summary = line;
+  return r;
+}
+
+}  // namespace cine::recon

@@ -1,0 +1,28 @@
+#pragma once
+// The Open-dataset panel: a dataset folder, training size and length, Start / Cancel, and the
+// running reconstruction's progress. The panel edits the form and reports the button pressed; the
+// editor owns the job (cine/recon/training_job.h) and shows its snapshots in the viewer.
+#include <string>
+
+#include "cine/recon/reconstruction.h"
+#include "cine/recon/training_job.h"
+
+namespace cine::ui {
+
+struct ReconstructForm {
+  std::string dataset;             // NeRF-synthetic folder / transforms*.json / COLMAP folder
+  std::string output = "reconstruction.ply";
+  int downscale = 4;               // lego: 800 / 4 = 200 px
+  int iterations = 3000;
+  int holdout = 8;
+};
+
+// The options a form asks for; an error names the field when it is unusable.
+Result<recon::ReconstructOptions> reconstruct_options(const ReconstructForm& form);
+
+enum class ReconstructAction { none, start, cancel };
+// `progress` is the current job's, or null when none has run.
+ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::TrainingProgress* progress,
+                                    const std::string& form_error);
+
+}  // namespace cine::ui

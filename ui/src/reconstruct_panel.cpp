@@ -1,0 +1,75 @@
+#include "cine/ui/reconstruct_panel.h"
+
+#include <imgui.h>
+
+#include <cstdio>
+#include <cstring>
+
+namespace cine::ui {
+
+Result<recon::ReconstructOptions> reconstruct_options(const ReconstructForm& f) {
+  if (f.dataset.empty()) return fail("Dataset: expected a dataset folder or transforms*.json");
+  if (f.output.empty()) return fail("Output: expected a .ply path");
+  if (f.downscale < 1 || f.downscale > 64) return fail("Downscale: expected 1..64, found ", f.downscale);
+  if (f.iterations < 1) return fail("Iterations: expected at least 1, found ", f.iterations);
+  if (f.holdout < 0) return fail("Hold out: expected 0 (none) or more, found ", f.holdout);
+  recon::ReconstructOptions o;
+  o.dataset = f.dataset;
+  o.dataset_options.downscale = f.downscale;
+  o.holdout = f.holdout;
+  o.config.iterations = f.iterations;
+  return o;
+}
+
+namespace {
+// ImGui edits fixed buffers; the form keeps std::string.
+bool input_text(const char* label, std::string& value) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, "%s", value.c_str());
+  if (!ImGui::InputText(label, buf, sizeof buf)) return false;
+  value = buf;
+  return true;
+}
+void error_text(const std::string& text) {
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.f, 0.45f, 0.45f, 1.f));
+  ImGui::TextWrapped("%s", text.c_str());
+  ImGui::PopStyleColor();
+}
+}  // namespace
+
+ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::TrainingProgress* progress,
+                                    const std::string& form_error) {
+  using Stage = recon::TrainingProgress::Stage;
+  ImGui::SetNextWindowPos(ImVec2(10, 380), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Open dataset");
+  const bool running = progress && !progress->finished();
+  ReconstructAction action = ReconstructAction::none;
+  ImGui::BeginDisabled(running);
+  input_text("Dataset", form.dataset);
+  input_text("Output", form.output);
+  ImGui::SliderInt("Downscale", &form.downscale, 1, 16);
+  ImGui::InputInt("Iterations", &form.iterations, 500, 5000);
+  ImGui::InputInt("Hold out", &form.holdout);
+  ImGui::EndDisabled();
+  if (!running && ImGui::Button("Reconstruct")) action = ReconstructAction::start;
+  if (running && ImGui::Button("Cancel")) action = ReconstructAction::cancel;
+  if (!form_error.empty()) error_text(form_error);
+  if (progress) {
+    const float fraction = progress->iterations > 0 ? float(progress->iteration) / float(progress->iterations) : 0.f;
+    char overlay[64];
+    std::snprintf(overlay, sizeof overlay, "%d / %d", progress->iteration, progress->iterations);
+    ImGui::ProgressBar(fraction, ImVec2(-1.f, 0.f), overlay);
+    ImGui::Text("%s  %zu Gaussians", recon::stage_name(progress->stage), progress->gaussians);
+    if (progress->stage == Stage::training)
+      ImGui::Text("PSNR %.2f dB  %.1f it/s  ETA %.0f s", progress->psnr, progress->iterations_per_second, progress->eta_seconds);
+    if (!progress->message.empty()) {
+      if (progress->stage == Stage::failed) error_text(progress->message);
+      else ImGui::TextWrapped("%s", progress->message.c_str());
+    }
+  }
+  ImGui::End();
+  return action;
+}
+
+}  // namespace cine::ui
