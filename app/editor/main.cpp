@@ -215,7 +215,7 @@ int main(int argc, char** argv) {
     auto options = cine::ui::reconstruct_options(form);
     form_error = options ? "" : options.message();
     if (!options) return;
-    job = std::make_unique<cine::recon::TrainingJob>(std::move(*options), form.output);
+    job = std::make_unique<cine::recon::TrainingJob>(std::move(*options), cine::ui::output_path(form));
     job_framed = false;
   };
   if (!args.dataset.empty()) {
@@ -257,7 +257,10 @@ int main(int argc, char** argv) {
         }
         info = cine::ui::describe_scene(job->output().string(), *snapshot, ctx.info().renderer);
         ++scene_generation;
-        if (!job_framed) home = framing(*snapshot), orbit = home, job_framed = true;
+        if (!job_framed) {  // the first scene: framed, on the background it was trained on
+          home = framing(*snapshot), orbit = home, job_framed = true;
+          view.background = job->progress().background;
+        }
       }
     }
 

@@ -3,13 +3,21 @@
 #include <imgui.h>
 
 #include <cstdio>
-#include <cstring>
+#include <filesystem>
 
 namespace cine::ui {
 
+std::string output_path(const ReconstructForm& f) {
+  if (!f.output.empty()) return f.output;
+  std::filesystem::path d(f.dataset);
+  if (!d.has_filename()) d = d.parent_path();  // "lego/" -> "lego"
+  if (d.extension() == ".json") d = d.parent_path();
+  const std::string name = d.filename().string();
+  return (name.empty() || name == "." || name == "..") ? "reconstruction.ply" : name + ".ply";
+}
+
 Result<recon::ReconstructOptions> reconstruct_options(const ReconstructForm& f) {
   if (f.dataset.empty()) return fail("Dataset: expected a dataset folder or transforms*.json");
-  if (f.output.empty()) return fail("Output: expected a .ply path");
   if (f.downscale < 1 || f.downscale > 64) return fail("Downscale: expected 1..64, found ", f.downscale);
   if (f.iterations < 1) return fail("Iterations: expected at least 1, found ", f.iterations);
   if (f.holdout < 0) return fail("Hold out: expected 0 (none) or more, found ", f.holdout);
@@ -41,13 +49,14 @@ ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::Training
                                     const std::string& form_error) {
   using Stage = recon::TrainingProgress::Stage;
   ImGui::SetNextWindowPos(ImVec2(10, 380), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
-  ImGui::Begin("Open dataset");
+  ImGui::SetNextWindowSizeConstraints(ImVec2(330, 0), ImVec2(330, 1e6f));
+  ImGui::Begin("Open dataset", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   const bool running = progress && !progress->finished();
   ReconstructAction action = ReconstructAction::none;
   ImGui::BeginDisabled(running);
   input_text("Dataset", form.dataset);
   input_text("Output", form.output);
+  if (form.output.empty() && !form.dataset.empty()) ImGui::TextDisabled("writes %s", output_path(form).c_str());
   ImGui::SliderInt("Downscale", &form.downscale, 1, 16);
   ImGui::InputInt("Iterations", &form.iterations, 500, 5000);
   ImGui::InputInt("Hold out", &form.holdout);

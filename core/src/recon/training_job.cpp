@@ -58,6 +58,7 @@ void TrainingJob::run(ReconstructOptions options, int snapshot_every) {
   }
   Trainer& t = prepared->trainer;
   p.stage = Stage::training, p.message = prepared->summary, p.gaussians = t.params.size();
+  p.background = t.config.background;
   publish(p, nullptr);
   const auto start = std::chrono::steady_clock::now();
   TrainLoopOptions lo;

@@ -24,6 +24,7 @@ struct TrainingProgress {
   double psnr = 0;                 // of the last training view
   double iterations_per_second = 0, eta_seconds = 0;
   double held_out_psnr = -1;       // after training, when views were held out
+  Vec3f background = Vec3f::Ones();  // what the images were composited on (known once training starts)
   std::string message;             // the dataset summary, then the outcome or the error
   bool finished() const { return stage == Stage::done || stage == Stage::cancelled || stage == Stage::failed; }
 };

@@ -11,12 +11,14 @@ namespace cine::ui {
 
 struct ReconstructForm {
   std::string dataset;             // NeRF-synthetic folder / transforms*.json / COLMAP folder
-  std::string output = "reconstruction.ply";
+  std::string output;              // empty: <dataset name>.ply in the working folder
   int downscale = 4;               // lego: 800 / 4 = 200 px
   int iterations = 3000;
   int holdout = 8;
 };
 
+// The PLY a form writes: its output, or <dataset name>.ply when that is empty.
+std::string output_path(const ReconstructForm& form);
 // The options a form asks for; an error names the field when it is unusable.
 Result<recon::ReconstructOptions> reconstruct_options(const ReconstructForm& form);
 
