@@ -1,10 +1,12 @@
 // cinesplat-cli eval SCENE DATASET: PSNR and SSIM of any splat file against a dataset split, the images
 // composited on the dataset's background as the trainer sees them.
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cine/dataset.h"
+#include "cine/image.h"
 #include "cine/recon/dataset_views.h"
 #include "cine/recon/evaluate.h"
 #include "cine/splat_io.h"
@@ -14,7 +16,7 @@
 namespace {
 
 struct Options {
-  std::string scene, dataset, split = "test", output, background;
+  std::string scene, dataset, split = "test", output, background, renders;
   int downscale = 1, holdout = 0;
   bool json = false;
 };
@@ -39,7 +41,28 @@ void run(const Options& o) {
   if (idx.empty()) return cine::cli::report_error(o.dataset + ": no views to score");
   auto views = r::load_views(*ds, idx);
   if (!views) return cine::cli::report_error(views.message());
-  const r::Evaluation e = r::evaluate(*scene, *views, ds->background);
+  // --renders: each view's render beside its ground truth, for looking at what the scores mean.
+  r::RenderCallback save_render;
+  cine::Status render_status = cine::ok_status();
+  if (!o.renders.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.renders, ec);
+    if (ec) return cine::cli::report_error("--renders: cannot create " + o.renders + ": " + ec.message());
+    save_render = [&](const r::TrainView& v, const cine::Image& render) {
+      const cine::Image& truth = v.image;
+      cine::Image pair(render.width * 2, render.height, 3);
+      for (int y = 0; y < render.height; ++y)
+        for (int x = 0; x < render.width; ++x)
+          for (int c = 0; c < 3; ++c) {
+            pair.at(x, y, c) = render.at(x, y, c);
+            pair.at(render.width + x, y, c) = truth.at(x, y, c);
+          }
+      const auto path = std::filesystem::path(o.renders) / (std::filesystem::path(v.name).stem().string() + ".png");
+      if (auto st = cine::write_png(path, pair); !st && render_status.ok()) render_status = st;
+    };
+  }
+  const r::Evaluation e = r::evaluate(*scene, *views, ds->background, -1, true, save_render);
+  if (!render_status) return cine::cli::report_error(render_status.message());
   std::ostringstream extra;
   extra << "\"scene\": " << nlohmann::json(o.scene).dump() << ", \"dataset\": " << nlohmann::json(o.dataset).dump()
         << ", \"split\": " << nlohmann::json(o.split).dump() << ", \"holdout\": " << o.holdout
@@ -66,6 +89,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--background", o->background, "Background colour r,g,b (default: the dataset's)");
   cmd->add_flag("--json", o->json, "Print the scores as JSON");
   cmd->add_option("--output", o->output, "Also write the JSON to this file");
+  cmd->add_option("--renders", o->renders, "Write each view's render beside its ground truth as DIR/<view>.png");
   cmd->callback([o] { run(*o); });
 });
 

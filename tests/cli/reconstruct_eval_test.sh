@@ -8,6 +8,7 @@ lego="$data/nerf_synthetic/lego"
 rm -rf "$tmp"; mkdir -p "$tmp"
 failures=0
 check() { if ! eval "$2"; then echo "FAIL: $1"; failures=$((failures + 1)); else echo "ok: $1"; fi; }
+png_size() { python3 -c "import struct, sys; d = open(sys.argv[1], 'rb').read(24); print('%dx%d' % struct.unpack('>II', d[16:24]))" "$1"; }
 json_number() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
 common=(--downscale 16 --holdout 8 --init-points 2000 --progress-every 100)
 
@@ -24,6 +25,9 @@ check "held-out PSNR above 16 dB after 300 iterations (random start ~10 dB; foun
 "$cli" eval "$tmp/a.ply" "$lego" --split train --holdout 8 --downscale 16 --output "$tmp/eval.json" >/dev/null; rc=$?
 check "eval exits 0" "[[ $rc -eq 0 ]]"
 psnr_eval=$(json_number "$tmp/eval.json" mean_psnr)
+"$cli" -q eval "$tmp/a.ply" "$lego" --split train --holdout 8 --downscale 16 --renders "$tmp/renders" >/dev/null
+check "eval --renders writes render|truth pairs (100x50)" \
+  '[[ $(ls "$tmp/renders"/*.png | wc -l) -eq 11 ]] && [[ $(png_size "$(ls "$tmp/renders"/*.png | head -1)") == 100x50 ]]'
 check "eval scores the held-out views as reconstruct did ($psnr_eval vs $psnr_train)" \
   "python3 -c 'import sys; sys.exit(0 if abs($psnr_eval - $psnr_train) < 1e-3 else 1)'"
 

@@ -10,7 +10,7 @@
 namespace cine::recon {
 
 Evaluation evaluate(const SplatScene& scene, const std::vector<TrainView>& views, const Vec3f& background,
-                    int sh_degree, bool with_ssim) {
+                    int sh_degree, bool with_ssim, const RenderCallback& on_render) {
   const auto start = std::chrono::steady_clock::now();
   Evaluation e;
   ForwardState st;
@@ -21,6 +21,7 @@ Evaluation evaluate(const SplatScene& scene, const std::vector<TrainView>& views
     render_forward(scene, v.camera, rs, st);
     Image img = st.image;
     for (float& p : img.pixels) p = std::clamp(p, 0.f, 1.f);
+    if (on_render) on_render(v, img);
     ViewScore s;
     s.name = v.name;
     s.psnr = psnr(img, v.image);

@@ -2,6 +2,7 @@
 // Scoring a scene on held-out views: PSNR and SSIM per view (render clamped to [0,1] as 3DGS's
 // evaluation does) and their means, printable and writable as JSON.
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,9 +24,10 @@ struct Evaluation {
 };
 
 // Renders `scene` (at its stored SH degree, or sh_degree if >= 0) from each view's camera on the
-// background and scores it against the view's image.
+// background and scores it against the view's image; `on_render` (if set) sees each clamped render.
+using RenderCallback = std::function<void(const TrainView& view, const Image& render)>;
 Evaluation evaluate(const SplatScene& scene, const std::vector<TrainView>& views, const Vec3f& background,
-                    int sh_degree = -1, bool with_ssim = true);
+                    int sh_degree = -1, bool with_ssim = true, const RenderCallback& on_render = {});
 
 // {"mean_psnr":..,"mean_ssim":..,"views":[{"name":..,"psnr":..,"ssim":..}], ...extra} written atomically.
 std::string evaluation_json(const Evaluation& e, const std::string& extra_json_fields = "");
