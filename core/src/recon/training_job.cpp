@@ -40,26 +40,26 @@ std::optional<SplatScene> TrainingJob::take_snapshot() {
   return s;
 }
 
-void TrainingJob::publish(const TrainingProgress& p, const SplatScene* scene) {
+void TrainingJob::publish(const TrainingProgress& p, std::optional<SplatScene> scene) {
   std::lock_guard lock(mutex_);
   progress_ = p;
-  if (scene) snapshot_ = *scene;
+  if (scene) snapshot_ = std::move(scene);
 }
 
 void TrainingJob::run(ReconstructOptions options, int snapshot_every) {
   using Stage = TrainingProgress::Stage;
   TrainingProgress p;
   p.iterations = options.config.iterations;
-  publish(p, nullptr);
+  publish(p);
   auto prepared = prepare_reconstruction(options);
   if (!prepared) {
     p.stage = Stage::failed, p.message = prepared.message();
-    return publish(p, nullptr);
+    return publish(p);
   }
   Trainer& t = prepared->trainer;
   p.stage = Stage::training, p.message = prepared->summary, p.gaussians = t.params.size();
   p.background = t.config.background;
-  publish(p, nullptr);
+  publish(p);
   const auto start = std::chrono::steady_clock::now();
   TrainLoopOptions lo;
   lo.progress_every = 0;
@@ -69,27 +69,23 @@ void TrainingJob::run(ReconstructOptions options, int snapshot_every) {
     p.iteration = tr.iteration, p.gaussians = tr.params.size(), p.psnr = info.psnr;
     p.iterations_per_second = tr.iteration / std::max(secs, 1e-9);
     p.eta_seconds = (tr.config.iterations - tr.iteration) / std::max(p.iterations_per_second, 1e-9);
-    const bool snapshot = snapshot_every > 0 && (tr.iteration % snapshot_every == 0 || tr.iteration == tr.config.iterations);
-    if (snapshot) {
-      const SplatScene s = exported_scene(tr);
-      publish(p, &s);
-    } else {
-      publish(p, nullptr);
-    }
+    // The last iteration's scene is published once, below, as the saved result.
+    const bool snapshot = snapshot_every > 0 && tr.iteration % snapshot_every == 0 && tr.iteration < tr.config.iterations;
+    publish(p, snapshot ? std::optional<SplatScene>(exported_scene(tr)) : std::nullopt);
   };
   const Status trained = train(t, prepared->train, lo);
   p.stage = Stage::saving;
-  publish(p, nullptr);
-  const SplatScene result = exported_scene(t);
+  publish(p);
+  SplatScene result = exported_scene(t);
   const Status saved = write_splat_ply(out_, result);
   if (!trained || !saved) {
     p.stage = Stage::failed;
     p.message = !trained ? trained.message() + (saved ? " (the scene so far is saved in " + out_.string() + ")" : "") : saved.message();
-    return publish(p, &result);
+    return publish(p, std::move(result));
   }
   if (stop_) {
     p.stage = Stage::cancelled, p.message = "cancelled at iteration " + std::to_string(t.iteration) + "; saved " + out_.string();
-    return publish(p, &result);
+    return publish(p, std::move(result));
   }
   if (!prepared->test.empty()) p.held_out_psnr = evaluate(result, prepared->test, t.config.background).mean_psnr;
   char line[512], score[64] = "";
@@ -97,7 +93,7 @@ void TrainingJob::run(ReconstructOptions options, int snapshot_every) {
   std::snprintf(line, sizeof line, "saved %s: %zu Gaussians after %d iterations%s", out_.string().c_str(), result.size(),
                 t.iteration, score);
   p.stage = Stage::done, p.message = line;
-  publish(p, &result);
+  publish(p, std::move(result));
 }
 
 }  // namespace cine::recon

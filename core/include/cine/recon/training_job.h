@@ -46,7 +46,8 @@ class TrainingJob {
 
  private:
   void run(ReconstructOptions options, int snapshot_every);
-  void publish(const TrainingProgress& p, const SplatScene* scene);
+  // Progress, and a new scene for take_snapshot when one is given.
+  void publish(const TrainingProgress& p, std::optional<SplatScene> scene = std::nullopt);
 
   std::filesystem::path out_;
   std::atomic<bool> stop_{false};
