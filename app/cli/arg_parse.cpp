@@ -34,6 +34,14 @@ Result<Vec3f> parse_colour(const std::string& option, const std::string& text) {
   return Vec3f((*v)[0], (*v)[1], (*v)[2]);
 }
 
+Status override_colour(const std::string& option, const std::string& text, Vec3f& colour) {
+  if (text.empty()) return ok_status();
+  auto c = parse_colour(option, text);
+  if (!c) return c.error();
+  colour = *c;
+  return ok_status();
+}
+
 Result<Vec3f> parse_direction(const std::string& option, const std::string& text) {
   auto v = parse_numbers(option, text, 3);
   if (!v) return v.error();

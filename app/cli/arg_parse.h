@@ -14,6 +14,8 @@ namespace cine::cli {
 Result<std::vector<float>> parse_numbers(const std::string& option, const std::string& text, size_t n);
 // "r,g,b" with every component in [0, 1].
 Result<Vec3f> parse_colour(const std::string& option, const std::string& text);
+// The same for an optional option: empty text leaves `colour` as it was (e.g. a dataset's own).
+Status override_colour(const std::string& option, const std::string& text, Vec3f& colour);
 // "x,y,z", not the zero vector (an up direction).
 Result<Vec3f> parse_direction(const std::string& option, const std::string& text);
 // Degrees in (0, 180).

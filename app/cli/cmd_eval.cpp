@@ -28,11 +28,8 @@ void run(const Options& o) {
   cine::DatasetOptions dopt;
   dopt.split = o.split;
   dopt.downscale = o.downscale;
-  if (!o.background.empty()) {
-    auto background = cine::cli::parse_colour("--background", o.background);
-    if (!background) return cine::cli::report_error(background.message());
-    dopt.background = *background;
-  }
+  if (auto st = cine::cli::override_colour("--background", o.background, dopt.background); !st)
+    return cine::cli::report_error(st.message());
   auto ds = cine::load_dataset(o.dataset, dopt);
   if (!ds) return cine::cli::report_error(ds.message());
   // --holdout N scores the views reconstruct held out (every N-th); otherwise the whole split.

@@ -1,17 +1,14 @@
 // cinesplat-cli reconstruct DATASET --out scene.ply: trains a 3DGS scene on the CPU, holding out every
 // N-th view for evaluation; Ctrl-C stops after the current iteration and still saves the PLY.
-#include <atomic>
 #include <nlohmann/json.hpp>
 #include <cstdio>
 #include <sstream>
 
-#include "cine/dataset.h"
 #include "cine/log.h"
 #include "cine/ply.h"
 #include "cine/recon/checkpoint.h"
 #include "cine/recon/evaluate.h"
 #include "cine/recon/reconstruction.h"
-#include "cine/recon/trainer.h"
 #include "arg_parse.h"
 #include "command.h"
 #include "interrupt.h"
@@ -31,11 +28,8 @@ void run(const Options& o) {
   r::ReconstructOptions ro;
   ro.dataset = o.dataset;
   ro.dataset_options.downscale = o.downscale;
-  if (!o.background.empty()) {
-    auto background = cine::cli::parse_colour("--background", o.background);
-    if (!background) return cine::cli::report_error(background.message());
-    ro.dataset_options.background = *background;
-  }
+  if (auto st = cine::cli::override_colour("--background", o.background, ro.dataset_options.background); !st)
+    return cine::cli::report_error(st.message());
   if (o.loss != "l2" && o.loss != "l1ssim") return cine::cli::report_error("--loss: expected l2 or l1ssim, found '" + o.loss + "'");
   ro.holdout = o.holdout;
   ro.init_points = o.init_points;
