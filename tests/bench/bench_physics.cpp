@@ -349,14 +349,9 @@ int main(int argc, char** argv) {
   // ---- accuracy: clustered vs per-Gaussian reference at small dt ------------------------------
   {
     // Every 20th Gaussian of the plant (~5k): small enough for the per-Gaussian reference.
-    cine::SplatScene sub;
-    for (size_t i = 0; i < plant.size(); i += 20) {
-      sub.positions.insert(sub.positions.end(), &plant.positions[3 * i], &plant.positions[3 * i + 3]);
-      sub.log_scales.insert(sub.log_scales.end(), &plant.log_scales[3 * i], &plant.log_scales[3 * i + 3]);
-      sub.rotations.insert(sub.rotations.end(), &plant.rotations[4 * i], &plant.rotations[4 * i + 4]);
-      sub.opacity_logits.push_back(plant.opacity_logits[i]);
-      sub.sh.insert(sub.sh.end(), &plant.sh[3 * i], &plant.sh[3 * i + 3]);
-    }
+    std::vector<uint32_t> every_20th;
+    for (size_t i = 0; i < plant.size(); i += 20) every_20th.push_back(uint32_t(i));
+    const cine::SplatScene sub = cine::gathered(plant, every_20th);
     auto make = [&](bool per_gaussian, int substeps, cine::ForceSampling sampling, bool restore,
                     cine::GraphMode graph = cine::GraphMode::knn) {
       auto in = plant_inputs(voxel);
