@@ -22,6 +22,13 @@ function(cine_warnings target)
   endif()
 endfunction()
 
+# ccache, where installed, makes rebuilds and fresh worktrees cheap; it never changes what is built.
+find_program(CINE_CCACHE ccache)
+if(CINE_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CINE_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CINE_CCACHE})
+endif()
+
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

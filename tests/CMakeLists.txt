@@ -1,5 +1,6 @@
-# Tests mirror the sources: tests/core (no GL), tests/gpu (needs an OpenGL 4.5 context; label "gl"),
-# tests/ui (label "ui"). Each test file is picked up automatically. Benchmarks in tests/bench are
+# Tests mirror the sources: tests/core/<subsystem>/ (no GL; io, dataset, render, physics, project,
+# recon), tests/gpu (needs an OpenGL 4.5 context; label "gl"), tests/ui (label "ui"), tests/cli (the
+# built binaries end to end; label "cli"). Each test file is picked up automatically (recursive glob). Benchmarks in tests/bench are
 # built here but never run by ctest: scripts/bench.sh runs them.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -10,12 +11,12 @@ set(CINE_TEST_DEFINES
   CINE_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
 
 function(cine_test_suite name label glob_dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${glob_dir}/*.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${glob_dir}/*.cpp)
   if(NOT sources)
     return()
   endif()
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ${CINE_TEST_DEFINES})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   cine_warnings(${name})
@@ -27,6 +28,8 @@ endfunction()
 cine_test_suite(cine_core_tests core core cine_core)
 cine_test_suite(cine_gpu_tests gl gpu cine_gpu)
 cine_test_suite(cine_ui_tests ui ui cine_ui)
+cine_test_suite(cine_cli_tests cli cli cine_gpu)
+add_dependencies(cine_cli_tests cinesplat-cli)
 
 file(GLOB CINE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 foreach(src IN LISTS CINE_BENCH_SOURCES)

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "cine/log.h"
-#include "cine/splat_io.h"
+#include "cine/io/splat_io.h"
 #include "command.h"
 
 namespace {

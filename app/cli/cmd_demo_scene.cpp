@@ -1,9 +1,9 @@
 // cinesplat-cli demo-scene --out assets/plant.ply: writes the procedural default scene.
 #include <string>
 
-#include "cine/demo_scene.h"
+#include "cine/project/demo_scene.h"
 #include "cine/log.h"
-#include "cine/ply.h"
+#include "cine/io/ply.h"
 #include "command.h"
 
 namespace {

@@ -5,11 +5,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cine/dataset.h"
+#include "cine/dataset/dataset.h"
 #include "cine/image.h"
 #include "cine/recon/dataset_views.h"
 #include "cine/recon/evaluate.h"
-#include "cine/splat_io.h"
+#include "cine/io/splat_io.h"
 #include "arg_parse.h"
 #include "command.h"
 

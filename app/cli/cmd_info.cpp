@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "cine/splat_io.h"
+#include "cine/io/splat_io.h"
 #include "cine/splat_stats.h"
 #include "command.h"
 

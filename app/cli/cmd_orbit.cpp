@@ -13,7 +13,7 @@
 #include "cine/gpu/video_encoder.h"
 #include "cine/log.h"
 #include "cine/orbit_camera.h"
-#include "cine/splat_io.h"
+#include "cine/io/splat_io.h"
 #include "command.h"
 #include "interrupt.h"
 #include "render_backend.h"

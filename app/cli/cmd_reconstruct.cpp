@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "cine/log.h"
-#include "cine/ply.h"
+#include "cine/io/ply.h"
 #include "cine/recon/checkpoint.h"
 #include "cine/recon/evaluate.h"
 #include "cine/recon/reconstruction.h"

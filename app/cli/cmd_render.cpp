@@ -9,11 +9,11 @@
 #include <sstream>
 #include <vector>
 
-#include "cine/dataset.h"
+#include "cine/dataset/dataset.h"
 #include "cine/default_view.h"
 #include "cine/log.h"
-#include "cine/splat_io.h"
-#include "cine/raster_cpu.h"
+#include "cine/io/splat_io.h"
+#include "cine/render/raster_cpu.h"
 #include "command.h"
 #include "render_backend.h"
 #include "arg_parse.h"

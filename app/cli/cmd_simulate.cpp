@@ -9,7 +9,7 @@
 
 #include "cine/atomic_file.h"
 #include "cine/log.h"
-#include "cine/ply.h"
+#include "cine/io/ply.h"
 #include "command.h"
 #include "physics_run.h"
 

@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <string>
 
-#include "cine/cluster_order.h"
-#include "cine/loop.h"
-#include "cine/project.h"
+#include "cine/physics/cluster_order.h"
+#include "cine/physics/loop.h"
+#include "cine/project/project.h"
 #include "cine/scene.h"
-#include "cine/skinning.h"
+#include "cine/physics/skinning.h"
 
 namespace cine::cli {
 
@@ -18,7 +18,7 @@ struct PhysicsRun {
   Project project;
   SplatScene scene;     // as the file stores it
   PhysicsModel model;   // built on `scene`
-  ClusterOrder order;   // playback order: the scene regrouped by cluster (cine/cluster_order.h)
+  ClusterOrder order;   // playback order: the scene regrouped by cluster (cine/physics/cluster_order.h)
   SplatScene playback;  // the scene in that order, what renderers get
   SkinningWeights skin; // in playback order; empty unless the project's posing is "skinned"
   LoopTrajectory loop;

@@ -3,7 +3,7 @@
 #include "cine/gpu/gl_context.h"
 #include "cine/gpu/splat_renderer.h"
 #include "cine/log.h"
-#include "cine/raster_cpu.h"
+#include "cine/render/raster_cpu.h"
 
 namespace cine::cli {
 namespace {

@@ -27,7 +27,7 @@
 #include "cine/gpu/gl_context.h"
 #include "cine/gpu/splat_renderer.h"
 #include "cine/image.h"
-#include "cine/splat_io.h"
+#include "cine/io/splat_io.h"
 #include "cine/recon/training_job.h"
 #include "cine/ui/orbit_controls.h"
 #include "cine/ui/reconstruct_panel.h"

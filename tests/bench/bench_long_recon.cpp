@@ -12,7 +12,7 @@
 #include <string>
 
 #include "cine/atomic_file.h"
-#include "cine/dataset.h"
+#include "cine/dataset/dataset.h"
 #include "cine/parallel.h"
 #include "cine/recon/dataset_views.h"
 #include "cine/recon/evaluate.h"

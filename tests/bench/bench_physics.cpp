@@ -17,15 +17,15 @@
 #include <string>
 #include <vector>
 
-#include "cine/apply.h"
-#include "cine/cluster_order.h"
-#include "cine/demo_scene.h"
-#include "cine/graph.h"
-#include "cine/loop.h"
-#include "cine/mass.h"
+#include "cine/physics/pose_update.h"
+#include "cine/physics/cluster_order.h"
+#include "cine/project/demo_scene.h"
+#include "cine/physics/graph.h"
+#include "cine/physics/loop.h"
+#include "cine/physics/mass.h"
 #include "cine/parallel.h"
-#include "cine/sim.h"
-#include "cine/skinning.h"
+#include "cine/physics/sim.h"
+#include "cine/physics/skinning.h"
 #include "test_support.h"
 
 namespace {
@@ -88,7 +88,7 @@ Build time_build(const cine::SplatScene& scene, const cine::ModelInputs& in) {
 double median(std::vector<double> v) { return cine::test::median(std::move(v)); }
 
 // How a trajectory's poses move the scene's Gaussians: rigidly with their cluster, or skinned
-// (blend of neighbouring cluster transforms, cine/skinning.h) when `skin` is set.
+// (blend of neighbouring cluster transforms, cine/physics/skinning.h) when `skin` is set.
 struct Posing {
   const cine::PhysicsModel* model = nullptr;
   const cine::SkinningWeights* skin = nullptr;
@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
     std::vector<cine::ClusterPose> poses(model->cluster_count());
     for (size_t k = 0; k < poses.size(); ++k) poses[k].t[0] = 1e-3f * float(k % 7), poses[k].q[1] = 0.01f;
     std::vector<float> op(3 * n), oq(4 * n);
-    // Playback applies poses to the scene regrouped by cluster (cine/cluster_order.h); the file's
+    // Playback applies poses to the scene regrouped by cluster (cine/physics/cluster_order.h); the file's
     // order is timed too, to show what the regrouping buys.
     const cine::ClusterOrder order = cine::order_by_cluster(model->clustering.label, model->cluster_count());
     const cine::SplatScene playback = cine::gathered(big, order.source);
@@ -399,7 +399,7 @@ int main(int argc, char** argv) {
       report(c.name, m, e, s);
     }
     // delta_i of eq. 15 the other way: the default clustered trajectory, each Gaussian posed by the
-    // blend of its own and its neighbouring clusters' transforms (cine/skinning.h) instead of its
+    // blend of its own and its neighbouring clusters' transforms (cine/physics/skinning.h) instead of its
     // own cluster's alone, at four kernel widths (in voxels; 0.25 is SkinningParams' default).
     {
       const auto m = make(false, 1, cine::ForceSampling::sigma_points, true);

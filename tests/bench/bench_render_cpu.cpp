@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "cine/default_view.h"
-#include "cine/demo_scene.h"
+#include "cine/project/demo_scene.h"
 #include "cine/parallel.h"
-#include "cine/raster_cpu.h"
+#include "cine/render/raster_cpu.h"
 #include "test_support.h"
 
 namespace {

@@ -19,7 +19,7 @@
 #include "cine/gpu/gl_context.h"
 #include "cine/gpu/splat_renderer.h"
 #include "cine/orbit_camera.h"
-#include "cine/raster_cpu.h"
+#include "cine/render/raster_cpu.h"
 #include "test_support.h"
 
 namespace {

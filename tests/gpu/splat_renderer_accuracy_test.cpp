@@ -1,4 +1,4 @@
-// The GPU renderer against the CPU reference renderer (cine/raster_cpu.h), same scene, same camera:
+// The GPU renderer against the CPU reference renderer (cine/render/raster_cpu.h), same scene, same camera:
 // PSNR >= 40 dB on the default scene (assets/plant.ply), on ../shared/data/ply/train-1000.ply and on
 // a synthetic degree-3 scene. Small images keep it quick on llvmpipe. Prints the per-pixel error
 // statistics that docs/rendering-gpu.md quotes (both quad footprints).
@@ -10,8 +10,8 @@
 #include "cine/default_view.h"
 #include "cine/gpu/gl_context.h"
 #include "cine/gpu/splat_renderer.h"
-#include "cine/ply.h"
-#include "cine/raster_cpu.h"
+#include "cine/io/ply.h"
+#include "cine/render/raster_cpu.h"
 #include "test_support.h"
 
 namespace {

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "cine/ply.h"
+#include "cine/io/ply.h"
 #include "cine/recon/evaluate.h"
 
 namespace cine::recon {

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Regenerates the bad-input corpus in this folder (tiny files, committed). Each case is listed in
-EXPECTED.tsv with the substrings its error message must contain; tests/core/bad_input_test.cpp walks it."""
+EXPECTED.tsv with the substrings its error message must contain; tests/core/io/bad_input_test.cpp walks it."""
 import os
 import shutil
 import struct

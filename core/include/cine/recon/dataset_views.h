@@ -3,7 +3,7 @@
 // 3DGS uses for evaluation (every N-th view, counting from 0, is held out).
 #include <vector>
 
-#include "cine/dataset.h"
+#include "cine/dataset/dataset.h"
 #include "cine/recon/trainer.h"
 #include "cine/result.h"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cine/dataset.h"
+#include "cine/dataset/dataset.h"
 #include "cine/recon/trainer.h"
 #include "cine/result.h"
 

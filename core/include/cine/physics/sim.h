@@ -1,0 +1,160 @@
+#pragma once
+// Rigid-cluster dynamics (paper §3.3-3.4): a constant model built once from the scene, a state
+// per cluster (centre of mass, velocity, orientation, angular momentum), and a step from one state
+// to the next. Linear motion by eq. 14 under external forces (fields) and internal forces: the
+// per-Gaussian pull to rest (eqs. 9, 10, summed exactly over the rigid cluster) and springs with
+// rest lengths along the cluster constraint graph. Torque from external forces (eq. 19), plus the
+// pull to rest's torque when `restore_orientation` (docs/physics.md says why). Inertia is
+// re-evaluated every step (eqs. 20-23, tensor form) and orientation advances by Rodrigues' formula
+// (eq. 18). Coefficients by eq. 24.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cine/physics/cluster.h"
+#include "cine/physics/fields.h"
+#include "cine/physics/graph.h"
+#include "cine/physics/mass.h"
+#include "cine/result.h"
+#include "cine/scene.h"
+
+namespace cine {
+
+enum class Integrator { explicit_euler, semi_implicit_euler, implicit_euler };
+enum class ForceSampling { sigma_points, per_gaussian };
+const char* integrator_name(Integrator i);
+
+struct PhysicsParams {
+  double dt = 0.1;              // paper's Delta t: one frame of simulated time, seconds
+  int steps_per_frame = 1;      // sub-steps; the step is h = dt / steps_per_frame (k, zeta stay by dt)
+  double C_k = 0.01;            // eq. 24: k = C_k min(1/dt^2, 1/dt)
+  double C_zeta = 0.01;         // eq. 24: zeta = C_zeta min(1/dt^2, 1/dt)
+  double stiffness = -1.0;      // k per Gaussian; < 0: from eq. 24
+  double damping = -1.0;        // zeta per Gaussian; < 0: from eq. 24
+  MassParams mass;              // rho, lambda of eq. 12
+  bool rest_elastic = true;     // eq. 9, pull of every Gaussian to its rest position
+  bool rest_damping = true;     // eq. 10
+  bool graph_elastic = true;    // springs with rest lengths along the cluster graph
+  bool graph_damping = true;    // damping of the relative velocity along graph edges
+  double graph_scale = 1.0;     // edge stiffness = graph_scale k (n_a + n_b) / 2 (and likewise zeta)
+  bool restore_orientation = true;  // the pull to rest also applies its torque (restores orientation)
+  bool own_inertia = true;      // include each Gaussian's own ellipsoid inertia
+  Integrator integrator = Integrator::implicit_euler;
+  ForceSampling sampling = ForceSampling::sigma_points;
+  bool active_set = true;       // freeze clusters no field reaches until a moving neighbour pulls them
+  double wake_threshold = 1e-4; // wake when the neighbours' pull would displace by this x scene extent
+  double energy_bound = 1e4;    // runaway: energy > energy_bound x (energy of moving every cluster by the extent)
+  double k() const;
+  double zeta() const;
+  double h() const { return dt / steps_per_frame; }
+};
+Status check_physics_params(const PhysicsParams& p);
+
+struct GraphParams {
+  int k = 8;                    // neighbours per cluster
+  GraphMode mode = GraphMode::knn;
+};
+
+// Regions whose Gaussians never move (the still part of the cinemagraph).
+struct AnchorRegion {
+  enum class Shape { box, sphere } shape = Shape::box;
+  Vec3d min = Vec3d::Zero(), max = Vec3d::Zero();  // box
+  Vec3d center = Vec3d::Zero();                    // sphere
+  double radius = 0.0;
+  bool contains(const Vec3d& p) const;
+};
+
+struct ModelInputs {
+  PhysicsParams physics;
+  ClusterParams clustering;
+  GraphParams graph;
+  std::vector<FieldSpec> fields;
+  std::vector<AnchorRegion> anchors;
+  std::vector<int> pinned_clusters;   // cluster ids held at rest (after clustering)
+  bool per_gaussian = false;          // skip clustering: every Gaussian its own cluster (reference)
+};
+
+struct PhysicsModel {
+  PhysicsParams params;
+  double k = 0, zeta = 0, h = 0;      // per-Gaussian coefficients, step size
+  size_t gaussian_count = 0;
+  Clustering clustering;
+  ClusterBodies bodies;
+  Graph graph;                        // cluster level
+  std::vector<double> edge_k, edge_zeta;  // (E) spring stiffness and damping per graph edge
+  std::vector<uint8_t> anchored;      // (n) Gaussian never moves
+  std::vector<uint8_t> pinned;        // (K) cluster held at rest
+  std::vector<uint8_t> influenced;    // (K) some field reaches the cluster at rest
+  std::vector<Vec3d> sample_offset;   // (K x 6) sigma points of the member offsets, rest frame
+  std::vector<double> sample_weight;  // (K) weight of each of the 6 points (n_k / 6)
+  std::vector<float> rest_offset;     // (n x 3) p_i - com of its cluster, rest frame
+  FieldSet fields;
+  double extent = 1.0;                // scene size used for bounds, scene units
+  double energy_scale = 1.0;          // energy of displacing every cluster's Gaussians by `extent`
+  size_t cluster_count() const { return bodies.size(); }
+};
+
+Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInputs& inputs);
+
+struct SimState {
+  double time = 0.0;                           // simulated seconds since rest
+  int64_t step = 0;
+  std::vector<Vec3d> position;                 // (K) centre of mass, scene units
+  std::vector<Vec3d> velocity;                 // (K)
+  std::vector<Eigen::Quaterniond> rotation;    // (K) orientation relative to rest
+  std::vector<Vec3d> angular_momentum;         // (K) world frame, about the centre of mass
+  std::vector<uint8_t> active;                 // (K) simulated this step (frozen clusters cost nothing)
+  // (K) v - v_prev of the last implicit step: where the next step's conjugate gradients start
+  // (a warm start; the solve still runs to its tolerance, so results agree to it). Empty: zero.
+  std::vector<Vec3d> velocity_change;
+};
+
+SimState rest_state(const PhysicsModel& model);
+// omega = I_world^-1 L with I_world = R I_rest R^T (eqs. 20-23 for a rigid cluster).
+Vec3d angular_velocity(const PhysicsModel& model, const SimState& s, size_t k);
+double total_energy(const PhysicsModel& model, const SimState& s);  // kinetic + elastic
+Eigen::Matrix3d world_inertia(const PhysicsModel& model, const Eigen::Quaterniond& q, size_t k);
+
+struct StepOptions {
+  double field_time_offset = 0.0;   // fields see time offset + scale * state.time
+  double field_time_scale = 1.0;    // -1: time-reversed forcing (the loop's backward run)
+};
+
+// Internal and external force and torque on each cluster at a state (for tests and diagnostics).
+struct ClusterForces {
+  std::vector<Vec3d> external, internal_rest, internal_graph;  // (K) forces
+  std::vector<Vec3d> torque_external, torque_internal;         // (K) about each centre of mass
+};
+ClusterForces cluster_forces(const PhysicsModel& model, const SimState& s, const StepOptions& opts = {});
+
+// One step of h. Fails (and leaves nothing changed) if the result is not finite or its energy
+// runs away; the message names the step, the quantity, the bound and the parameter to blame.
+Result<SimState> step(const PhysicsModel& model, const SimState& s, const StepOptions& opts = {});
+
+// Stability of the explicit integrators for this model: the worst cluster and its margins.
+struct StabilityReport {
+  size_t worst_cluster = 0;
+  double omega2_h = 0, gamma = 0;   // explicit Euler needs omega^2 h < gamma (and gamma h - omega^2 h^2 < 4)
+  double omega_h = 0;               // semi-implicit Euler needs omega h < 2 (approximately, light damping)
+  bool explicit_stable = true, semi_implicit_stable = true;
+  std::string describe() const;
+};
+StabilityReport stability_report(const PhysicsModel& model);
+
+// Runs `frames` frames of steps_per_frame steps each, recording the state after every frame
+// (frame 0 = the initial state). On failure: returns the error, `states` holds the frames up to
+// the last good one and `last_good` the last good state.
+struct RunResult {
+  bool ok = true;
+  std::string message;
+  std::vector<SimState> states;
+  SimState last_good;
+};
+using Progress = std::function<void(int done, int total)>;
+RunResult run_frames(const PhysicsModel& model, const SimState& start, int frames, const StepOptions& opts = {},
+                     const Progress& progress = {});
+
+}  // namespace cine

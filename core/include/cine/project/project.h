@@ -1,0 +1,63 @@
+#pragma once
+// The project file (*.cine.json): the one description of a cinemagraph that the editor and the CLI
+// both read and write. Versioned; validated with errors that name the file, the JSON path and what
+// was expected ("plant.cine.json: /fields/0/strength: expected a number >= 0, found \"strong\"").
+// The format is documented in docs/project.md.
+#include <Eigen/Core>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cine/physics/loop.h"
+#include "cine/result.h"
+#include "cine/physics/sim.h"
+#include "cine/physics/skinning.h"
+
+namespace cine {
+
+inline constexpr int kProjectVersion = 1;
+
+struct CameraSettings {
+  bool automatic = true;                      // the default 3/4 view that frames the scene
+  Eigen::Vector3f eye = Eigen::Vector3f(3, 3, 2), target = Eigen::Vector3f::Zero(), up = Eigen::Vector3f::UnitZ();
+  float fov_y_deg = 40.f;
+};
+
+struct RenderSettings {
+  int width = 900, height = 900;              // paper: 900 x 900
+  Eigen::Vector3f background = Eigen::Vector3f::Ones();
+};
+
+struct ExportSettings {
+  std::string path = "loop.mp4";              // relative to the project file's folder
+  int crf = 18;
+};
+
+// How the simulated cluster poses move the Gaussians (docs/physics.md, choice 2).
+struct PosingSettings {
+  bool skinned = false;     // false (default): each Gaussian follows its own cluster rigidly
+  SkinningParams skinning;  // kernel width of the blend when skinned
+};
+
+struct Project {
+  int version = kProjectVersion;
+  std::string scene;                          // splat file, relative to the project file's folder
+  ModelInputs model;                          // physics, clustering, graph, fields, anchors, pins
+  LoopParams loop;
+  PosingSettings posing;
+  CameraSettings camera;
+  RenderSettings render;
+  ExportSettings export_settings;
+};
+
+// `label` names the source in messages (usually the file name).
+Result<Project> project_from_json(const nlohmann::json& j, const std::string& label);
+nlohmann::json project_to_json(const Project& p);
+
+Result<Project> read_project(const std::filesystem::path& path);
+Status write_project(const std::filesystem::path& path, const Project& p);  // atomic
+
+// Scene and export paths resolved against the project file's folder.
+std::filesystem::path project_relative(const std::filesystem::path& project_path, const std::string& rel);
+
+}  // namespace cine

@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cine/physics/fields.h"
+#include "cine/rng.h"
+
+namespace {
+
+using cine::Vec3d;
+
+cine::CompiledField compile_one(const cine::FieldSpec& s) {
+  auto set = cine::compile_fields({s});
+  EXPECT_TRUE(set) << set.message();
+  return set->fields.at(0);
+}
+
+TEST(PhysicsFields, RegionFallsOffSmoothlyAndFieldsAdd) {
+  cine::FieldSpec w;
+  w.direction = Vec3d(0, 0, 2);
+  w.strength = 3.0;
+  w.region.global = false;
+  w.region.center = Vec3d(1, 0, 0);
+  w.region.radius = 1.0;
+  w.region.falloff = 0.5;
+  const auto f = compile_one(w);
+  EXPECT_NEAR((f.eval(Vec3d(1.5, 0, 0), 0) - Vec3d(0, 0, 3)).norm(), 0, 1e-12);
+  EXPECT_EQ(f.eval(Vec3d(2.6, 0, 0), 0), Vec3d::Zero());
+  EXPECT_NEAR(f.eval(Vec3d(2.25, 0, 0), 0).z(), 1.5, 1e-12);  // half way through the falloff
+  double prev = 3.0;
+  for (double x = 2.0; x <= 2.5; x += 0.01) {
+    const double v = f.eval(Vec3d(x, 0, 0), 0).z();
+    EXPECT_LE(v, prev + 1e-12);
+    prev = v;
+  }
+  cine::FieldSpec w2 = w;
+  w2.region.global = true;
+  auto set = cine::compile_fields({w, w2});
+  ASSERT_TRUE(set);
+  EXPECT_NEAR(set->eval(Vec3d(1, 0, 0), 0).z(), 6.0, 1e-12);
+  EXPECT_TRUE(set->touches(Vec3d(100, 0, 0), 0.1));
+  EXPECT_FALSE(compile_one(w).spec.region.touches(Vec3d(3, 0, 0), 0.4));
+}
+
+TEST(PhysicsFields, NoiseIsZeroMeanSeededAndTemporallyCoherent) {
+  cine::FieldSpec n;
+  n.type = cine::FieldType::noise;
+  n.noise_scale = 0.1;
+  n.frequency = 2.0;
+  const auto f = compile_one(n);
+  cine::Rng rng(9);
+  Vec3d mean = Vec3d::Zero();
+  double var = 0;
+  const int N = 20000;
+  for (int i = 0; i < N; ++i) {
+    const Vec3d v = f.eval(Vec3d(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5)), rng.uniform(0, 10));
+    mean += v;
+    var += v.squaredNorm();
+  }
+  mean /= N;
+  var /= N;
+  EXPECT_LT(mean.norm(), 0.03);  // 3 sigma of the sample mean is ~0.01 per axis
+  EXPECT_GT(var, 0.1);
+  // Same seed, same value; another seed, another value.
+  const Vec3d p(0.123, 0.456, 0.789);
+  EXPECT_EQ(f.eval(p, 1.3), compile_one(n).eval(p, 1.3));
+  auto n2 = n;
+  n2.seed = 2;
+  EXPECT_NE(f.eval(p, 1.3), compile_one(n2).eval(p, 1.3));
+  // Coherent: small time steps give small changes; incoherent: jumps between intervals.
+  EXPECT_LT((f.eval(p, 1.300) - f.eval(p, 1.301)).norm(), 0.05);
+  auto n3 = n;
+  n3.temporally_coherent = false;
+  const auto g = compile_one(n3);
+  EXPECT_EQ(g.eval(p, 1.30), g.eval(p, 1.40));  // same interval (frequency 2: [1.0, 1.5))
+  EXPECT_NE(g.eval(p, 1.49), g.eval(p, 1.51));
+}
+
+TEST(PhysicsFields, SpiralAndOscillatoryHaveTheirShapes) {
+  cine::FieldSpec s;
+  s.type = cine::FieldType::spiral;
+  s.center = Vec3d(1, 1, 0);
+  s.tangential = 2.0;
+  s.radial = -0.5;
+  const auto f = compile_one(s);
+  const Vec3d v = f.eval(Vec3d(2, 1, 5), 0);  // r_perp = +x: tangential along +y, radial along -x
+  EXPECT_NEAR((v - Vec3d(-0.5, 2.0, 0)).norm(), 0, 1e-12);
+  cine::FieldSpec o;
+  o.type = cine::FieldType::oscillatory;
+  o.direction = Vec3d(0, 1, 0);
+  o.frequency = 0.5;
+  const auto g = compile_one(o);
+  EXPECT_NEAR(g.eval(Vec3d::Zero(), 0.5).y(), 1.0, 1e-12);
+  EXPECT_NEAR(g.eval(Vec3d::Zero(), 1.0).y(), 0.0, 1e-12);
+}
+
+std::vector<cine::Arrow> arrows() {
+  return {{Vec3d(0, 0, 0), Vec3d(0.1, 0, 0)},   {Vec3d(1, 0, 0), Vec3d(0.1, 0.05, 0)},
+          {Vec3d(0, 1, 0), Vec3d(0, 0.1, 0)},   {Vec3d(1, 1, 0.5), Vec3d(-0.05, 0.1, 0.02)},
+          {Vec3d(0.5, 0.5, 1), Vec3d(0, 0, 0.1)}};
+}
+
+TEST(PhysicsFields, PaintedRbfInterpolatesTheArrows) {
+  cine::FieldSpec p;
+  p.type = cine::FieldType::painted;
+  p.fit = cine::PaintedFit::rbf;
+  p.arrows = arrows();
+  const auto f = compile_one(p);
+  EXPECT_LT(f.fit_error, 1e-6);
+  for (const auto& a : p.arrows) EXPECT_LT((f.eval(a.position, 0) - a.force).norm(), 1e-6);
+  EXPECT_EQ(f.eval(Vec3d(10, 10, 10), 0), Vec3d::Zero());  // outside its default region
+}
+
+TEST(PhysicsFields, PaintedMlpFitsTheArrowsDeterministically) {
+  cine::FieldSpec p;
+  p.type = cine::FieldType::painted;
+  p.fit = cine::PaintedFit::mlp;
+  p.mlp_iterations = 500;
+  p.arrows = arrows();
+  const auto f = compile_one(p);
+  EXPECT_LT(f.fit_error, 0.01) << "max |force| is 0.11";
+  const auto g = compile_one(p);
+  EXPECT_EQ(f.eval(Vec3d(0.3, 0.4, 0.5), 0), g.eval(Vec3d(0.3, 0.4, 0.5), 0));
+  // The baked grid follows the net closely inside the arrows' box.
+  double worst = 0;
+  for (double x = 0; x <= 1; x += 0.1)
+    for (double y = 0; y <= 1; y += 0.1)
+      worst = std::max(worst, (f.eval(Vec3d(x, y, 0.5), 0) - f.eval_unbaked(Vec3d(x, y, 0.5), 0)).norm());
+  EXPECT_LT(worst, 0.02);
+  EXPECT_EQ(cine::Mlp::hidden1, 128);
+  EXPECT_EQ(cine::Mlp::hidden2, 64);
+}
+
+TEST(PhysicsFields, BadSpecsAreNamed) {
+  cine::FieldSpec p;
+  p.type = cine::FieldType::painted;
+  auto r = cine::compile_fields({cine::FieldSpec{}, p});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.message(), "fields/1/arrows: expected at least one arrow");
+}
+
+}  // namespace

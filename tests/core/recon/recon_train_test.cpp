@@ -1,0 +1,243 @@
+// Training behaviour: determinism across thread counts, a tiny fit improves PSNR, checkpoint/resume
+// equals an uninterrupted run, density control changes counts as designed, evaluation JSON.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cine/parallel.h"
+#include "cine/recon/checkpoint.h"
+#include "cine/recon/evaluate.h"
+#include "cine/recon/initialize.h"
+#include "cine/recon/trainer.h"
+#include "core/recon/recon_test_scenes.h"
+#include "test_support.h"
+
+namespace {
+
+namespace r = cine::recon;
+using cine::Camera;
+using cine::SplatScene;
+using cine::Vec3f;
+
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+// Views of a known random scene: the target a fit should reach.
+std::vector<r::TrainView> synthetic_views(int count, int size, const Vec3f& bg) {
+  const SplatScene truth = cine::test::random_scene(40, 3, 0.5f, 0.12f, 1);
+  std::vector<r::TrainView> views;
+  r::ForwardState st;
+  r::RasterSettings rs;
+  rs.background = bg;
+  int k = 0;
+  for (const Camera& cam : cine::test::ring_cameras(count, size)) {
+    r::render_forward(truth, cam, rs, st);
+    views.push_back({"view" + std::to_string(k++), cam, st.image});
+  }
+  return views;
+}
+
+r::TrainConfig tiny_config(int iterations) {
+  r::TrainConfig c;
+  c.iterations = iterations;
+  c.background = Vec3f(1, 1, 1);
+  c.sh_degree = 1;
+  c.densify_from = 10;
+  c.densify_interval = 15;
+  c.densify_until = iterations - 5;
+  c.opacity_reset_interval = 1000000;
+  c.densify_grad_threshold = 1e-4f;
+  c.densify.max_gaussians = 600;
+  c.lr.position = 1.6e-3f;  // a tiny scene moves its points far relative to its extent
+  c.seed = 5;
+  return c;
+}
+
+TEST(ReconRasterizer, BitwiseIdenticalAtAnyThreadCount) {
+  const SplatScene scene = cine::test::random_scene(400, 11, 0.8f, 0.06f, 3);
+  const Camera cam = cine::test::ring_cameras(1, 80)[0];
+  r::RasterSettings rs;
+  rs.background = Vec3f(0.1f, 0.2f, 0.3f);
+  std::vector<float> w(80 * 80 * 3);
+  cine::Rng rng(3);
+  for (float& x : w) x = float(rng.uniform(-1.0, 1.0));
+  std::vector<float> image[3];
+  r::SplatGradients grads[3];
+  std::vector<float> m2d[3];
+  const int saved = cine::thread_count();
+  const int threads[3] = {1, 2, 5};
+  for (int k = 0; k < 3; ++k) {
+    cine::set_thread_count(threads[k]);
+    r::ForwardState st;
+    r::render_forward(scene, cam, rs, st);
+    r::render_backward(scene, cam, rs, st, w, grads[k], &m2d[k]);
+    image[k] = st.image.pixels;
+  }
+  cine::set_thread_count(saved);
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_TRUE(same_bits(image[0], image[k])) << threads[k] << " threads";
+    EXPECT_TRUE(same_bits(grads[0].positions, grads[k].positions));
+    EXPECT_TRUE(same_bits(grads[0].log_scales, grads[k].log_scales));
+    EXPECT_TRUE(same_bits(grads[0].rotations, grads[k].rotations));
+    EXPECT_TRUE(same_bits(grads[0].opacity_logits, grads[k].opacity_logits));
+    EXPECT_TRUE(same_bits(grads[0].sh, grads[k].sh));
+    EXPECT_TRUE(same_bits(m2d[0], m2d[k]));
+  }
+}
+
+TEST(ReconTrain, TinyFitRaisesPsnr) {
+  const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), views, tiny_config(120));
+  const double before = r::evaluate(t.params, views, t.config.background, 0, false).mean_psnr;
+  r::TrainLoopOptions o;
+  o.progress_every = 0;
+  ASSERT_TRUE(r::train(t, views, o).ok());
+  const double after = r::evaluate(r::exported_scene(t), views, t.config.background, -1, false).mean_psnr;
+  EXPECT_GT(after, before + 6.0) << "before " << before << " dB, after " << after << " dB";
+  EXPECT_NE(t.params.size(), size_t(150)) << "density control never changed the count";
+}
+
+TEST(ReconTrain, L1SsimLossAlsoFits) {
+  const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  r::TrainConfig c = tiny_config(80);
+  c.loss = r::PhotoLoss::l1_ssim;
+  c.shape_lambda = 0.1f;
+  r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), views, c);
+  const double before = r::evaluate(t.params, views, c.background, 0, false).mean_psnr;
+  r::TrainLoopOptions o;
+  o.progress_every = 0;
+  ASSERT_TRUE(r::train(t, views, o).ok());
+  EXPECT_GT(r::evaluate(t.params, views, c.background, -1, false).mean_psnr, before + 4.0);
+}
+
+TEST(ReconTrain, ResumeFromCheckpointEqualsUninterruptedRun) {
+  const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  const SplatScene init = r::random_scene_in_box(box, 120, 0, 4);
+  const r::TrainConfig c = tiny_config(50);
+  r::TrainLoopOptions o;
+  o.progress_every = 0;
+  r::Trainer straight = r::make_trainer(init, views, c);
+  ASSERT_TRUE(r::train(straight, views, o).ok());
+
+  const auto dir = cine::test::scratch_dir("recon_resume");
+  r::Trainer first = r::make_trainer(init, views, c);
+  // Interrupted mid-epoch, between densifications, the way SIGINT stops a run.
+  std::atomic<bool> stop{false};
+  r::TrainLoopOptions interrupted = o;
+  interrupted.stop = &stop;
+  interrupted.after_step = [&](const r::Trainer& t, const r::StepInfo&) { stop = t.iteration == 23; };
+  ASSERT_TRUE(r::train(first, views, interrupted).ok());
+  ASSERT_EQ(first.iteration, 23);
+  ASSERT_TRUE(r::save_checkpoint(dir / "ckpt.bin", first).ok());
+  r::Trainer resumed = r::make_trainer(init, views, c);
+  ASSERT_TRUE(r::load_checkpoint(dir / "ckpt.bin", resumed).ok());
+  EXPECT_EQ(resumed.iteration, 23);
+  ASSERT_TRUE(r::train(resumed, views, o).ok());
+  EXPECT_EQ(resumed.params.size(), straight.params.size());
+  EXPECT_TRUE(same_bits(resumed.params.positions, straight.params.positions));
+  EXPECT_TRUE(same_bits(resumed.params.sh, straight.params.sh));
+  EXPECT_TRUE(same_bits(resumed.params.opacity_logits, straight.params.opacity_logits));
+  EXPECT_TRUE(same_bits(resumed.adam.v.log_scales, straight.adam.v.log_scales));
+
+  // A damaged checkpoint is refused with the file and byte offset named, leaving the trainer as it was.
+  std::ofstream(dir / "bad.bin", std::ios::binary) << "CINECKPT\x02\x00\x00\x00garbage";
+  const auto bad = r::load_checkpoint(dir / "bad.bin", resumed);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("bad.bin: byte"), std::string::npos) << bad.message();
+  EXPECT_EQ(resumed.iteration, 50);
+
+  // Other training options would silently give another result: refused, naming each option.
+  r::TrainConfig other = c;
+  other.loss = r::PhotoLoss::l1_ssim;
+  other.seed = 9;
+  r::Trainer mismatched = r::make_trainer(init, views, other);
+  const auto refused = r::load_checkpoint(dir / "ckpt.bin", mismatched);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("loss: checkpoint l2, this run l1ssim"), std::string::npos) << refused.message();
+  EXPECT_NE(refused.message().find("seed: checkpoint " + std::to_string(c.seed) + ", this run 9"), std::string::npos) << refused.message();
+  EXPECT_EQ(mismatched.iteration, 0);
+  // A longer run is allowed (with a warning): the schedule then follows the new count.
+  r::TrainConfig longer = c;
+  longer.iterations = 80;
+  r::Trainer extended = r::make_trainer(init, views, longer);
+  ASSERT_TRUE(r::load_checkpoint(dir / "ckpt.bin", extended).ok());
+  EXPECT_EQ(extended.iteration, 23);
+}
+
+TEST(ReconDensify, CloneSplitPruneCounts) {
+  // Five Gaussians: 0 small + large gradient (clone), 1 large + large gradient (split), 2 transparent
+  // (pruned), 3 and 4 quiet.
+  SplatScene s;
+  s.resize(5, 0);
+  for (size_t i = 0; i < 5; ++i) {
+    s.positions[3 * i] = float(i);
+    for (int a = 0; a < 3; ++a) s.log_scales[3 * i + a] = std::log(0.005f);
+    s.opacity_logits[i] = cine::logit(0.5f);
+  }
+  for (int a = 0; a < 3; ++a) s.log_scales[3 + a] = std::log(0.2f);
+  s.opacity_logits[2] = cine::logit(0.001f);
+  r::AdamState adam;
+  adam.reset_like(s);
+  adam.m.positions[3 * 3] = 7.f;  // moments follow their Gaussian
+  r::DensifyStats stats;
+  stats.reset(5);
+  for (size_t i : {0, 1}) stats.grad_accum[i] = 1.f, stats.denom[i] = 2.f;
+  r::DensifyConfig dc;
+  dc.extent = 1.f;
+  cine::Rng rng(1);
+  const r::DensifyReport rep = r::densify_and_prune(s, adam, stats, dc, rng);
+  EXPECT_EQ(rep.cloned, 1u);
+  EXPECT_EQ(rep.split, 1u);
+  EXPECT_EQ(rep.pruned, 1u);
+  ASSERT_EQ(s.size(), 6u);  // kept 0, 3, 4; clone of 0; two halves of 1
+  EXPECT_FLOAT_EQ(s.positions[3 * 1], 3.f);
+  EXPECT_FLOAT_EQ(adam.m.positions[3 * 1], 7.f);
+  EXPECT_FLOAT_EQ(s.positions[3 * 3], 0.f);  // the clone sits on its source
+  EXPECT_NEAR(std::exp(s.log_scales[3 * 4]), 0.2f / 1.6f, 1e-6);
+  EXPECT_EQ(stats.grad_accum.size(), 6u);
+
+  // The cap: with room for one more Gaussian only the stronger candidate is densified.
+  SplatScene c;
+  c.resize(3, 0);
+  for (size_t i = 0; i < 3; ++i) {
+    for (int a = 0; a < 3; ++a) c.log_scales[3 * i + a] = std::log(0.005f);
+    c.opacity_logits[i] = 0.f;
+  }
+  adam.reset_like(c);
+  stats.reset(3);
+  stats.grad_accum = {1.f, 3.f, 2.f};
+  stats.denom = {1.f, 1.f, 1.f};
+  dc.max_gaussians = 4;
+  const r::DensifyReport capped = r::densify_and_prune(c, adam, stats, dc, rng);
+  EXPECT_EQ(capped.cloned, 1u);
+  EXPECT_EQ(c.size(), 4u);
+
+  r::reset_opacity(c, adam, 0.01f);
+  for (float l : c.opacity_logits) EXPECT_LE(cine::sigmoid(l), 0.0100001f);
+}
+
+TEST(ReconEvaluate, WritesJsonWithPerViewScores) {
+  const auto views = synthetic_views(2, 32, Vec3f(1, 1, 1));
+  const SplatScene truth = cine::test::random_scene(40, 3, 0.5f, 0.12f, 1);
+  const r::Evaluation e = r::evaluate(truth, views, Vec3f(1, 1, 1));
+  EXPECT_GT(e.mean_psnr, 60.0);  // the views were rendered from this scene
+  EXPECT_NEAR(e.mean_ssim, 1.0, 1e-4);
+  const auto dir = cine::test::scratch_dir("recon_eval");
+  ASSERT_TRUE(r::write_evaluation_json(dir / "eval.json", e, "\"split\": \"test\"").ok());
+  std::ifstream in(dir / "eval.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["views"].size(), 2u);
+  EXPECT_EQ(j["split"], "test");
+  EXPECT_DOUBLE_EQ(j["mean_psnr"].get<double>(), e.mean_psnr);
+}
+
+}  // namespace

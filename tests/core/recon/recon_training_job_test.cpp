@@ -1,0 +1,82 @@
+// The editor's background reconstruction (cine/recon/training_job.h) on the real lego capture at
+// 50x50: it runs to the end publishing progress and scenes, cancel stops it and still saves the
+// scene, and a bad dataset fails with its path named and nothing written.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "cine/io/ply.h"
+#include "cine/recon/training_job.h"
+#include "test_support.h"
+
+namespace {
+
+namespace r = cine::recon;
+using Stage = r::TrainingProgress::Stage;
+
+r::ReconstructOptions lego_options(const std::filesystem::path& lego, int iterations) {
+  r::ReconstructOptions o;
+  o.dataset = lego;
+  o.dataset_options.downscale = 16;
+  o.init_points = 2000;
+  o.config.iterations = iterations;
+  o.config.sh_degree = 1;
+  return o;
+}
+
+// Polls until the job finishes (or a minute passes); counts the snapshots taken meanwhile.
+r::TrainingProgress wait(r::TrainingJob& job, int& snapshots, int stop_at_iteration = -1) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  r::TrainingProgress p;
+  while (std::chrono::steady_clock::now() < deadline) {
+    p = job.progress();
+    if (job.take_snapshot()) ++snapshots;
+    if (p.finished()) break;
+    if (stop_at_iteration >= 0 && p.iteration >= stop_at_iteration) job.cancel();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (job.take_snapshot()) ++snapshots;
+  return p;
+}
+
+TEST(ReconTrainingJob, RunsToTheEndPublishingScenesAndSaves) {
+  CINE_REQUIRE_SHARED(lego, "nerf_synthetic/lego");
+  const auto out = cine::test::scratch_dir("training_job") / "done.ply";
+  r::TrainingJob job(lego_options(lego, 120), out, 40);
+  int snapshots = 0;
+  const r::TrainingProgress p = wait(job, snapshots);
+  ASSERT_EQ(p.stage, Stage::done) << p.message;
+  EXPECT_EQ(p.iteration, 120);
+  EXPECT_GE(snapshots, 1);
+  EXPECT_GT(p.held_out_psnr, 12.0);
+  EXPECT_NE(p.message.find("done.ply"), std::string::npos) << p.message;
+  auto saved = cine::read_splat_ply(out);
+  ASSERT_TRUE(saved.ok()) << saved.message();
+  EXPECT_EQ(saved->size(), p.gaussians);
+}
+
+TEST(ReconTrainingJob, CancelStopsAndKeepsTheSceneSoFar) {
+  CINE_REQUIRE_SHARED(lego, "nerf_synthetic/lego");
+  const auto out = cine::test::scratch_dir("training_job") / "cancelled.ply";
+  r::TrainingJob job(lego_options(lego, 1000000), out, 10);
+  int snapshots = 0;
+  const r::TrainingProgress p = wait(job, snapshots, 15);
+  ASSERT_EQ(p.stage, Stage::cancelled) << p.message;
+  EXPECT_GE(p.iteration, 15);
+  EXPECT_LT(p.iteration, 1000000);
+  EXPECT_TRUE(cine::read_splat_ply(out).ok());
+}
+
+TEST(ReconTrainingJob, BadDatasetFailsNamingItAndWritesNothing) {
+  const auto dir = cine::test::scratch_dir("training_job");
+  r::TrainingJob job(lego_options(dir / "no-such-dataset", 10), dir / "never.ply");
+  int snapshots = 0;
+  const r::TrainingProgress p = wait(job, snapshots);
+  ASSERT_EQ(p.stage, Stage::failed);
+  EXPECT_NE(p.message.find("no-such-dataset"), std::string::npos) << p.message;
+  EXPECT_EQ(snapshots, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "never.ply"));
+}
+
+}  // namespace
