@@ -226,14 +226,7 @@ Clustering singleton_clustering(size_t n) {
 Result<Clustering> cluster_gaussians(const SplatScene& scene, const ClusterParams& params,
                                      const std::vector<uint8_t>* anchored) {
   const size_t n = scene.size();
-  if (params.iterations < 0 || params.iterations > 100)
-    return fail("clustering iterations: expected an integer in [0, 100], found ", params.iterations);
-  if (!(params.color_weight >= 0) || !std::isfinite(params.color_weight))
-    return fail("clustering color_weight: expected a finite number >= 0, found ", params.color_weight);
-  if (!(params.connect_cell > 0.05 && params.connect_cell <= 4))
-    return fail("clustering connect_cell: expected a number in (0.05, 4], found ", params.connect_cell);
-  if (params.min_cluster_size < 1)
-    return fail("clustering min_cluster_size: expected an integer >= 1, found ", params.min_cluster_size);
+  if (auto st = check_cluster_params(params); !st) return st.error();
   if (anchored && anchored->size() != n) return fail("anchor mask: expected ", n, " entries, found ", anchored->size());
   Clustering out;
   if (n == 0) { build_members(out); return out; }

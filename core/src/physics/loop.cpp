@@ -31,12 +31,6 @@ const char* loop_mode_name(LoopMode m) {
   return "?";
 }
 
-Status check_loop_params(const LoopParams& p) {
-  if (p.frames < 2 || p.frames > 100000) return fail("loop frames: expected an integer in [2, 100000], found ", p.frames);
-  if (!(p.fps > 0 && p.fps <= 1000)) return fail("loop fps: expected a number in (0, 1000], found ", p.fps);
-  return ok_status();
-}
-
 std::vector<ClusterPose> poses_of_state(const PhysicsModel& m, const SimState& s) {
   const size_t K = m.cluster_count();
   std::vector<ClusterPose> out(K);

@@ -99,14 +99,6 @@ double confidence_ellipsoid_volume(double sx, double sy, double sz, double confi
   return 4.0 / 3.0 * std::numbers::pi * (sx * sy * sz) * q * std::sqrt(q);
 }
 
-Status check_mass_params(const MassParams& params) {
-  if (!(params.density > 0) || !std::isfinite(params.density))
-    return fail("density: expected a finite number > 0, found ", params.density);
-  if (!(params.confidence > 0 && params.confidence < 1))
-    return fail("confidence: expected a number in (0, 1), found ", params.confidence);
-  return ok_status();
-}
-
 std::vector<double> gaussian_masses(const SplatScene& scene, const MassParams& params) {
   const size_t n = scene.size();
   std::vector<double> mass(n);

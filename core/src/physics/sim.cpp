@@ -138,20 +138,6 @@ const char* integrator_name(Integrator i) {
 double PhysicsParams::k() const { return stiffness >= 0 ? stiffness : C_k * std::min(1.0 / (dt * dt), 1.0 / dt); }
 double PhysicsParams::zeta() const { return damping >= 0 ? damping : C_zeta * std::min(1.0 / (dt * dt), 1.0 / dt); }
 
-Status check_physics_params(const PhysicsParams& p) {
-  auto finite_nonneg = [](double v) { return std::isfinite(v) && v >= 0; };
-  if (!(p.dt > 0) || !std::isfinite(p.dt)) return fail("physics dt: expected a finite number > 0, found ", p.dt);
-  if (p.steps_per_frame < 1 || p.steps_per_frame > 10000)
-    return fail("physics steps_per_frame: expected an integer in [1, 10000], found ", p.steps_per_frame);
-  if (!finite_nonneg(p.C_k)) return fail("physics C_k: expected a finite number >= 0, found ", p.C_k);
-  if (!finite_nonneg(p.C_zeta)) return fail("physics C_zeta: expected a finite number >= 0, found ", p.C_zeta);
-  if (!finite_nonneg(p.graph_scale)) return fail("physics graph_scale: expected a finite number >= 0, found ", p.graph_scale);
-  if (!(p.energy_bound > 1)) return fail("physics energy_bound: expected a number > 1, found ", p.energy_bound);
-  if (!finite_nonneg(p.wake_threshold)) return fail("physics wake_threshold: expected a number >= 0, found ", p.wake_threshold);
-  if (auto st = check_mass_params(p.mass); !st) return fail("physics ", st.message());
-  return ok_status();
-}
-
 bool AnchorRegion::contains(const Vec3d& p) const {
   if (shape == Shape::sphere) return (p - center).norm() <= radius;
   return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
@@ -159,7 +145,7 @@ bool AnchorRegion::contains(const Vec3d& p) const {
 
 Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInputs& in) {
   if (auto st = check_physics_params(in.physics); !st) return st.error();
-  if (in.graph.k < 0 || in.graph.k > 64) return fail("graph k: expected an integer in [0, 64], found ", in.graph.k);
+  if (auto st = check_graph_params(in.graph); !st) return st.error();
   PhysicsModel m;
   m.params = in.physics;
   m.k = in.physics.k();

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "cine/atomic_file.h"
+#include "cine/project/project_keys.h"
 
 namespace cine {
 namespace {
@@ -22,7 +24,7 @@ class Reader {
  public:
   Reader(const std::string& label, const json& obj, std::string at) : label_(label), obj_(obj), at_(std::move(at)) {}
 
-  Status object_check(std::initializer_list<const char*> known) const {
+  Status object_check(const std::vector<const char*>& known) const {
     if (!obj_.is_object()) return error(at_, "expected an object", obj_);
     for (auto it = obj_.begin(); it != obj_.end(); ++it) {
       bool ok = false;
@@ -49,12 +51,6 @@ class Reader {
     const bool below = lo_open ? !(x > lo) : !(x >= lo), above = hi_open ? !(x < hi) : !(x <= hi);
     if (below || above || !std::isfinite(x)) return error(path(key), "expected " + describe(lo, hi, lo_open, hi_open), v);
     out = x;
-    return ok_status();
-  }
-  Status number_f(const char* key, float& out, double lo, double hi, bool lo_open = false) const {
-    double d = out;
-    if (auto st = number(key, d, lo, hi, lo_open); !st) return st;
-    out = float(d);
     return ok_status();
   }
   Status integer(const char* key, int& out, int lo, int hi) const {
@@ -87,7 +83,7 @@ class Reader {
     return ok_status();
   }
   // One of the names; writes its index.
-  Status choice(const char* key, int& out, std::initializer_list<const char*> names, bool required = false) const {
+  Status choice(const char* key, int& out, const std::vector<const char*>& names, bool required = false) const {
     std::string list;
     for (const char* n : names) list += std::string(list.empty() ? "" : ", ") + "\"" + n + "\"";
     if (!has(key)) return required ? fail(label_, ": ", path(key), ": missing (expected one of ", list, ")") : ok_status();
@@ -138,119 +134,139 @@ class Reader {
   std::string at_;
 };
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 #define CINE_TRY(expr)            \
   do {                            \
     if (auto st_ = (expr); !st_) return st_.error(); \
   } while (0)
 
-Status read_region(const std::string& label, const json& j, const std::string& at, FieldRegion& r) {
+// One key of a table: the Reader check its type asks for, with the row's range.
+struct ReadVisitor {
+  const Reader& rd;
+  const ParamInfo& info;
+  bool required;
+  const ParamRange& r() const { return info.range; }
+  Status operator()(const CustomRef&) const { return ok_status(); }
+  Status operator()(double* v) const {
+    if (info.null_when_negative && rd.has(info.key) && rd.at(info.key).is_null()) return ok_status();
+    return rd.number(info.key, *v, r().lo, r().hi, r().lo_open, r().hi_open, required);
+  }
+  Status operator()(float* v) const {
+    double d = *v;
+    if (auto st = rd.number(info.key, d, r().lo, r().hi, r().lo_open, r().hi_open, required); !st) return st;
+    *v = float(d);
+    return ok_status();
+  }
+  Status operator()(int* v) const { return rd.integer(info.key, *v, int(r().lo), int(r().hi)); }
+  Status operator()(bool* v) const { return rd.boolean(info.key, *v); }
+  Status operator()(uint64_t* v) const { return rd.seed(info.key, *v); }
+  Status operator()(std::string* v) const { return rd.string(info.key, *v, required); }
+  template <class V>
+  Status vec(V& v) const {
+    if (auto st = rd.vec3(info.key, v, info.nonzero, required); !st) return st;
+    if (r().bounded() && !check_param(info, &v, ""))
+      return rd.error(rd.path(info.key), "expected " + param_expectation(info, &v), rd.at(info.key));
+    return ok_status();
+  }
+  Status operator()(Eigen::Vector3d* v) const { return vec(*v); }
+  Status operator()(Eigen::Vector3f* v) const { return vec(*v); }
+  Status operator()(const ChoiceRef& c) const {
+    int i = c.get(c.object);
+    if (auto st = rd.choice(info.key, i, info.names, required); !st) return st;
+    c.set(c.object, i);
+    return ok_status();
+  }
+};
+
+Status read_param(const Reader& rd, const ParamInfo& info, const ParamRef& ref, bool required) {
+  return std::visit(ReadVisitor{rd, info, required}, ref);
+}
+
+// Reads one object through its table: the unknown-key check, then every key of the variant the
+// first row selects (if it selects one) in the table's order. `custom` reads the custom keys.
+template <class S>
+Status read_params(const std::string& label, const json& j, const std::string& at, const ParamTable<S>& t, S& s,
+                   const std::function<Status(const Reader&, const char* key)>& custom = {}) {
   Reader rd(label, j, at);
-  CINE_TRY(rd.object_check({"center", "radius", "falloff"}));
+  size_t first = 0;
+  if (!t.empty() && t[0].info.selects_variant) {
+    if (!j.is_object()) return rd.error(at, "expected an object", j);
+    CINE_TRY(read_param(rd, t[0].info, t[0].ref(s), true));
+    first = 1;
+  }
+  std::vector<const char*> known;
+  for (const auto& row : t)
+    if (param_applies(t, row, s)) known.push_back(row.info.key);
+  CINE_TRY(rd.object_check(known));
+  for (size_t i = first; i < t.size(); ++i) {
+    const Param<S>& row = t[i];
+    if (!param_applies(t, row, s)) continue;
+    const ParamRef ref = row.ref(s);
+    if (std::holds_alternative<CustomRef>(ref)) {
+      if (custom) CINE_TRY(custom(rd, row.info.key));
+      continue;
+    }
+    CINE_TRY(read_param(rd, row.info, ref, row.info.required || (row.required_when && row.required_when(s))));
+  }
+  return ok_status();
+}
+
+Status read_region(const std::string& label, const json& j, const std::string& at, FieldRegion& r) {
   r.global = false;
-  CINE_TRY(rd.vec3("center", r.center, false, true));
-  CINE_TRY(rd.number("radius", r.radius, 0, kInf, false, false, true));
-  CINE_TRY(rd.number("falloff", r.falloff, 0, kInf));
+  return read_params(label, j, at, region_keys(), r);
+}
+
+Status read_arrows(const std::string& label, const Reader& rd, std::vector<Arrow>& out) {
+  if (!rd.has("arrows") || !rd.at("arrows").is_array() || rd.at("arrows").empty())
+    return rd.error(rd.path("arrows"), "expected a non-empty array of {\"position\": [x,y,z], \"force\": [x,y,z]}",
+                    rd.has("arrows") ? rd.at("arrows") : json());
+  const json& arr = rd.at("arrows");
+  out.clear();
+  for (size_t i = 0; i < arr.size(); ++i) {
+    Reader ar(label, arr[i], rd.path("arrows") + "/" + std::to_string(i));
+    CINE_TRY(ar.object_check({"position", "force"}));
+    Arrow a;
+    CINE_TRY(ar.vec3("position", a.position, false, true));
+    CINE_TRY(ar.vec3("force", a.force, false, true));
+    out.push_back(a);
+  }
   return ok_status();
 }
 
 Status read_field(const std::string& label, const json& j, const std::string& at, FieldSpec& f) {
-  Reader probe(label, j, at);
-  if (!j.is_object()) return probe.error(at, "expected an object", j);
-  int type = 0;
-  CINE_TRY(probe.choice("type", type, {"wind", "spiral", "oscillatory", "noise", "painted"}, true));
-  f.type = FieldType(type);
-  Reader rd(label, j, at);
-  switch (f.type) {
-    case FieldType::wind:
-      CINE_TRY(rd.object_check({"type", "strength", "seed", "region", "direction", "gust", "gust_frequency", "gust_wavelength"}));
-      break;
-    case FieldType::spiral:
-      CINE_TRY(rd.object_check({"type", "strength", "seed", "region", "axis", "center", "tangential", "radial", "axial"}));
-      break;
-    case FieldType::oscillatory:
-      CINE_TRY(rd.object_check({"type", "strength", "seed", "region", "direction", "frequency", "phase", "wavelength"}));
-      break;
-    case FieldType::noise:
-      CINE_TRY(rd.object_check({"type", "strength", "seed", "region", "noise_scale", "frequency", "temporally_coherent"}));
-      break;
-    case FieldType::painted:
-      CINE_TRY(rd.object_check({"type", "strength", "seed", "region", "arrows", "fit", "mlp_iterations", "rbf_radius"}));
-      break;
-  }
-  CINE_TRY(rd.number("strength", f.strength, 0, kInf));
-  CINE_TRY(rd.seed("seed", f.seed));
-  if (rd.has("region")) CINE_TRY(read_region(label, rd.at("region"), rd.path("region"), f.region));
-  CINE_TRY(rd.vec3("direction", f.direction, true));
-  CINE_TRY(rd.number("gust", f.gust, 0, kInf));
-  CINE_TRY(rd.number("gust_frequency", f.gust_frequency, 0, kInf));
-  CINE_TRY(rd.number("gust_wavelength", f.gust_wavelength, 0, kInf));
-  CINE_TRY(rd.vec3("axis", f.axis, true));
-  CINE_TRY(rd.vec3("center", f.center));
-  CINE_TRY(rd.number("tangential", f.tangential, -kInf, kInf));
-  CINE_TRY(rd.number("radial", f.radial, -kInf, kInf));
-  CINE_TRY(rd.number("axial", f.axial, -kInf, kInf));
-  CINE_TRY(rd.number("frequency", f.frequency, 0, kInf));
-  CINE_TRY(rd.number("phase", f.phase, -kInf, kInf));
-  CINE_TRY(rd.number("wavelength", f.wavelength, 0, kInf));
-  CINE_TRY(rd.number("noise_scale", f.noise_scale, 0, kInf, true));
-  CINE_TRY(rd.boolean("temporally_coherent", f.temporally_coherent));
-  int fit = int(f.fit);
-  CINE_TRY(rd.choice("fit", fit, {"mlp", "rbf"}));
-  f.fit = PaintedFit(fit);
-  CINE_TRY(rd.integer("mlp_iterations", f.mlp_iterations, 1, 100000));
-  CINE_TRY(rd.number("rbf_radius", f.rbf_radius, 0, kInf));
-  if (f.type == FieldType::painted) {
-    if (!rd.has("arrows") || !rd.at("arrows").is_array() || rd.at("arrows").empty())
-      return rd.error(rd.path("arrows"), "expected a non-empty array of {\"position\": [x,y,z], \"force\": [x,y,z]}",
-                      rd.has("arrows") ? rd.at("arrows") : json());
-    const json& arr = rd.at("arrows");
-    f.arrows.clear();
-    for (size_t i = 0; i < arr.size(); ++i) {
-      Reader ar(label, arr[i], rd.path("arrows") + "/" + std::to_string(i));
-      CINE_TRY(ar.object_check({"position", "force"}));
-      Arrow a;
-      CINE_TRY(ar.vec3("position", a.position, false, true));
-      CINE_TRY(ar.vec3("force", a.force, false, true));
-      f.arrows.push_back(a);
-    }
-  }
+  CINE_TRY(read_params(label, j, at, field_keys(), f, [&](const Reader& rd, const char* key) -> Status {
+    if (std::string(key) == "region" && rd.has("region"))
+      return read_region(label, rd.at("region"), rd.path("region"), f.region);
+    return ok_status();  // arrows: after the plain keys, below
+  }));
+  if (f.type == FieldType::painted) CINE_TRY(read_arrows(label, Reader(label, j, at), f.arrows));
   return ok_status();
 }
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-json vecf(const Eigen::Vector3f& v) { return json::array({double(v.x()), double(v.y()), double(v.z())}); }
 
 json field_json(const FieldSpec& f) {
   json j;
-  j["type"] = field_type_name(f.type);
-  j["strength"] = f.strength;
-  j["seed"] = f.seed;
-  if (!f.region.global) j["region"] = {{"center", vec(f.region.center)}, {"radius", f.region.radius}, {"falloff", f.region.falloff}};
-  switch (f.type) {
-    case FieldType::wind:
-      j["direction"] = vec(f.direction), j["gust"] = f.gust, j["gust_frequency"] = f.gust_frequency;
-      j["gust_wavelength"] = f.gust_wavelength;
-      break;
-    case FieldType::spiral:
-      j["axis"] = vec(f.axis), j["center"] = vec(f.center), j["tangential"] = f.tangential, j["radial"] = f.radial;
-      j["axial"] = f.axial;
-      break;
-    case FieldType::oscillatory:
-      j["direction"] = vec(f.direction), j["frequency"] = f.frequency, j["phase"] = f.phase, j["wavelength"] = f.wavelength;
-      break;
-    case FieldType::noise:
-      j["noise_scale"] = f.noise_scale, j["frequency"] = f.frequency, j["temporally_coherent"] = f.temporally_coherent;
-      break;
-    case FieldType::painted: {
-      json arr = json::array();
-      for (const auto& a : f.arrows) arr.push_back({{"position", vec(a.position)}, {"force", vec(a.force)}});
-      j["arrows"] = arr, j["fit"] = painted_fit_name(f.fit), j["mlp_iterations"] = f.mlp_iterations;
-      j["rbf_radius"] = f.rbf_radius;
-      break;
-    }
+  params_to_json(field_keys(), f, j);
+  if (!f.region.global) params_to_json(region_keys(), f.region, j["region"]);
+  if (f.type == FieldType::painted) {
+    json arr = json::array();
+    for (const auto& a : f.arrows) arr.push_back({{"position", vec(a.position)}, {"force", vec(a.force)}});
+    j["arrows"] = arr;
   }
+  return j;
+}
+
+// Reads the optional section `key` of the top level through its table.
+template <class S>
+Status read_section(const std::string& label, const json& j, const char* key, const ParamTable<S>& t, S& s) {
+  if (!j.contains(key)) return ok_status();
+  return read_params(label, j.at(key), std::string("/") + key, t, s);
+}
+
+template <class S>
+json section_json(const ParamTable<S>& t, const S& s) {
+  json j = json::object();
+  params_to_json(t, s, j);
   return j;
 }
 
@@ -268,57 +284,9 @@ Result<Project> project_from_json(const json& j, const std::string& label) {
     return top.error("/version", "expected " + std::to_string(kProjectVersion) + " (the version this build reads)",
                      j.contains("version") ? j.at("version") : json());
   CINE_TRY(top.string("scene", p.scene, true));
-  if (top.has("physics")) {
-    Reader r(label, j.at("physics"), "/physics");
-    CINE_TRY(r.object_check({"dt", "steps_per_frame", "C_k", "C_zeta", "stiffness", "damping", "density", "confidence",
-                             "rest_elastic", "rest_damping", "graph_elastic", "graph_damping", "graph_scale",
-                             "restore_orientation", "own_inertia", "integrator", "force_sampling", "active_set",
-                             "wake_threshold", "energy_bound"}));
-    PhysicsParams& ph = p.model.physics;
-    CINE_TRY(r.number("dt", ph.dt, 0, 10, true));
-    CINE_TRY(r.integer("steps_per_frame", ph.steps_per_frame, 1, 10000));
-    CINE_TRY(r.number("C_k", ph.C_k, 0, kInf));
-    CINE_TRY(r.number("C_zeta", ph.C_zeta, 0, kInf));
-    if (r.has("stiffness") && !r.at("stiffness").is_null()) CINE_TRY(r.number("stiffness", ph.stiffness, 0, kInf));
-    if (r.has("damping") && !r.at("damping").is_null()) CINE_TRY(r.number("damping", ph.damping, 0, kInf));
-    CINE_TRY(r.number("density", ph.mass.density, 0, kInf, true));
-    CINE_TRY(r.number("confidence", ph.mass.confidence, 0, 1, true, true));
-    CINE_TRY(r.boolean("rest_elastic", ph.rest_elastic));
-    CINE_TRY(r.boolean("rest_damping", ph.rest_damping));
-    CINE_TRY(r.boolean("graph_elastic", ph.graph_elastic));
-    CINE_TRY(r.boolean("graph_damping", ph.graph_damping));
-    CINE_TRY(r.number("graph_scale", ph.graph_scale, 0, kInf));
-    CINE_TRY(r.boolean("restore_orientation", ph.restore_orientation));
-    CINE_TRY(r.boolean("own_inertia", ph.own_inertia));
-    int integ = int(ph.integrator);
-    CINE_TRY(r.choice("integrator", integ, {"explicit_euler", "semi_implicit_euler", "implicit_euler"}));
-    ph.integrator = Integrator(integ);
-    int samp = int(ph.sampling);
-    CINE_TRY(r.choice("force_sampling", samp, {"sigma_points", "per_gaussian"}));
-    ph.sampling = ForceSampling(samp);
-    CINE_TRY(r.boolean("active_set", ph.active_set));
-    CINE_TRY(r.number("wake_threshold", ph.wake_threshold, 0, kInf));
-    CINE_TRY(r.number("energy_bound", ph.energy_bound, 1, kInf, true));
-  }
-  if (top.has("clustering")) {
-    Reader r(label, j.at("clustering"), "/clustering");
-    CINE_TRY(r.object_check({"voxel_size", "color_weight", "iterations", "connect_cell", "min_cluster_size", "per_gaussian"}));
-    ClusterParams& c = p.model.clustering;
-    CINE_TRY(r.number("voxel_size", c.voxel_size, 0, kInf));
-    CINE_TRY(r.number("color_weight", c.color_weight, 0, kInf));
-    CINE_TRY(r.integer("iterations", c.iterations, 0, 100));
-    CINE_TRY(r.number("connect_cell", c.connect_cell, 0.05, 4, true));
-    CINE_TRY(r.integer("min_cluster_size", c.min_cluster_size, 1, 1000000));
-    CINE_TRY(r.boolean("per_gaussian", p.model.per_gaussian));
-  }
-  if (top.has("graph")) {
-    Reader r(label, j.at("graph"), "/graph");
-    CINE_TRY(r.object_check({"k", "mode"}));
-    CINE_TRY(r.integer("k", p.model.graph.k, 0, 64));
-    int mode = int(p.model.graph.mode);
-    CINE_TRY(r.choice("mode", mode, {"knn", "global"}));
-    p.model.graph.mode = GraphMode(mode);
-  }
+  CINE_TRY(read_section(label, j, "physics", physics_keys(), p.model.physics));
+  CINE_TRY(read_section(label, j, "clustering", clustering_keys(), p.model));
+  CINE_TRY(read_section(label, j, "graph", graph_keys(), p.model.graph));
   if (top.has("fields")) {
     const json& arr = j.at("fields");
     if (!arr.is_array()) return top.error("/fields", "expected an array of fields", arr);
@@ -333,22 +301,10 @@ Result<Project> project_from_json(const json& j, const std::string& label) {
     if (!arr.is_array()) return top.error("/anchors", "expected an array of anchor regions", arr);
     for (size_t i = 0; i < arr.size(); ++i) {
       const std::string at = "/anchors/" + std::to_string(i);
-      Reader r(label, arr[i], at);
-      if (!arr[i].is_object()) return r.error(at, "expected an object", arr[i]);
-      int shape = 0;
-      CINE_TRY(r.choice("shape", shape, {"box", "sphere"}, true));
       AnchorRegion a;
-      a.shape = AnchorRegion::Shape(shape);
-      if (a.shape == AnchorRegion::Shape::box) {
-        CINE_TRY(r.object_check({"shape", "min", "max"}));
-        CINE_TRY(r.vec3("min", a.min, false, true));
-        CINE_TRY(r.vec3("max", a.max, false, true));
-        if (!(a.min.array() <= a.max.array()).all()) return r.error(at + "/max", "expected max >= min on every axis", arr[i].at("max"));
-      } else {
-        CINE_TRY(r.object_check({"shape", "center", "radius"}));
-        CINE_TRY(r.vec3("center", a.center, false, true));
-        CINE_TRY(r.number("radius", a.radius, 0, kInf, false, false, true));
-      }
+      CINE_TRY(read_params(label, arr[i], at, anchor_keys(), a));
+      if (a.shape == AnchorRegion::Shape::box && !(a.min.array() <= a.max.array()).all())
+        return top.error(at + "/max", "expected max >= min on every axis", arr[i].at("max"));
       p.model.anchors.push_back(a);
     }
   }
@@ -361,49 +317,11 @@ Result<Project> project_from_json(const json& j, const std::string& label) {
       p.model.pinned_clusters.push_back(arr[i].get<int>());
     }
   }
-  if (top.has("loop")) {
-    Reader r(label, j.at("loop"), "/loop");
-    CINE_TRY(r.object_check({"frames", "fps", "mode"}));
-    CINE_TRY(r.integer("frames", p.loop.frames, 2, 100000));
-    CINE_TRY(r.number("fps", p.loop.fps, 0, 1000, true));
-    int mode = int(p.loop.mode);
-    CINE_TRY(r.choice("mode", mode, {"blend", "pingpong", "forward"}));
-    p.loop.mode = LoopMode(mode);
-  }
-  if (top.has("posing")) {
-    Reader r(label, j.at("posing"), "/posing");
-    CINE_TRY(r.object_check({"mode", "sigma_voxels"}));
-    int mode = p.posing.skinned ? 1 : 0;
-    CINE_TRY(r.choice("mode", mode, {"rigid", "skinned"}));
-    p.posing.skinned = mode == 1;
-    CINE_TRY(r.number("sigma_voxels", p.posing.skinning.sigma_voxels, 0, 100, true));
-  }
-  if (top.has("camera")) {
-    Reader r(label, j.at("camera"), "/camera");
-    CINE_TRY(r.object_check({"mode", "eye", "target", "up", "fov_y_deg"}));
-    int mode = 0;
-    CINE_TRY(r.choice("mode", mode, {"auto", "look_at"}));
-    p.camera.automatic = mode == 0;
-    CINE_TRY(r.vec3("eye", p.camera.eye, false, !p.camera.automatic));
-    CINE_TRY(r.vec3("target", p.camera.target, false, !p.camera.automatic));
-    CINE_TRY(r.vec3("up", p.camera.up, true));
-    CINE_TRY(r.number_f("fov_y_deg", p.camera.fov_y_deg, 0, 180, true));
-  }
-  if (top.has("render")) {
-    Reader r(label, j.at("render"), "/render");
-    CINE_TRY(r.object_check({"width", "height", "background"}));
-    CINE_TRY(r.integer("width", p.render.width, 1, 16384));
-    CINE_TRY(r.integer("height", p.render.height, 1, 16384));
-    CINE_TRY(r.vec3("background", p.render.background));
-    if (!((p.render.background.array() >= 0).all() && (p.render.background.array() <= 1).all()))
-      return top.error("/render/background", "expected 3 numbers in [0, 1]", j.at("render").at("background"));
-  }
-  if (top.has("export")) {
-    Reader r(label, j.at("export"), "/export");
-    CINE_TRY(r.object_check({"path", "crf"}));
-    CINE_TRY(r.string("path", p.export_settings.path));
-    CINE_TRY(r.integer("crf", p.export_settings.crf, 0, 51));
-  }
+  CINE_TRY(read_section(label, j, "loop", loop_keys(), p.loop));
+  CINE_TRY(read_section(label, j, "posing", posing_keys(), p.posing));
+  CINE_TRY(read_section(label, j, "camera", camera_keys(), p.camera));
+  CINE_TRY(read_section(label, j, "render", render_keys(), p.render));
+  CINE_TRY(read_section(label, j, "export", export_keys(), p.export_settings));
   // Cross-field checks through the model's own validation (names the parameter).
   if (auto st = check_physics_params(p.model.physics); !st) return fail(label, ": /physics: ", st.message());
   return p;
@@ -414,46 +332,19 @@ json project_to_json(const Project& p) {
   j["format"] = "cinesplat-project";
   j["version"] = kProjectVersion;
   j["scene"] = p.scene;
-  const PhysicsParams& ph = p.model.physics;
-  j["physics"] = {{"dt", ph.dt},
-                  {"steps_per_frame", ph.steps_per_frame},
-                  {"C_k", ph.C_k},
-                  {"C_zeta", ph.C_zeta},
-                  {"stiffness", ph.stiffness >= 0 ? json(ph.stiffness) : json()},
-                  {"damping", ph.damping >= 0 ? json(ph.damping) : json()},
-                  {"density", ph.mass.density},
-                  {"confidence", ph.mass.confidence},
-                  {"rest_elastic", ph.rest_elastic},
-                  {"rest_damping", ph.rest_damping},
-                  {"graph_elastic", ph.graph_elastic},
-                  {"graph_damping", ph.graph_damping},
-                  {"graph_scale", ph.graph_scale},
-                  {"restore_orientation", ph.restore_orientation},
-                  {"own_inertia", ph.own_inertia},
-                  {"integrator", integrator_name(ph.integrator)},
-                  {"force_sampling", ph.sampling == ForceSampling::sigma_points ? "sigma_points" : "per_gaussian"},
-                  {"active_set", ph.active_set},
-                  {"wake_threshold", ph.wake_threshold},
-                  {"energy_bound", ph.energy_bound}};
-  const ClusterParams& c = p.model.clustering;
-  j["clustering"] = {{"voxel_size", c.voxel_size},     {"color_weight", c.color_weight},
-                     {"iterations", c.iterations},     {"connect_cell", c.connect_cell},
-                     {"min_cluster_size", c.min_cluster_size}, {"per_gaussian", p.model.per_gaussian}};
-  j["graph"] = {{"k", p.model.graph.k}, {"mode", p.model.graph.mode == GraphMode::knn ? "knn" : "global"}};
+  j["physics"] = section_json(physics_keys(), p.model.physics);
+  j["clustering"] = section_json(clustering_keys(), p.model);
+  j["graph"] = section_json(graph_keys(), p.model.graph);
   j["fields"] = json::array();
   for (const auto& f : p.model.fields) j["fields"].push_back(field_json(f));
   j["anchors"] = json::array();
-  for (const auto& a : p.model.anchors) {
-    if (a.shape == AnchorRegion::Shape::box) j["anchors"].push_back({{"shape", "box"}, {"min", vec(a.min)}, {"max", vec(a.max)}});
-    else j["anchors"].push_back({{"shape", "sphere"}, {"center", vec(a.center)}, {"radius", a.radius}});
-  }
+  for (const auto& a : p.model.anchors) j["anchors"].push_back(section_json(anchor_keys(), a));
   j["pinned_clusters"] = p.model.pinned_clusters;
-  j["loop"] = {{"frames", p.loop.frames}, {"fps", p.loop.fps}, {"mode", loop_mode_name(p.loop.mode)}};
-  j["posing"] = {{"mode", p.posing.skinned ? "skinned" : "rigid"}, {"sigma_voxels", p.posing.skinning.sigma_voxels}};
-  j["camera"] = {{"mode", p.camera.automatic ? "auto" : "look_at"}, {"eye", vecf(p.camera.eye)},
-                 {"target", vecf(p.camera.target)}, {"up", vecf(p.camera.up)}, {"fov_y_deg", double(p.camera.fov_y_deg)}};
-  j["render"] = {{"width", p.render.width}, {"height", p.render.height}, {"background", vecf(p.render.background)}};
-  j["export"] = {{"path", p.export_settings.path}, {"crf", p.export_settings.crf}};
+  j["loop"] = section_json(loop_keys(), p.loop);
+  j["posing"] = section_json(posing_keys(), p.posing);
+  j["camera"] = section_json(camera_keys(), p.camera);
+  j["render"] = section_json(render_keys(), p.render);
+  j["export"] = section_json(export_keys(), p.export_settings);
   return j;
 }
 

@@ -12,12 +12,13 @@
 namespace cine {
 
 struct ClusterParams {
-  double voxel_size = 0.0;      // seed grid spacing, scene units; <= 0: bounds diagonal / 20
+  double voxel_size = 0.0;      // seed grid spacing, scene units; 0: bounds diagonal / 20
   double color_weight = 1.0;    // composite distance D^2 = (|dp| / voxel)^2 + (color_weight |dc|)^2, dc in [0,1]^3
   int iterations = 4;           // assignment + centre update rounds
   double connect_cell = 0.5;    // connectivity cells are connect_cell * voxel_size wide (26-neighbourhood)
   int min_cluster_size = 4;     // connected pieces smaller than this merge into an adjacent cluster
 };
+Status check_cluster_params(const ClusterParams& p);  // ranges from project/project_keys.cpp
 
 struct Clustering {
   int cluster_count = 0;

@@ -19,7 +19,7 @@ struct LoopParams {
   double fps = 24.0;        // playback rate of the video (simulated time per frame is physics dt)
   LoopMode mode = LoopMode::blend;
 };
-Status check_loop_params(const LoopParams& p);
+Status check_loop_params(const LoopParams& p);  // ranges from project/project_keys.cpp
 
 struct LoopTrajectory {
   int frames = 0;                                // N

@@ -28,7 +28,8 @@ struct MassParams {
 // (n) masses of every Gaussian of the scene (activations applied to the log-scales).
 std::vector<double> gaussian_masses(const SplatScene& scene, const MassParams& params);
 
-// Validates the user-facing parameters (names them in the message).
+// Validates the user-facing parameters (names them in the message); the ranges are the project
+// file's (project/project_keys.cpp).
 Status check_mass_params(const MassParams& params);
 
 }  // namespace cine

@@ -51,12 +51,14 @@ struct PhysicsParams {
   double zeta() const;
   double h() const { return dt / steps_per_frame; }
 };
+// The API checks take their ranges from the project file's key tables (project/project_keys.cpp).
 Status check_physics_params(const PhysicsParams& p);
 
 struct GraphParams {
   int k = 8;                    // neighbours per cluster
   GraphMode mode = GraphMode::knn;
 };
+Status check_graph_params(const GraphParams& p);
 
 // Regions whose Gaussians never move (the still part of the cinemagraph).
 struct AnchorRegion {
