@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "cine/parallel.h"
+#include "cine/physics/sim_stages.h"
 
 namespace cine {
 namespace {
@@ -39,18 +40,24 @@ Coefficients coefficients(const PhysicsModel& m) {
   return {m.params.rest_elastic ? m.k : 0.0, m.params.rest_damping ? m.zeta : 0.0};
 }
 
-// Everything one cluster feels at a state, split so that integrators can treat parts implicitly.
-struct ClusterEval {
-  Mat3 R, Iw, J;             // rotation, world inertia, R (tr S I - S) R^T
-  Vec3d omega;
-  Vec3d f_ext, tau_ext;
-  Vec3d f_rest_el, tau_rest_el;
-  Vec3d f_rest_damp_lin, f_rest_damp_rot;     // -zeta n v and -zeta omega x (R s)
-  Vec3d tau_rest_damp_lin, tau_rest_damp_rot; // -zeta (R s) x v and -zeta J omega
-  Vec3d f_graph_el, f_graph_damp;
-};
+double field_time(const SimState& s, const StepOptions& o) { return o.field_time_offset + o.field_time_scale * s.time; }
 
-ClusterEval evaluate(const PhysicsModel& m, const SimState& s, size_t k, double t_field) {
+std::string fmt(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+}  // namespace
+
+std::vector<uint32_t> moving_clusters(const PhysicsModel& m, const SimState& s) {
+  std::vector<uint32_t> list;
+  for (size_t k = 0; k < m.cluster_count(); ++k)
+    if (s.active[k] && !m.pinned[k]) list.push_back(uint32_t(k));
+  return list;
+}
+
+ClusterEval evaluate_cluster(const PhysicsModel& m, const SimState& s, size_t k, double t_field) {
   const Coefficients c = coefficients(m);
   ClusterEval e;
   const Vec3d x = s.position[k], v = s.velocity[k];
@@ -98,7 +105,7 @@ ClusterEval evaluate(const PhysicsModel& m, const SimState& s, size_t k, double 
   for (uint32_t j = m.graph.incident_start[k]; j < m.graph.incident_start[k + 1]; ++j) {
     const uint32_t ei = m.graph.incident[j];
     const GraphEdge& edge = m.graph.edges[ei];
-    const uint32_t o = edge.a == k ? edge.b : edge.a;
+    const uint32_t o = other_end(edge, k);
     const Vec3d d = x - s.position[o];
     const double len = d.norm();
     if (!(len > 0)) continue;
@@ -108,23 +115,6 @@ ClusterEval evaluate(const PhysicsModel& m, const SimState& s, size_t k, double 
   }
   return e;
 }
-
-double field_time(const SimState& s, const StepOptions& o) { return o.field_time_offset + o.field_time_scale * s.time; }
-
-std::vector<uint32_t> moving_clusters(const PhysicsModel& m, const SimState& s) {
-  std::vector<uint32_t> list;
-  for (size_t k = 0; k < m.cluster_count(); ++k)
-    if (s.active[k] && !m.pinned[k]) list.push_back(uint32_t(k));
-  return list;
-}
-
-std::string fmt(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
-}  // namespace
 
 const char* integrator_name(Integrator i) {
   switch (i) {
@@ -299,7 +289,7 @@ double moving_energy(const PhysicsModel& m, const SimState& s, const std::vector
     for (uint32_t q = m.graph.incident_start[k]; q < m.graph.incident_start[k + 1]; ++q) {
       const uint32_t ei = m.graph.incident[q];
       const GraphEdge& edge = m.graph.edges[ei];
-      const uint32_t o = edge.a == k ? edge.b : edge.a;
+      const uint32_t o = other_end(edge, k);
       const bool other_moving = s.active[o] && !m.pinned[o];
       if (other_moving && o < k) continue;  // counted from its other end
       e += edge_energy(m, s, ei);
@@ -316,7 +306,7 @@ ClusterForces cluster_forces(const PhysicsModel& m, const SimState& s, const Ste
   f.internal_rest = f.internal_graph = f.torque_external = f.torque_internal = f.external;
   const double t = field_time(s, opts);
   for (size_t k = 0; k < K; ++k) {
-    const ClusterEval e = evaluate(m, s, k, t);
+    const ClusterEval e = evaluate_cluster(m, s, k, t);
     f.external[k] = e.f_ext;
     f.internal_rest[k] = e.f_rest_el + e.f_rest_damp_lin + e.f_rest_damp_rot;
     f.internal_graph[k] = e.f_graph_el + e.f_graph_damp;
@@ -359,141 +349,150 @@ std::string StabilityReport::describe() const {
          ", omega h = " + fmt(omega_h) + " (explicit Euler needs omega^2 h < gamma; semi-implicit Euler needs omega h < 2)";
 }
 
-Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOptions& opts) {
-  const size_t K = m.cluster_count();
-  const double h = m.h;
-  const double t = field_time(s, opts);
-  const Coefficients c = coefficients(m);
-  const bool restore = m.params.restore_orientation;
-  const std::vector<uint32_t> moving = moving_clusters(m, s);
+std::vector<ClusterEval> evaluate_moving(const PhysicsModel& m, const SimState& s, const std::vector<uint32_t>& moving,
+                                         double t_field) {
   std::vector<ClusterEval> ev(moving.size());
   parallel_for(moving.size(), 32, [&](size_t b, size_t e) {
-    for (size_t j = b; j < e; ++j) ev[j] = evaluate(m, s, moving[j], t);
+    for (size_t j = b; j < e; ++j) ev[j] = evaluate_cluster(m, s, moving[j], t_field);
   });
-  SimState out = s;
-  out.step = s.step + 1;
-  out.time = double(out.step) * h;
-  const Integrator integ = m.params.integrator;
-  if (integ == Integrator::implicit_euler && !moving.empty()) {
-    // Linearly implicit backward Euler for the translational spring network:
-    // (M + h C + h^2 K) v' = M v + h f(x), K the PSD part of the spring Jacobian. The matrix is
-    // kept as 3x3 blocks (one per moving cluster, one per graph edge between moving clusters) and
-    // solved to a relative residual of 1e-7 by conjugate gradients preconditioned with the inverse
-    // diagonal blocks; sums run in
-    // a fixed order, so the result is the same at any thread count.
-    std::vector<int> row(K, -1);
-    for (size_t j = 0; j < moving.size(); ++j) row[moving[j]] = int(j);
-    const int N = int(moving.size());
-    std::vector<Mat3> diag(N), diag_inv(N);
-    struct OffBlock { int i, j; Mat3 B; };  // A(i, j) = A(j, i) = -B
-    std::vector<OffBlock> off;
-    std::vector<Vec3d> rhs(N), v(N);
+  return ev;
+}
+
+void solve_translation_implicit(const PhysicsModel& m, const SimState& s, const std::vector<uint32_t>& moving,
+                                const std::vector<ClusterEval>& ev, SimState& out) {
+  // The matrix is kept as 3x3 blocks (one per moving cluster, one per graph edge between moving
+  // clusters), K the PSD part of the spring Jacobian; sums run in a fixed order, so the result
+  // is the same at any thread count.
+  const size_t K = m.cluster_count();
+  const double h = m.h;
+  const Coefficients c = coefficients(m);
+  std::vector<int> row(K, -1);
+  for (size_t j = 0; j < moving.size(); ++j) row[moving[j]] = int(j);
+  const int N = int(moving.size());
+  std::vector<Mat3> diag(N), diag_inv(N);
+  struct OffBlock { int i, j; Mat3 B; };  // A(i, j) = A(j, i) = -B
+  std::vector<OffBlock> off;
+  std::vector<Vec3d> rhs(N), v(N);
+  for (int j = 0; j < N; ++j) {
+    const size_t k = moving[j];
+    const ClusterEval& e = ev[j];
+    const double n = m.bodies.count[k], M = m.bodies.mass[k];
+    Mat3 d = (M + h * c.zeta_rest * n + h * h * c.k_rest * n) * Mat3::Identity();
+    for (uint32_t q = m.graph.incident_start[k]; q < m.graph.incident_start[k + 1]; ++q) {
+      const uint32_t ei = m.graph.incident[q];
+      const GraphEdge& edge = m.graph.edges[ei];
+      const uint32_t o = other_end(edge, k);
+      const Vec3d dd = s.position[k] - s.position[o];
+      const double len = dd.norm();
+      if (!(len > 0)) continue;
+      const Vec3d dir = dd / len;
+      const Mat3 P = dir * dir.transpose();
+      const Mat3 Ke = m.edge_k[ei] * (P + std::max(0.0, 1.0 - edge.rest_length / len) * (Mat3::Identity() - P));
+      const Mat3 B = h * m.edge_zeta[ei] * P + h * h * Ke;
+      d += B;
+      if (row[o] > j) off.push_back({j, row[o], B});  // each edge once
+    }
+    diag[j] = d;
+    diag_inv[j] = d.inverse();
+    rhs[j] = M * s.velocity[k] + h * (e.f_ext + e.f_rest_el + e.f_graph_el + e.f_rest_damp_rot);
+    // Warm start: the velocity changes smoothly, so last step's change is a good guess.
+    v[j] = s.velocity_change.size() == K ? Vec3d(s.velocity[k] + s.velocity_change[k]) : s.velocity[k];
+  }
+  auto apply_A = [&](const std::vector<Vec3d>& x, std::vector<Vec3d>& y) {
+    for (int j = 0; j < N; ++j) y[j] = diag[j] * x[j];
+    for (const OffBlock& b : off) {
+      y[b.i] -= b.B * x[b.j];
+      y[b.j] -= b.B * x[b.i];
+    }
+  };
+  auto dot = [&](const std::vector<Vec3d>& a, const std::vector<Vec3d>& b) {
+    double acc = 0;
+    for (int j = 0; j < N; ++j) acc += a[j].dot(b[j]);
+    return acc;
+  };
+  std::vector<Vec3d> r(N), z(N), p(N), Ap(N);
+  apply_A(v, Ap);
+  for (int j = 0; j < N; ++j) r[j] = rhs[j] - Ap[j], z[j] = diag_inv[j] * r[j], p[j] = z[j];
+  const double rhs_norm2 = std::max(dot(rhs, rhs), 1e-300);
+  double rz = dot(r, z), rr = dot(r, r);
+  for (int it = 0; it < std::max(50, 3 * N) && rr > 1e-14 * rhs_norm2; ++it) {
+    apply_A(p, Ap);
+    const double pAp = dot(p, Ap);
+    if (!(pAp > 0)) break;
+    const double alpha = rz / pAp;
+    // One pass for the update, the preconditioner and both dot products (each summed in index
+    // order, as separate passes would: the same bits, a third of the memory traffic).
+    double rz2 = 0, rr2 = 0;
     for (int j = 0; j < N; ++j) {
+      v[j] += alpha * p[j], r[j] -= alpha * Ap[j];
+      z[j] = diag_inv[j] * r[j];
+      rz2 += r[j].dot(z[j]);
+      rr2 += r[j].dot(r[j]);
+    }
+    const double beta = rz2 / rz;
+    rz = rz2, rr = rr2;
+    for (int j = 0; j < N; ++j) p[j] = z[j] + beta * p[j];
+  }
+  out.velocity_change.resize(K, Vec3d::Zero());
+  for (int j = 0; j < N; ++j) {
+    const size_t k = moving[j];
+    out.velocity_change[k] = v[j] - s.velocity[k];
+    out.velocity[k] = v[j];
+    out.position[k] = s.position[k] + h * out.velocity[k];
+  }
+}
+
+void solve_rotation_implicit(const PhysicsModel& m, const SimState& s, const std::vector<uint32_t>& moving,
+                             const std::vector<ClusterEval>& ev, SimState& out) {
+  const double h = m.h;
+  const Coefficients c = coefficients(m);
+  const bool restore = m.params.restore_orientation;
+  parallel_for(moving.size(), 64, [&](size_t b, size_t e2) {
+    for (size_t j = b; j < e2; ++j) {
       const size_t k = moving[j];
       const ClusterEval& e = ev[j];
-      const double n = m.bodies.count[k], M = m.bodies.mass[k];
-      Mat3 d = (M + h * c.zeta_rest * n + h * h * c.k_rest * n) * Mat3::Identity();
-      for (uint32_t q = m.graph.incident_start[k]; q < m.graph.incident_start[k + 1]; ++q) {
-        const uint32_t ei = m.graph.incident[q];
-        const GraphEdge& edge = m.graph.edges[ei];
-        const uint32_t o = edge.a == k ? edge.b : edge.a;
-        const Vec3d dd = s.position[k] - s.position[o];
-        const double len = dd.norm();
-        if (!(len > 0)) continue;
-        const Vec3d dir = dd / len;
-        const Mat3 P = dir * dir.transpose();
-        const Mat3 Ke = m.edge_k[ei] * (P + std::max(0.0, 1.0 - edge.rest_length / len) * (Mat3::Identity() - P));
-        const Mat3 B = h * m.edge_zeta[ei] * P + h * h * Ke;
-        d += B;
-        if (row[o] > j) off.push_back({j, row[o], B});  // each edge once
+      Mat3 A3 = e.Iw;
+      Vec3d rhs3 = s.angular_momentum[k] + h * e.tau_ext;
+      if (restore) {
+        A3 += (h * c.zeta_rest + h * h * c.k_rest) * e.J;
+        rhs3 += h * (e.tau_rest_el - c.zeta_rest * (e.R * m.bodies.offset_sum[k]).cross(out.velocity[k]));
       }
-      diag[j] = d;
-      diag_inv[j] = d.inverse();
-      rhs[j] = M * s.velocity[k] + h * (e.f_ext + e.f_rest_el + e.f_graph_el + e.f_rest_damp_rot);
-      // Warm start: the velocity changes smoothly, so last step's change is a good guess.
-      v[j] = s.velocity_change.size() == K ? Vec3d(s.velocity[k] + s.velocity_change[k]) : s.velocity[k];
+      const Vec3d w = safe_inverse(A3) * rhs3;
+      out.angular_momentum[k] = e.Iw * w;
+      out.rotation[k] = (rotation_from_vector(h * w) * s.rotation[k]).normalized();
     }
-    auto apply_A = [&](const std::vector<Vec3d>& x, std::vector<Vec3d>& y) {
-      for (int j = 0; j < N; ++j) y[j] = diag[j] * x[j];
-      for (const OffBlock& b : off) {
-        y[b.i] -= b.B * x[b.j];
-        y[b.j] -= b.B * x[b.i];
-      }
-    };
-    auto dot = [&](const std::vector<Vec3d>& a, const std::vector<Vec3d>& b) {
-      double acc = 0;
-      for (int j = 0; j < N; ++j) acc += a[j].dot(b[j]);
-      return acc;
-    };
-    std::vector<Vec3d> r(N), z(N), p(N), Ap(N);
-    apply_A(v, Ap);
-    for (int j = 0; j < N; ++j) r[j] = rhs[j] - Ap[j], z[j] = diag_inv[j] * r[j], p[j] = z[j];
-    const double rhs_norm2 = std::max(dot(rhs, rhs), 1e-300);
-    double rz = dot(r, z), rr = dot(r, r);
-    for (int it = 0; it < std::max(50, 3 * N) && rr > 1e-14 * rhs_norm2; ++it) {
-      apply_A(p, Ap);
-      const double pAp = dot(p, Ap);
-      if (!(pAp > 0)) break;
-      const double alpha = rz / pAp;
-      // One pass for the update, the preconditioner and both dot products (each summed in index
-      // order, as separate passes would: the same bits, a third of the memory traffic).
-      double rz2 = 0, rr2 = 0;
-      for (int j = 0; j < N; ++j) {
-        v[j] += alpha * p[j], r[j] -= alpha * Ap[j];
-        z[j] = diag_inv[j] * r[j];
-        rz2 += r[j].dot(z[j]);
-        rr2 += r[j].dot(r[j]);
-      }
-      const double beta = rz2 / rz;
-      rz = rz2, rr = rr2;
-      for (int j = 0; j < N; ++j) p[j] = z[j] + beta * p[j];
-    }
-    out.velocity_change.resize(K, Vec3d::Zero());
-    for (int j = 0; j < N; ++j) {
+  });
+}
+
+void integrate_explicit(const PhysicsModel& m, const SimState& s, const std::vector<uint32_t>& moving,
+                        const std::vector<ClusterEval>& ev, SimState& out) {
+  const double h = m.h;
+  const bool restore = m.params.restore_orientation;
+  const Integrator integ = m.params.integrator;
+  parallel_for(moving.size(), 64, [&](size_t b, size_t e2) {
+    for (size_t j = b; j < e2; ++j) {
       const size_t k = moving[j];
-      out.velocity_change[k] = v[j] - s.velocity[k];
-      out.velocity[k] = v[j];
-      out.position[k] = s.position[k] + h * out.velocity[k];
-    }
-    // Rotation, per cluster: (I_w + h C_r + h^2 K_r) omega' = L + h tau, L' = I_w omega'.
-    parallel_for(moving.size(), 64, [&](size_t b, size_t e2) {
-      for (size_t j = b; j < e2; ++j) {
-        const size_t k = moving[j];
-        const ClusterEval& e = ev[j];
-        Mat3 A3 = e.Iw;
-        Vec3d rhs3 = s.angular_momentum[k] + h * e.tau_ext;
-        if (restore) {
-          A3 += (h * c.zeta_rest + h * h * c.k_rest) * e.J;
-          rhs3 += h * (e.tau_rest_el - c.zeta_rest * (e.R * m.bodies.offset_sum[k]).cross(out.velocity[k]));
-        }
-        const Vec3d w = safe_inverse(A3) * rhs3;
-        out.angular_momentum[k] = e.Iw * w;
+      const ClusterEval& e = ev[j];
+      const Vec3d F = e.f_ext + e.f_rest_el + e.f_rest_damp_lin + e.f_rest_damp_rot + e.f_graph_el + e.f_graph_damp;
+      Vec3d tau = e.tau_ext;
+      if (restore) tau += e.tau_rest_el + e.tau_rest_damp_lin + e.tau_rest_damp_rot;
+      const double M = m.bodies.mass[k];
+      out.velocity[k] = s.velocity[k] + (h / M) * F;
+      out.angular_momentum[k] = s.angular_momentum[k] + h * tau;
+      if (integ == Integrator::explicit_euler) {
+        out.position[k] = s.position[k] + h * s.velocity[k];
+        out.rotation[k] = (rotation_from_vector(h * e.omega) * s.rotation[k]).normalized();
+      } else {
+        out.position[k] = s.position[k] + h * out.velocity[k];
+        const Vec3d w = safe_inverse(e.Iw) * out.angular_momentum[k];
         out.rotation[k] = (rotation_from_vector(h * w) * s.rotation[k]).normalized();
       }
-    });
-  } else {
-    parallel_for(moving.size(), 64, [&](size_t b, size_t e2) {
-      for (size_t j = b; j < e2; ++j) {
-        const size_t k = moving[j];
-        const ClusterEval& e = ev[j];
-        const Vec3d F = e.f_ext + e.f_rest_el + e.f_rest_damp_lin + e.f_rest_damp_rot + e.f_graph_el + e.f_graph_damp;
-        Vec3d tau = e.tau_ext;
-        if (restore) tau += e.tau_rest_el + e.tau_rest_damp_lin + e.tau_rest_damp_rot;
-        const double M = m.bodies.mass[k];
-        out.velocity[k] = s.velocity[k] + (h / M) * F;
-        out.angular_momentum[k] = s.angular_momentum[k] + h * tau;
-        if (integ == Integrator::explicit_euler) {
-          out.position[k] = s.position[k] + h * s.velocity[k];
-          out.rotation[k] = (rotation_from_vector(h * e.omega) * s.rotation[k]).normalized();
-        } else {
-          out.position[k] = s.position[k] + h * out.velocity[k];
-          const Vec3d w = safe_inverse(e.Iw) * out.angular_momentum[k];
-          out.rotation[k] = (rotation_from_vector(h * w) * s.rotation[k]).normalized();
-        }
-      }
-    });
-  }
-  // Guard: non-finite state or runaway energy stops the simulation; the input state stays good.
+    }
+  });
+}
+
+Status check_step(const PhysicsModel& m, const SimState& out, const std::vector<uint32_t>& moving) {
+  const Integrator integ = m.params.integrator;
   for (uint32_t k : moving) {
     if (!out.position[k].allFinite() || !out.velocity[k].allFinite() || !out.angular_momentum[k].allFinite() ||
         !out.rotation[k].coeffs().allFinite()) {
@@ -513,33 +512,52 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
     return fail("simulation diverged at step ", out.step, " (t = ", fmt(out.time), " s): total energy ", fmt(energy),
                 " exceeds the runaway bound ", fmt(bound), " (energy_bound ", fmt(m.params.energy_bound),
                 " x the energy of moving every cluster by the scene extent) with the ", integrator_name(integ),
-                " integrator at h = ", fmt(h), "; parameter to blame: ", blame, "; ", r.describe(),
+                " integrator at h = ", fmt(m.h), "; parameter to blame: ", blame, "; ", r.describe(),
                 "; lower C_k / C_zeta, raise density or steps_per_frame, or use implicit_euler");
   }
-  // Active set: a frozen neighbour wakes when the moving clusters would pull it measurably.
-  if (m.params.active_set) {
-    std::vector<Vec3d> pull(K, Vec3d::Zero());
-    std::vector<uint32_t> touched;
-    for (uint32_t k : moving)
-      for (uint32_t q = m.graph.incident_start[k]; q < m.graph.incident_start[k + 1]; ++q) {
-        const uint32_t ei = m.graph.incident[q];
-        const GraphEdge& edge = m.graph.edges[ei];
-        const uint32_t o = edge.a == k ? edge.b : edge.a;
-        if (out.active[o] || m.pinned[o]) continue;
-        const Vec3d d = out.position[o] - out.position[k];
-        const double len = d.norm();
-        if (!(len > 0)) continue;
-        const Vec3d dir = d / len;
-        if (pull[o].isZero(0.0)) touched.push_back(o);
-        pull[o] += -m.edge_k[ei] * (len - edge.rest_length) * dir - m.edge_zeta[ei] * (-out.velocity[k]).dot(dir) * dir;
-      }
-    for (uint32_t o : touched) {
-      double stiff = c.k_rest * m.bodies.count[o];
-      for (uint32_t q = m.graph.incident_start[o]; q < m.graph.incident_start[o + 1]; ++q) stiff += m.edge_k[m.graph.incident[q]];
-      const double disp = stiff > 0 ? pull[o].norm() / stiff : (pull[o].norm() > 0 ? 1e300 : 0.0);
-      if (disp > m.params.wake_threshold * m.extent) out.active[o] = 1;
+  return ok_status();
+}
+
+void wake_neighbours(const PhysicsModel& m, const std::vector<uint32_t>& moving, SimState& out) {
+  const Coefficients c = coefficients(m);
+  std::vector<Vec3d> pull(m.cluster_count(), Vec3d::Zero());
+  std::vector<uint32_t> touched;
+  for (uint32_t k : moving)
+    for (uint32_t q = m.graph.incident_start[k]; q < m.graph.incident_start[k + 1]; ++q) {
+      const uint32_t ei = m.graph.incident[q];
+      const GraphEdge& edge = m.graph.edges[ei];
+      const uint32_t o = other_end(edge, k);
+      if (out.active[o] || m.pinned[o]) continue;
+      const Vec3d d = out.position[o] - out.position[k];
+      const double len = d.norm();
+      if (!(len > 0)) continue;
+      const Vec3d dir = d / len;
+      if (pull[o].isZero(0.0)) touched.push_back(o);
+      pull[o] += -m.edge_k[ei] * (len - edge.rest_length) * dir - m.edge_zeta[ei] * (-out.velocity[k]).dot(dir) * dir;
     }
+  for (uint32_t o : touched) {
+    double stiff = c.k_rest * m.bodies.count[o];
+    for (uint32_t q = m.graph.incident_start[o]; q < m.graph.incident_start[o + 1]; ++q) stiff += m.edge_k[m.graph.incident[q]];
+    const double disp = stiff > 0 ? pull[o].norm() / stiff : (pull[o].norm() > 0 ? 1e300 : 0.0);
+    if (disp > m.params.wake_threshold * m.extent) out.active[o] = 1;
   }
+}
+
+Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOptions& opts) {
+  const std::vector<uint32_t> moving = moving_clusters(m, s);
+  const std::vector<ClusterEval> ev = evaluate_moving(m, s, moving, field_time(s, opts));
+  SimState out = s;
+  out.step = s.step + 1;
+  out.time = double(out.step) * m.h;
+  if (m.params.integrator == Integrator::implicit_euler && !moving.empty()) {
+    solve_translation_implicit(m, s, moving, ev, out);
+    solve_rotation_implicit(m, s, moving, ev, out);
+  } else {
+    integrate_explicit(m, s, moving, ev, out);
+  }
+  // The guard leaves the input state the last good one.
+  if (auto st = check_step(m, out, moving); !st) return st.error();
+  if (m.params.active_set) wake_neighbours(m, moving, out);
   return out;
 }
 

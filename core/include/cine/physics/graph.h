@@ -15,6 +15,8 @@ struct GraphEdge {
   uint32_t a = 0, b = 0;     // a < b
   double rest_length = 0.0;  // spatial distance at rest, scene units
 };
+// The end of `edge` that is not `node` (an end of it).
+inline uint32_t other_end(const GraphEdge& edge, size_t node) { return edge.a == node ? edge.b : edge.a; }
 
 struct Graph {
   size_t node_count = 0;
