@@ -8,7 +8,8 @@
 #include "cine/gpu/video_encoder.h"
 #include "command.h"
 #include "interrupt.h"
-#include "physics_run.h"
+#include "cinemagraph_run.h"
+#include "progress_line.h"
 #include "render_backend.h"
 
 namespace {
@@ -21,7 +22,7 @@ struct AnimateArgs {
 
 void run_animate(const AnimateArgs& args) {
   using cine::cli::report_error;
-  auto run = cine::cli::run_project(args.project, args.frames);
+  auto run = cine::cli::run_project_verbose(args.project, args.frames);
   if (!run) return report_error(run.message());
   const cine::Project& p = run->project;
   int w = p.render.width, h = p.render.height;
@@ -50,7 +51,7 @@ void run_animate(const AnimateArgs& args) {
   cine::Status st = encoder.open(out, *format, w, h, run->loop.fps, vo);
   cine::cli::ProgressLine progress("render + encode");
   for (int f = 0; st.ok() && f < N; ++f) {
-    cine::cli::pose_frame(*run, f, posed);
+    cine::pose_frame(*run, f, posed);
     st = renderer->update_pose(posed);
     if (!st) break;
     auto frame = renderer->render(camera, p.render.background);

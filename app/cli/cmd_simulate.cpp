@@ -3,15 +3,14 @@
 // binary layout) and/or a PLY per frame.
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <cstring>
 
-#include "cine/atomic_file.h"
-#include "cine/log.h"
 #include "cine/io/ply.h"
+#include "cine/log.h"
+#include "cine/project/trajectory_file.h"
+#include "cinemagraph_run.h"
 #include "command.h"
-#include "physics_run.h"
+#include "progress_line.h"
 
 namespace {
 
@@ -20,42 +19,33 @@ struct SimulateArgs {
   int frames = 0;
 };
 
-template <class T>
-void put(std::ostream& os, T v) {
-  os.write(reinterpret_cast<const char*>(&v), sizeof v);
-}
-
 void run_simulate(const SimulateArgs& args) {
   using cine::cli::report_error;
   if (args.out.empty() && args.ply_dir.empty()) return report_error("simulate: give --out FILE and/or --ply-dir DIR");
-  auto run = cine::cli::run_project(args.project, args.frames);
+  auto run = cine::cli::run_project_verbose(args.project, args.frames);
   if (!run) return report_error(run.message());
   const int N = run->loop.frames;
   cine::SplatScene posed = run->playback;  // playback order
   cine::SplatScene out = run->scene;        // file order, what is written
   auto pose_in_file_order = [&](int f) {
-    cine::cli::pose_frame(*run, f, posed);
+    cine::pose_frame(*run, f, posed);
     cine::scatter_pose(run->order.source, posed, out);
   };
   if (!args.out.empty()) {
     cine::cli::ProgressLine progress("write " + args.out);
-    auto st = cine::write_file_atomic(args.out, [&](std::ostream& os) -> cine::Status {
-      os.write("CINETRAJ", 8);
-      put<uint32_t>(os, 1);                                  // version
-      put<uint32_t>(os, 1);                                  // flags: bit 0 = rotations present
-      put<uint64_t>(os, uint64_t(run->scene.size()));        // Gaussians
-      put<uint32_t>(os, uint32_t(N));                        // frames (frame N == frame 0, not stored)
-      put<float>(os, float(run->loop.fps));                  // playback fps
-      put<float>(os, float(run->model.params.dt));           // simulated seconds per frame
-      put<uint32_t>(os, 0);                                  // reserved
-      for (int f = 0; f < N; ++f) {
-        pose_in_file_order(f);
-        os.write(reinterpret_cast<const char*>(out.positions.data()), std::streamsize(out.positions.size() * 4));
-        os.write(reinterpret_cast<const char*>(out.rotations.data()), std::streamsize(out.rotations.size() * 4));
-        progress.update(f + 1, N);
-      }
-      return cine::ok_status();
-    });
+    cine::TrajectoryHeader header;
+    header.gaussians = run->scene.size();
+    header.frames = uint32_t(N);
+    header.fps = float(run->loop.fps);
+    header.dt = float(run->model.params.dt);
+    auto st = cine::write_trajectory(
+        args.out, header,
+        [&](uint32_t f, std::vector<float>& positions, std::vector<float>& rotations) {
+          pose_in_file_order(int(f));
+          positions = out.positions;
+          rotations = out.rotations;
+        },
+        [&](int d, int t) { progress.update(d, t); });
     if (!st) return report_error(st.message());
   }
   if (!args.ply_dir.empty()) {
@@ -75,7 +65,7 @@ void run_simulate(const SimulateArgs& args) {
   // Largest displacement of any Gaussian over the loop (a quick sense of the motion's size).
   double max_disp = 0;
   for (int f = 0; f < N; f += std::max(1, N / 12)) {
-    cine::cli::pose_frame(*run, f, posed);
+    cine::pose_frame(*run, f, posed);
     const auto& rest = run->playback.positions;
     for (size_t i = 0; i < 3 * posed.size(); i += 3) {
       const double dx = posed.positions[i] - rest[i], dy = posed.positions[i + 1] - rest[i + 1], dz = posed.positions[i + 2] - rest[i + 2];

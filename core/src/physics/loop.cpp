@@ -64,7 +64,8 @@ std::vector<ClusterPose> blend_poses(const PhysicsModel& m, const SimState& f, c
   return out;
 }
 
-Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& loop, const Progress& progress) {
+Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& loop, const Progress& progress,
+                                     const std::atomic<bool>* cancel) {
   if (auto st = check_loop_params(loop); !st) return st.error();
   const int T = loop.frames;
   LoopTrajectory out;
@@ -85,8 +86,8 @@ Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& lo
   RunResult fwd, bwd;
   parallel_for(size_t(runs), 1, [&](size_t b, size_t e) {
     for (size_t r = b; r < e; ++r) {
-      if (r == 0) fwd = run_frames(m, rest, sim_frames, {}, prog);
-      else bwd = run_frames(m, rest, T, reversed);
+      if (r == 0) fwd = run_frames(m, rest, sim_frames, {}, prog, cancel);
+      else bwd = run_frames(m, rest, T, reversed, {}, cancel);
     }
   });
   if (!fwd.ok) return fail("forward run: ", fwd.message);

@@ -558,12 +558,18 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
 }
 
 RunResult run_frames(const PhysicsModel& m, const SimState& start, int frames, const StepOptions& opts,
-                     const Progress& progress) {
+                     const Progress& progress, const std::atomic<bool>* cancel) {
   RunResult r;
   r.states.reserve(size_t(frames) + 1);
   r.states.push_back(start);
   SimState cur = start;
   for (int f = 1; f <= frames; ++f) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) {
+      r.ok = false;
+      r.message = "cancelled";
+      r.last_good = std::move(cur);
+      return r;
+    }
     for (int sub = 0; sub < m.params.steps_per_frame; ++sub) {
       auto next = step(m, cur, opts);
       if (!next) {

@@ -33,8 +33,10 @@ std::vector<ClusterPose> poses_of_state(const PhysicsModel& model, const SimStat
 std::vector<ClusterPose> blend_poses(const PhysicsModel& model, const SimState& forward, const SimState& backward,
                                      double beta);
 
-// Simulates and blends. On a diverging simulation returns its error (with the failing step).
-Result<LoopTrajectory> simulate_loop(const PhysicsModel& model, const LoopParams& loop, const Progress& progress = {});
+// Simulates and blends. On a diverging simulation returns its error (with the failing step); a set
+// `cancel` flag ends it early with the error "... cancelled".
+Result<LoopTrajectory> simulate_loop(const PhysicsModel& model, const LoopParams& loop, const Progress& progress = {},
+                                     const std::atomic<bool>* cancel = nullptr);
 
 // FNV-1a 64 over every pose's bytes: the determinism fingerprint of a trajectory.
 uint64_t trajectory_hash(const LoopTrajectory& t);

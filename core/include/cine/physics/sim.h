@@ -9,6 +9,7 @@
 // (eq. 18). Coefficients by eq. 24.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -146,7 +147,8 @@ StabilityReport stability_report(const PhysicsModel& model);
 
 // Runs `frames` frames of steps_per_frame steps each, recording the state after every frame
 // (frame 0 = the initial state). On failure: returns the error, `states` holds the frames up to
-// the last good one and `last_good` the last good state.
+// the last good one and `last_good` the last good state. A set `cancel` flag (checked once a
+// frame) stops the run the same way, with the message "cancelled".
 struct RunResult {
   bool ok = true;
   std::string message;
@@ -155,6 +157,6 @@ struct RunResult {
 };
 using Progress = std::function<void(int done, int total)>;
 RunResult run_frames(const PhysicsModel& model, const SimState& start, int frames, const StepOptions& opts = {},
-                     const Progress& progress = {});
+                     const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace cine

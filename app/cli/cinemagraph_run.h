@@ -1,0 +1,12 @@
+#pragma once
+// The CLI's face of the core pipeline (cine/project/cinemagraph.h): runs a project with the model
+// summary and a progress line on stderr.
+#include <filesystem>
+
+#include "cine/project/cinemagraph.h"
+
+namespace cine::cli {
+
+Result<Cinemagraph> run_project_verbose(const std::filesystem::path& project_path, int frames_override);
+
+}  // namespace cine::cli
