@@ -5,7 +5,9 @@
 // the per-Gaussian one at small dt (the trusted reference); the orientation-restoring choice;
 // the local kNN cluster graph vs the global all-pairs one; skinned (blend of neighbouring cluster
 // transforms) vs rigid posing, error and cost.
-// Prints medians and ratios, writes JSON to --json. Usage: bench_physics [--json out.json] [--runs N]
+// Loop modes on the demo project (assets/plant.cine.json): seam ratios and cost of blend, ping-pong
+// and periodic (`--loops` runs only that).
+// Prints medians and ratios, writes JSON to --json. Usage: bench_physics [--json out.json] [--runs N] [--loops]
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -21,7 +23,10 @@
 #include "cine/physics/cluster_order.h"
 #include "cine/project/demo_scene.h"
 #include "cine/physics/graph.h"
+#include "cine/io/splat_io.h"
 #include "cine/physics/loop.h"
+#include "cine/physics/loop_seam.h"
+#include "cine/project/project.h"
 #include "cine/physics/mass.h"
 #include "cine/parallel.h"
 #include "cine/physics/sim.h"
@@ -136,16 +141,63 @@ Errors rms_error(const cine::SplatScene& scene, const cine::Graph& pairs, const 
 
 }  // namespace
 
+// Seam ratios (cine/physics/loop_seam.h) and cost of each loop mode on the demo project.
+void bench_loop_modes(int runs, nlohmann::json& out) {
+  const auto project_path = cine::test::source_path("assets/plant.cine.json");
+  auto project = cine::read_project(project_path);
+  if (!project) return (void)std::printf("loop modes: %s\n", project.message().c_str());
+  auto scene = cine::read_splat_file(cine::project_relative(project_path, project->scene));
+  if (!scene) return (void)std::printf("loop modes: %s\n", scene.message().c_str());
+  auto model = cine::build_physics_model(*scene, project->model);
+  if (!model) return (void)std::printf("loop modes: %s\n", model.message().c_str());
+  double blend_wall = 0, blend_cpu = 0;
+  for (auto mode : {cine::LoopMode::blend, cine::LoopMode::pingpong, cine::LoopMode::forward, cine::LoopMode::periodic}) {
+    cine::LoopParams lp = project->loop;
+    lp.mode = mode;
+    std::vector<double> wall, cpu;
+    cine::Result<cine::LoopTrajectory> loop = cine::fail("not run");
+    for (int r = 0; r < runs; ++r) {
+      const auto t0 = Clock::now();
+      const double c0 = process_cpu_seconds();
+      loop = cine::simulate_loop(*model, lp);
+      cpu.push_back(process_cpu_seconds() - c0);
+      wall.push_back(seconds_since(t0));
+    }
+    if (!loop) return (void)std::printf("loop modes: %s\n", loop.message().c_str());
+    const cine::LoopSeam s = cine::measure_loop_seam(*model, *loop);
+    if (mode == cine::LoopMode::blend) blend_wall = median(wall), blend_cpu = median(cpu);
+    std::printf("loop %-8s plant project, %d frames, %zu clusters: step across the wrap %.2fx its median, velocity change "
+                "%.2fx (largest anywhere %.2fx at frame %d); median %.4f s wall (%.2fx blend), %.4f s CPU (%.2fx blend)%s%s\n",
+                cine::loop_mode_name(mode), lp.frames, model->cluster_count(), s.step_ratio, s.accel_ratio,
+                s.worst_accel_ratio, s.worst_accel_frame, median(wall), median(wall) / blend_wall, median(cpu),
+                median(cpu) / blend_cpu,
+                mode == cine::LoopMode::periodic ? (", " + std::to_string(loop->cycles) + " cycles, residual " +
+                                                    std::to_string(loop->residual)).c_str() : "",
+                mode == cine::LoopMode::periodic && s.step_ratio <= 1.2 && s.accel_ratio <= 1.2 && median(cpu) <= 4 * blend_cpu
+                    ? " [target <= 1.2x, <= 4x blend: met]" : "");
+    out["loop_modes"][cine::loop_mode_name(mode)] = {
+        {"step_ratio", s.step_ratio}, {"accel_ratio", s.accel_ratio}, {"worst_accel_ratio", s.worst_accel_ratio},
+        {"median_s", median(wall)}, {"cpu_s", median(cpu)}, {"cycles", loop->cycles}, {"residual", loop->residual}};
+  }
+}
+
 int main(int argc, char** argv) {
   std::string json_path;
   int runs = 5;
+  bool loops_only = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
     else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--loops")) loops_only = true;
   }
   nlohmann::json out;
   out["threads"] = cine::thread_count();
   std::printf("bench_physics: %d threads, %d runs per median\n", cine::thread_count(), runs);
+  bench_loop_modes(runs, out);
+  if (loops_only) {
+    if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
+    return 0;
+  }
 
   // ---- model build ------------------------------------------------------------------------
   const cine::SplatScene plant = cine::make_demo_plant(1);

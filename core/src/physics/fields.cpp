@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "cine/rng.h"
@@ -29,9 +30,21 @@ double lattice(int64_t x, int64_t y, int64_t z, int64_t t, uint64_t seed, int ch
   return 2.0 * to_unit_double(h) - 1.0;
 }
 
+// Lattice time index wrapped to [0, cells) when cells > 0 (a lattice that repeats in time).
+int64_t wrap_cell(int64_t t, int64_t cells) {
+  if (cells <= 0) return t;
+  const int64_t r = t % cells;
+  return r < 0 ? r + cells : r;
+}
+// The number of temporal lattice cells in one period of a field at `frequency` (0: no wrap).
+int64_t period_cells(double period, double frequency) {
+  return period > 0 ? int64_t(std::llround(period * frequency)) : 0;
+}
+
 // Value noise, zero mean (lattice values symmetric in [-1, 1]), smooth in space and, if
-// `smooth_time`, in time; else constant within each unit time interval.
-double value_noise(const Vec3d& p, double t, uint64_t seed, int channel, bool smooth_time) {
+// `smooth_time`, in time; else constant within each unit time interval. The time lattice wraps
+// after `cells` cells when cells > 0.
+double value_noise(const Vec3d& p, double t, uint64_t seed, int channel, bool smooth_time, int64_t cells) {
   const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z()), ft = std::floor(t);
   const int64_t ix = int64_t(fx), iy = int64_t(fy), iz = int64_t(fz), it = int64_t(ft);
   const double ux = fade(p.x() - fx), uy = fade(p.y() - fy), uz = fade(p.z() - fz);
@@ -43,7 +56,7 @@ double value_noise(const Vec3d& p, double t, uint64_t seed, int channel, bool sm
       for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx) {
           const double w = (dx ? ux : 1 - ux) * (dy ? uy : 1 - uy) * (dz ? uz : 1 - uz);
-          acc += w * lattice(ix + dx, iy + dy, iz + dz, it + dt, seed, channel);
+          acc += w * lattice(ix + dx, iy + dy, iz + dz, wrap_cell(it + dt, cells), seed, channel);
         }
     acc_t[dt] = acc;
   }
@@ -62,11 +75,11 @@ double lattice_t(uint64_t prefix, int64_t t, int channel) {
   return 2.0 * to_unit_double(h) - 1.0;
 }
 
-double value_noise_1d_prefixed(double t, uint64_t prefix) {
+double value_noise_1d_prefixed(double t, uint64_t prefix, int64_t cells) {
   const double ft = std::floor(t);
   const int64_t it = int64_t(ft);
   const double u = fade(t - ft);
-  return (1 - u) * lattice_t(prefix, it, 7) + u * lattice_t(prefix, it + 1, 7);
+  return (1 - u) * lattice_t(prefix, wrap_cell(it, cells), 7) + u * lattice_t(prefix, wrap_cell(it + 1, cells), 7);
 }
 
 Vec3d safe_normalized(const Vec3d& v) {
@@ -95,7 +108,7 @@ Vec3d raw_field(const CompiledField& cf, const Vec3d& p, double t, bool baked) {
       if (s.gust > 0) {
         const double along = s.gust_wavelength > 0 ? p.dot(d) / s.gust_wavelength : 0.0;
         const uint64_t prefix = cf.derived ? cf.gust_hash : lattice_prefix_xyz0(s.seed);
-        g = s.gust * value_noise_1d_prefixed(t * s.gust_frequency - along, prefix);
+        g = s.gust * value_noise_1d_prefixed(t * s.gust_frequency - along, prefix, period_cells(s.period, s.gust_frequency));
       }
       return d * (1.0 + g);
     }
@@ -116,9 +129,10 @@ Vec3d raw_field(const CompiledField& cf, const Vec3d& p, double t, bool baked) {
     case FieldType::noise: {
       const Vec3d q = p / s.noise_scale;
       const double tt = t * s.frequency;
-      return Vec3d(value_noise(q, tt, s.seed, 0, s.temporally_coherent),
-                   value_noise(q, tt, s.seed, 1, s.temporally_coherent),
-                   value_noise(q, tt, s.seed, 2, s.temporally_coherent));
+      const int64_t cells = period_cells(s.period, s.frequency);
+      return Vec3d(value_noise(q, tt, s.seed, 0, s.temporally_coherent, cells),
+                   value_noise(q, tt, s.seed, 1, s.temporally_coherent, cells),
+                   value_noise(q, tt, s.seed, 2, s.temporally_coherent, cells));
     }
     case FieldType::painted: {
       if (s.fit == PaintedFit::rbf) {
@@ -290,6 +304,55 @@ bool FieldSet::touches(const Vec3d& c, double r) const {
   return false;
 }
 
+namespace {
+// The frequencies of a field that its time dependence has (name, value), for the periodic loop.
+std::vector<std::pair<const char*, double*>> time_frequencies(FieldSpec& s) {
+  switch (s.type) {
+    case FieldType::wind:
+      if (s.gust > 0) return {{"gust_frequency", &s.gust_frequency}};
+      return {};
+    case FieldType::oscillatory:
+    case FieldType::noise: return {{"frequency", &s.frequency}};
+    case FieldType::spiral:
+    case FieldType::painted: return {};
+  }
+  return {};
+}
+double snapped(double frequency, double period) {
+  if (frequency == 0) return 0;
+  return std::max(1.0, std::round(frequency * period)) / period;
+}
+}  // namespace
+
+bool fields_periodic(const FieldSet& set, double period) {
+  for (const CompiledField& f : set.fields) {
+    FieldSpec s = f.spec;
+    if (time_frequencies(s).empty()) continue;
+    if (s.period != period) return false;
+    for (auto [name, freq] : time_frequencies(s))
+      if (*freq != snapped(*freq, period)) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> make_fields_periodic(FieldSet& set, double period) {
+  std::vector<std::string> notices;
+  for (size_t idx = 0; idx < set.fields.size(); ++idx) {
+    FieldSpec& s = set.fields[idx].spec;
+    s.period = period;
+    for (auto [name, freq] : time_frequencies(s)) {
+      const double to = snapped(*freq, period);
+      if (to == *freq) continue;
+      char b[256];
+      std::snprintf(b, sizeof b, "fields/%zu: %s %.4g Hz -> %.4g Hz (%.0f cycles in the %.4g s loop)", idx, name, *freq,
+                    to, std::round(to * period), period);
+      notices.push_back(b);
+      *freq = to;
+    }
+  }
+  return notices;
+}
+
 Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
   FieldSet set;
   for (size_t idx = 0; idx < specs.size(); ++idx) {
@@ -319,7 +382,7 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
         if (s.arrows.empty()) return fail(at, "arrows: expected at least one arrow");
         for (const auto& a : s.arrows)
           if (!finite3(a.position) || !finite3(a.force)) return fail(at, "arrows: expected finite positions and forces");
-        // Default region: the arrows' bounding sphere, falling off over half its radius.
+        // Default region: the arrows' bounding sphere, falling off to 0 over one more radius.
         Vec3d lo = s.arrows[0].position, hi = lo;
         for (const auto& a : s.arrows) lo = lo.cwiseMin(a.position), hi = hi.cwiseMax(a.position);
         const double half_diag = std::max(1e-3, 0.5 * (hi - lo).norm());

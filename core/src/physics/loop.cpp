@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "cine/parallel.h"
+#include "cine/physics/loop_seam.h"
 
 namespace cine {
 namespace {
@@ -27,6 +28,7 @@ const char* loop_mode_name(LoopMode m) {
     case LoopMode::blend: return "blend";
     case LoopMode::pingpong: return "pingpong";
     case LoopMode::forward: return "forward";
+    case LoopMode::periodic: return "periodic";
   }
   return "?";
 }
@@ -34,6 +36,8 @@ const char* loop_mode_name(LoopMode m) {
 Status check_loop_params(const LoopParams& p) {
   if (p.frames < 2 || p.frames > 100000) return fail("loop frames: expected an integer in [2, 100000], found ", p.frames);
   if (!(p.fps > 0 && p.fps <= 1000)) return fail("loop fps: expected a number in (0, 1000], found ", p.fps);
+  if (p.max_cycles < 2 || p.max_cycles > 1000) return fail("loop max_cycles: expected an integer in [2, 1000], found ", p.max_cycles);
+  if (!(p.tolerance > 0)) return fail("loop tolerance: expected a number > 0, found ", p.tolerance);
   return ok_status();
 }
 
@@ -64,8 +68,78 @@ std::vector<ClusterPose> blend_poses(const PhysicsModel& m, const SimState& f, c
   return out;
 }
 
+namespace {
+
+// The periodic mode (loop.h). Cycles run one after another (each is sequential inside), so the
+// bits do not depend on the thread count.
+Result<LoopTrajectory> simulate_periodic(const PhysicsModel& model, const LoopParams& loop, const Progress& progress) {
+  const int T = loop.frames;
+  LoopTrajectory out;
+  out.frames = T;
+  out.fps = loop.fps;
+  const double period = T * model.params.dt;  // simulated seconds in one loop
+  // Fields that do not yet repeat with the loop get a periodic copy of the model (a copy of a few
+  // MB for the plant, ~1% of the loop's time).
+  PhysicsModel periodic_copy;
+  const PhysicsModel* mp = &model;
+  if (!fields_periodic(model.fields, period)) {
+    periodic_copy = model;
+    out.notices = make_fields_periodic(periodic_copy.fields, period);
+    mp = &periodic_copy;
+  }
+  const PhysicsModel& m = *mp;
+  const int max_cycles = loop.max_cycles;
+  RunResult prev, cur;
+  SimState start = rest_state(m);
+  for (int c = 0; c < max_cycles; ++c) {
+    if (c > 0) {
+      start = cur.states.back();
+      prev = std::move(cur);
+    }
+    Progress prog;
+    if (progress) prog = [&](int done, int) { progress(c * T + done, max_cycles * T); };
+    cur = run_frames(m, start, T, {}, prog);
+    if (!cur.ok) return fail("periodic loop, cycle ", c + 1, ": ", cur.message);
+    out.cycles = c + 1;
+    if (c > 0) {
+      // How far the cycle's start moved since the last cycle, against this cycle's median step.
+      const auto a = poses_of_state(m, cur.states.back()), b = poses_of_state(m, cur.states.front());
+      const double moved = pose_combination_rms(m, {&a, &b}, {1.0, -1.0});
+      std::vector<double> steps(static_cast<size_t>(T));
+      std::vector<ClusterPose> p0 = poses_of_state(m, cur.states[0]), p1;
+      for (int f = 0; f < T; ++f) {
+        p1 = poses_of_state(m, cur.states[size_t(f) + 1]);
+        steps[size_t(f)] = pose_combination_rms(m, {&p1, &p0}, {1.0, -1.0});
+        std::swap(p0, p1);
+      }
+      std::nth_element(steps.begin(), steps.begin() + T / 2, steps.end());
+      const double med = steps[size_t(T / 2)];
+      out.residual = med > 0 ? moved / med : (moved > 0 ? INFINITY : 0.0);
+      if (out.residual <= loop.tolerance) break;
+    }
+  }
+  if (out.residual > loop.tolerance)
+    out.notices.push_back("periodic loop: the cycle start still moved " + std::to_string(out.residual) +
+                          " x the median step after " + std::to_string(max_cycles) +
+                          " cycles (more damping or max_cycles settles it); the residual is blended away");
+  // The last cycle L starts where the one before it, Q, ends (L_0 = Q_T): F(f) = (1 - f/T) L_f +
+  // (f/T) Q_f is L_0 at f = 0 and Q_T = L_0 at f = T, and differs from either cycle by at most the
+  // residual.
+  const std::vector<SimState>& L = cur.states;
+  const std::vector<SimState>& Q = prev.states;
+  out.poses.resize(size_t(T) + 1);
+  parallel_for(size_t(T), 1, [&](size_t b, size_t e) {
+    for (size_t f = b; f < e; ++f) out.poses[f] = blend_poses(m, L[f], Q[f], 1.0 - double(f) / double(T));
+  });
+  out.poses[size_t(T)] = out.poses[0];
+  return out;
+}
+
+}  // namespace
+
 Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& loop, const Progress& progress) {
   if (auto st = check_loop_params(loop); !st) return st.error();
+  if (loop.mode == LoopMode::periodic) return simulate_periodic(m, loop, progress);
   const int T = loop.frames;
   LoopTrajectory out;
   out.frames = T;

@@ -62,6 +62,10 @@ struct FieldSpec {
   PaintedFit fit = PaintedFit::mlp;
   int mlp_iterations = 1500;
   double rbf_radius = 0.0;           // Gaussian kernel width; 0: twice the mean nearest-arrow spacing
+  // > 0: every time dependence repeats with this period (seconds): the temporal noise lattices
+  // (gusts, noise) wrap after period * frequency cells. Set by make_fields_periodic, which first
+  // snaps the frequencies to whole multiples of 1 / period.
+  double period = 0.0;
 };
 
 const char* field_type_name(FieldType t);
@@ -110,6 +114,14 @@ struct FieldSet {
   bool touches(const Vec3d& c, double r) const;  // any field can reach the sphere (c, r)
   bool empty() const { return fields.empty(); }
 };
+
+// Makes every field's time dependence periodic with `period` seconds (the periodic loop mode):
+// gust, oscillation and noise frequencies are snapped to the nearest whole multiple of 1 / period
+// (at least one cycle where the frequency was not 0) and the temporal noise lattices wrap. Returns
+// one notice per frequency that moved ("fields/0: gust_frequency 0.5 Hz -> 0.4167 Hz ...").
+std::vector<std::string> make_fields_periodic(FieldSet& set, double period);
+// True if every field already repeats with `period` (nothing for make_fields_periodic to do).
+bool fields_periodic(const FieldSet& set, double period);
 
 // Validates and fits. Errors name the field by index ("fields/2: ...").
 Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs);

@@ -1,8 +1,13 @@
 #pragma once
-// Seamless loops (paper §3.3.3, eq. 16): a forward run F_f and a backward run F_b under
+// Loops. `blend` (paper §3.3.3, eq. 16): a forward run F_f and a backward run F_b under
 // time-reversed forcing (fields see T - t), blended F(t) = beta F_f(t) + (1 - beta) F_b(T - t),
-// beta = 1 - t / T, so F(0) = F_f(0) = rest = F_b(0) = F(T). Also ping-pong (forward, then played
-// back) and plain forward (no loop).
+// beta = 1 - t / T, so F(0) = F_f(0) = rest = F_b(0) = F(T); for fields constant in time the two
+// runs are the same and the loop is a palindrome F(t) = F(T - t) (out and back, docs/physics.md).
+// `periodic`: every field's time dependence made T-periodic, cycles of T from rest until the state
+// at a cycle's start stops changing (a damped system under T-periodic forcing settles into a
+// T-periodic response), the last cycle cross-faded into the one before it (which ends exactly where
+// the last begins) to remove the residual: seamless in position and velocity. Also ping-pong
+// (forward, then played back) and plain forward (no loop).
 #include <string>
 #include <vector>
 
@@ -11,13 +16,17 @@
 
 namespace cine {
 
-enum class LoopMode { blend, pingpong, forward };
+enum class LoopMode { blend, pingpong, forward, periodic };
 const char* loop_mode_name(LoopMode m);
 
 struct LoopParams {
   int frames = 48;          // loop length N: the video has frames 0..N-1, frame N would equal frame 0
   double fps = 24.0;        // playback rate of the video (simulated time per frame is physics dt)
   LoopMode mode = LoopMode::blend;
+  // periodic: at most this many cycles of T frames (the first from rest), and the convergence test:
+  // a cycle's start moved by at most `tolerance` x the median frame-to-frame step of that cycle.
+  int max_cycles = 12;
+  double tolerance = 0.02;
 };
 Status check_loop_params(const LoopParams& p);
 
@@ -25,6 +34,11 @@ struct LoopTrajectory {
   int frames = 0;                                // N
   double fps = 24.0;
   std::vector<std::vector<ClusterPose>> poses;   // (N + 1) x K; poses[N] equals poses[0] bit for bit
+  // periodic: the cycles simulated, the last cycle-start change over the median step, and what was
+  // changed to make the fields periodic (frequencies snapped) or how the run ended.
+  int cycles = 0;
+  double residual = 0;
+  std::vector<std::string> notices;
 };
 
 // Pose of every cluster for a simulated state (a rigid transform).
