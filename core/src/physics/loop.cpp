@@ -72,7 +72,8 @@ namespace {
 
 // The periodic mode (loop.h). Cycles run one after another (each is sequential inside), so the
 // bits do not depend on the thread count.
-Result<LoopTrajectory> simulate_periodic(const PhysicsModel& model, const LoopParams& loop, const Progress& progress) {
+Result<LoopTrajectory> simulate_periodic(const PhysicsModel& model, const LoopParams& loop, const Progress& progress,
+                                         const std::atomic<bool>* cancel) {
   const int T = loop.frames;
   LoopTrajectory out;
   out.frames = T;
@@ -98,7 +99,7 @@ Result<LoopTrajectory> simulate_periodic(const PhysicsModel& model, const LoopPa
     }
     Progress prog;
     if (progress) prog = [&](int done, int) { progress(c * T + done, max_cycles * T); };
-    cur = run_frames(m, start, T, {}, prog);
+    cur = run_frames(m, start, T, {}, prog, cancel);  // checks `cancel` once a frame
     if (!cur.ok) return fail("periodic loop, cycle ", c + 1, ": ", cur.message);
     out.cycles = c + 1;
     if (c > 0) {
@@ -137,9 +138,10 @@ Result<LoopTrajectory> simulate_periodic(const PhysicsModel& model, const LoopPa
 
 }  // namespace
 
-Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& loop, const Progress& progress) {
+Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& loop, const Progress& progress,
+                                     const std::atomic<bool>* cancel) {
   if (auto st = check_loop_params(loop); !st) return st.error();
-  if (loop.mode == LoopMode::periodic) return simulate_periodic(m, loop, progress);
+  if (loop.mode == LoopMode::periodic) return simulate_periodic(m, loop, progress, cancel);
   const int T = loop.frames;
   LoopTrajectory out;
   out.frames = T;
@@ -159,8 +161,8 @@ Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& lo
   RunResult fwd, bwd;
   parallel_for(size_t(runs), 1, [&](size_t b, size_t e) {
     for (size_t r = b; r < e; ++r) {
-      if (r == 0) fwd = run_frames(m, rest, sim_frames, {}, prog);
-      else bwd = run_frames(m, rest, T, reversed);
+      if (r == 0) fwd = run_frames(m, rest, sim_frames, {}, prog, cancel);
+      else bwd = run_frames(m, rest, T, reversed, {}, cancel);
     }
   });
   if (!fwd.ok) return fail("forward run: ", fwd.message);
