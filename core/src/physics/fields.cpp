@@ -12,6 +12,10 @@ namespace cine {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+constexpr int kBakeResolutions[] = {20, 28, 40};
+// Of the largest arrow force. The fields test's net: 9.1% at 20^3, 4.4% at 28^3, 2.4% at 40^3;
+// each step up costs ~3x the net evaluations of the one before (a painted field compiles ~3x slower).
+constexpr double kBakeTolerance = 0.05;
 
 double smoothstep01(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -424,23 +428,48 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
           fit_mlp(s.arrows, s.mlp_iterations, s.seed, *net);
           cf.mlp = net;
           // Bake over the arrows' box grown by a quarter of its diagonal (beyond it the grid clamps
-          // and the region's falloff takes over): 20^3 net evaluations instead of several per
-          // cluster and step.
-          const int R = 20;
+          // and the region's falloff takes over): R^3 net evaluations instead of several per cluster
+          // and step. R is the smallest of kBakeResolutions whose trilinear values reach the net
+          // within kBakeTolerance of the largest arrow force, checked at the arrows and at 512
+          // seeded points in the box (the finest one is kept if none does).
           const Vec3d margin = Vec3d::Constant(0.25 * std::max(1e-3, (hi - lo).norm()));
-          cf.grid_res = R;
-          cf.grid_min = lo - margin;
-          cf.grid_cell = (hi - lo + 2 * margin) / double(R - 1);
-          std::vector<Vec3d> nodes(size_t(R) * R * R);
-          for (int z = 0; z < R; ++z)
-            for (int y = 0; y < R; ++y)
-              for (int x = 0; x < R; ++x)
-                nodes[(size_t(z) * R + y) * R + x] = cf.grid_min + cf.grid_cell.cwiseProduct(Vec3d(x, y, z));
-          cf.grid = net->eval_batch(nodes);
+          std::vector<Vec3d> probes;
+          for (const auto& a : s.arrows) probes.push_back(a.position);
+          Rng probe_rng(s.seed ^ 0x9e3779b97f4a7c15ull);
+          for (int i = 0; i < 512; ++i)
+            probes.push_back(lo - margin + Vec3d(probe_rng.uniform(0, 1), probe_rng.uniform(0, 1), probe_rng.uniform(0, 1))
+                                               .cwiseProduct(hi - lo + 2 * margin));
+          // What the simulation samples is the region weight times the field: compare that.
+          std::vector<double> probe_weight(probes.size());
+          for (size_t i = 0; i < probes.size(); ++i) probe_weight[i] = cf.spec.region.weight(probes[i]);
+          const std::vector<Vec3d> exact = net->eval_batch(probes);
+          double fmax = 0;
+          for (const auto& a : s.arrows) fmax = std::max(fmax, a.force.norm());
+          for (int R : kBakeResolutions) {
+            cf.grid_res = R;
+            cf.grid_min = lo - margin;
+            cf.grid_cell = (hi - lo + 2 * margin) / double(R - 1);
+            std::vector<Vec3d> nodes(size_t(R) * R * R);
+            for (int z = 0; z < R; ++z)
+              for (int y = 0; y < R; ++y)
+                for (int x = 0; x < R; ++x)
+                  nodes[(size_t(z) * R + y) * R + x] = cf.grid_min + cf.grid_cell.cwiseProduct(Vec3d(x, y, z));
+            cf.grid = net->eval_batch(nodes);
+            double worst = 0;
+            for (size_t i = 0; i < probes.size(); ++i)
+              worst = std::max(worst, probe_weight[i] * (raw_field(cf, probes[i], 0.0, true) - exact[i]).norm());
+            cf.bake_error = fmax > 0 ? worst / fmax : 0.0;
+            if (cf.bake_error <= kBakeTolerance) break;
+          }
         }
-        double err = 0;
-        for (const auto& a : s.arrows) err += (raw_field(cf, a.position, 0.0, false) - a.force).squaredNorm();
+        // The error of what the simulation samples (the bake for the MLP), not of the net alone.
+        double err = 0, err_net = 0;
+        for (const auto& a : s.arrows) {
+          err += (raw_field(cf, a.position, 0.0, true) - a.force).squaredNorm();
+          err_net += (raw_field(cf, a.position, 0.0, false) - a.force).squaredNorm();
+        }
         cf.fit_error = std::sqrt(err / double(m));
+        cf.net_fit_error = std::sqrt(err_net / double(m));
         break;
       }
     }

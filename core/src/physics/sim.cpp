@@ -25,11 +25,19 @@ Quat rotation_from_vector(const Vec3d& theta) {
   return Quat(std::cos(half), s * theta.x(), s * theta.y(), s * theta.z());
 }
 
+// Inverse of an inertia tensor; a rank-deficient one (a collinear or single-point cluster without
+// its Gaussians' own inertia) gets the pseudo-inverse on its eigen-decomposition, so angular
+// momentum about an axis with no inertia gives no rotation (instead of one amplified ~1e9 times).
 Mat3 safe_inverse(const Mat3& I) {
   const double tr = I.trace();
-  Mat3 A = I;
-  if (!(std::abs(I.determinant()) > 1e-30 * tr * tr * tr)) A += (1e-9 * (tr > 0 ? tr : 1.0)) * Mat3::Identity();
-  return A.inverse();
+  if (tr > 0 && I.determinant() > 1e-9 * tr * tr * tr) return I.inverse();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
+  const Vec3d lambda = eig.eigenvalues();
+  const double cutoff = 1e-9 * std::max(0.0, lambda.maxCoeff());
+  Vec3d inv = Vec3d::Zero();
+  for (int a = 0; a < 3; ++a)
+    if (lambda[a] > cutoff) inv[a] = 1.0 / lambda[a];
+  return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
 }
 
 struct Coefficients {
@@ -341,36 +349,76 @@ ClusterForces cluster_forces(const PhysicsModel& m, const SimState& s, const Ste
   return f;
 }
 
+Eigen::Matrix2d amplification_matrix(Integrator integ, double wh, double gh) {
+  // State (x, u = h v); one step of x'' = -w^2 x - g x'.
+  const double w2 = wh * wh;
+  Eigen::Matrix2d A;
+  switch (integ) {
+    case Integrator::explicit_euler:  // x' = x + u, u' = u - w2 x - g u
+      A << 1, 1, -w2, 1 - gh;
+      break;
+    case Integrator::semi_implicit_euler:  // u' = u - w2 x - g u, x' = x + u'
+      A << 1 - w2, 1 - gh, -w2, 1 - gh;
+      break;
+    case Integrator::implicit_euler: {  // (1 + g + w2) u' = u - w2 x, x' = x + u'
+      const double d = 1.0 + gh + w2;
+      A << 1 - w2 / d, 1 / d, -w2 / d, 1 / d;
+      break;
+    }
+  }
+  return A;
+}
+
+double amplification_radius(Integrator integ, double wh, double gh) {
+  const Eigen::Matrix2d A = amplification_matrix(integ, wh, gh);
+  // Eigenvalues of a real 2x2: t/2 +- sqrt(t^2/4 - det).
+  const double t = A.trace(), det = A.determinant(), disc = 0.25 * t * t - det;
+  if (disc >= 0) {
+    const double r = std::sqrt(disc);
+    return std::max(std::abs(0.5 * t + r), std::abs(0.5 * t - r));
+  }
+  return std::sqrt(std::max(0.0, det));  // complex pair: |lambda|^2 = det
+}
+
 StabilityReport stability_report(const PhysicsModel& m) {
   StabilityReport r;
   const Coefficients c = coefficients(m);
   const double h = m.h;
+  const Integrator rank_by = m.params.integrator == Integrator::implicit_euler ? Integrator::explicit_euler : m.params.integrator;
   double worst = -1;
   for (size_t k = 0; k < m.cluster_count(); ++k) {
     if (m.pinned[k]) continue;
-    double kt = c.k_rest * m.bodies.count[k], ct = c.zeta_rest * m.bodies.count[k];
+    const double n = m.bodies.count[k], M = m.bodies.mass[k];
+    double ke = 0, ze = 0;
     for (uint32_t j = m.graph.incident_start[k]; j < m.graph.incident_start[k + 1]; ++j)
-      kt += m.edge_k[m.graph.incident[j]], ct += m.edge_zeta[m.graph.incident[j]];
-    // Gershgorin-style bound: a node's own springs plus its neighbours' pull can double the rate.
-    const double w2 = (m.graph.incident_start[k + 1] > m.graph.incident_start[k] ? 2.0 : 1.0) * kt / m.bodies.mass[k];
-    const double g = ct / m.bodies.mass[k];
-    const double badness = std::max(w2 * h - g, w2 * h * h);  // larger is worse
-    if (badness > worst) {
-      worst = badness;
-      r.worst_cluster = k;
-      r.omega2_h = w2 * h;
-      r.gamma = g;
-      r.omega_h = std::sqrt(w2) * h;
+      ke += m.edge_k[m.graph.incident[j]], ze += m.edge_zeta[m.graph.incident[j]];
+    // The stiffest mode (neighbours moving the other way) and the pull to rest alone.
+    const double modes[2][2] = {{(c.k_rest * n + 2 * ke) / M, (c.zeta_rest * n + 2 * ze) / M},
+                                {c.k_rest * n / M, c.zeta_rest * n / M}};
+    for (const auto& mode : modes) {
+      const double wh = std::sqrt(mode[0]) * h, gh = mode[1] * h;
+      const double radius = amplification_radius(rank_by, wh, gh);
+      if (radius > worst) {
+        worst = radius;
+        r.worst_cluster = k;
+        r.omega2_h = mode[0] * h;
+        r.gamma = mode[1];
+        r.omega_h = wh;
+      }
     }
   }
-  r.explicit_stable = !(r.omega2_h > r.gamma) && (r.gamma * h - r.omega2_h * h < 4.0);
-  r.semi_implicit_stable = r.omega_h < 2.0 && r.gamma * h < 2.0;
+  r.explicit_radius = amplification_radius(Integrator::explicit_euler, r.omega_h, r.gamma * h);
+  r.semi_implicit_radius = amplification_radius(Integrator::semi_implicit_euler, r.omega_h, r.gamma * h);
+  r.implicit_radius = amplification_radius(Integrator::implicit_euler, r.omega_h, r.gamma * h);
+  r.explicit_stable = r.explicit_radius <= 1.0 + 1e-12;
+  r.semi_implicit_stable = r.semi_implicit_radius <= 1.0 + 1e-12;
   return r;
 }
 
 std::string StabilityReport::describe() const {
   return "cluster " + std::to_string(worst_cluster) + ": omega^2 h = " + fmt(omega2_h) + ", gamma = " + fmt(gamma) +
-         ", omega h = " + fmt(omega_h) + " (explicit Euler needs omega^2 h < gamma; semi-implicit Euler needs omega h < 2)";
+         ", omega h = " + fmt(omega_h) + "; spectral radius of one step: explicit Euler " + fmt(explicit_radius) +
+         ", semi-implicit " + fmt(semi_implicit_radius) + ", implicit " + fmt(implicit_radius) + " (stable <= 1)";
 }
 
 Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOptions& opts) {

@@ -131,6 +131,34 @@ TEST(PhysicsFields, PaintedMlpFitsTheArrowsDeterministically) {
   EXPECT_EQ(cine::Mlp::hidden2, 64);
 }
 
+TEST(PhysicsFields, PaintedFitErrorIsThatOfTheBakeTheSimulationSamples) {
+  cine::FieldSpec p;
+  p.type = cine::FieldType::painted;
+  p.fit = cine::PaintedFit::mlp;
+  p.mlp_iterations = 500;
+  p.arrows = arrows();
+  const auto f = compile_one(p);
+  double err = 0, err_net = 0, fmax = 0;
+  for (const auto& a : p.arrows) {
+    // eval() is what the simulation calls (the bake); the region weight is 1 at the arrows.
+    err += (f.eval(a.position, 0) - a.force).squaredNorm();
+    err_net += (f.eval_unbaked(a.position, 0) - a.force).squaredNorm();
+    fmax = std::max(fmax, a.force.norm());
+  }
+  EXPECT_NEAR(f.fit_error, std::sqrt(err / double(p.arrows.size())), 1e-12);
+  EXPECT_NEAR(f.net_fit_error, std::sqrt(err_net / double(p.arrows.size())), 1e-12);
+  // The bake reaches the net within its stated tolerance at every arrow and over its box.
+  EXPECT_LE(f.bake_error, 0.05);
+  EXPECT_GT(f.grid_res, 20);  // 20^3 misses the net by 9% here
+  for (const auto& a : p.arrows) EXPECT_LE((f.eval(a.position, 0) - f.eval_unbaked(a.position, 0)).norm(), 0.05 * fmax);
+  for (double x = 0; x <= 1; x += 0.05)
+    for (double y = 0; y <= 1; y += 0.05) {
+      const Vec3d q(x, y, 0.37);
+      if (f.spec.region.weight(q) < 1) continue;
+      EXPECT_LE((f.eval(q, 0) - f.eval_unbaked(q, 0)).norm(), 0.06 * fmax) << x << " " << y;
+    }
+}
+
 TEST(PhysicsFields, BadSpecsAreNamed) {
   cine::FieldSpec p;
   p.type = cine::FieldType::painted;

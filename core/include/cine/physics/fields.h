@@ -98,7 +98,13 @@ struct CompiledField {
   // painted / rbf: weights per arrow, kernel width.
   std::vector<Vec3d> rbf_weights;
   double rbf_width = 1.0;
-  double fit_error = 0.0;   // RMS force error at the arrows after fitting (scene force units)
+  // RMS force error at the arrows of what the simulation samples (for the MLP: the bake), scene
+  // force units; the net's own error; for the MLP, the bake's largest deviation from the net at
+  // the arrows and 512 points of its box, over the largest arrow force (the bake is the smallest
+  // of 20^3, 28^3, 40^3 within 5%, else 40^3).
+  double fit_error = 0.0;
+  double net_fit_error = 0.0;
+  double bake_error = 0.0;
   // wind: derived once by compile_fields for eval's hot path (false: eval derives them per point).
   bool derived = false;
   Vec3d unit_direction = Vec3d::UnitX();

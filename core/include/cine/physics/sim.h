@@ -135,12 +135,23 @@ ClusterForces cluster_forces(const PhysicsModel& model, const SimState& s, const
 // runs away; the message names the step, the quantity, the bound and the parameter to blame.
 Result<SimState> step(const PhysicsModel& model, const SimState& s, const StepOptions& opts = {});
 
-// Stability of the explicit integrators for this model: the worst cluster and its margins.
+// One step of an integrator on the damped oscillator x'' = -omega^2 x - gamma x' as a linear map
+// of (x, h v): its amplification matrix, a function of omega h and gamma h only. The integrator is
+// stable when the matrix's spectral radius is <= 1.
+Eigen::Matrix2d amplification_matrix(Integrator integrator, double omega_h, double gamma_h);
+double amplification_radius(Integrator integrator, double omega_h, double gamma_h);  // spectral radius
+
+// Stability of the integrators for this model, from the amplification matrices of each cluster's
+// stiffest mode: omega^2 = (k n + 2 sum k_e) / M, gamma = (zeta n + 2 sum zeta_e) / M (own pull to
+// rest plus its springs with the neighbours moving the other way, a Gershgorin bound on the
+// network), and of its own pull to rest alone; the worst cluster is the one with the largest radius
+// for the model's integrator (for implicit Euler, for explicit Euler).
 struct StabilityReport {
   size_t worst_cluster = 0;
-  double omega2_h = 0, gamma = 0;   // explicit Euler needs omega^2 h < gamma (and gamma h - omega^2 h^2 < 4)
-  double omega_h = 0;               // semi-implicit Euler needs omega h < 2 (approximately, light damping)
-  bool explicit_stable = true, semi_implicit_stable = true;
+  double omega2_h = 0, gamma = 0;   // omega^2 h and gamma of the worst cluster's stiffest mode
+  double omega_h = 0;
+  double explicit_radius = 0, semi_implicit_radius = 0, implicit_radius = 0;  // spectral radii, worst cluster
+  bool explicit_stable = true, semi_implicit_stable = true;                   // radius <= 1
   std::string describe() const;
 };
 StabilityReport stability_report(const PhysicsModel& model);
