@@ -33,14 +33,6 @@ const char* loop_mode_name(LoopMode m) {
   return "?";
 }
 
-Status check_loop_params(const LoopParams& p) {
-  if (p.frames < 2 || p.frames > 100000) return fail("loop frames: expected an integer in [2, 100000], found ", p.frames);
-  if (!(p.fps > 0 && p.fps <= 1000)) return fail("loop fps: expected a number in (0, 1000], found ", p.fps);
-  if (p.max_cycles < 2 || p.max_cycles > 1000) return fail("loop max_cycles: expected an integer in [2, 1000], found ", p.max_cycles);
-  if (!(p.tolerance > 0)) return fail("loop tolerance: expected a number > 0, found ", p.tolerance);
-  return ok_status();
-}
-
 std::vector<ClusterPose> poses_of_state(const PhysicsModel& m, const SimState& s) {
   const size_t K = m.cluster_count();
   std::vector<ClusterPose> out(K);

@@ -22,13 +22,13 @@ const char* loop_mode_name(LoopMode m);
 struct LoopParams {
   int frames = 48;          // loop length N: the video has frames 0..N-1, frame N would equal frame 0
   double fps = 24.0;        // playback rate of the video (simulated time per frame is physics dt)
-  LoopMode mode = LoopMode::blend;
+  LoopMode mode = LoopMode::periodic;  // seamless (docs/physics.md, Loops: measured against blend and ping-pong)
   // periodic: at most this many cycles of T frames (the first from rest), and the convergence test:
   // a cycle's start moved by at most `tolerance` x the median frame-to-frame step of that cycle.
   int max_cycles = 12;
   double tolerance = 0.02;
 };
-Status check_loop_params(const LoopParams& p);
+Status check_loop_params(const LoopParams& p);  // ranges from project/project_keys.cpp
 
 struct LoopTrajectory {
   int frames = 0;                                // N
