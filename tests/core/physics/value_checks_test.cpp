@@ -81,7 +81,7 @@ TEST(ValueChecks, Eq13CentreOfMassWithUnequalMasses) {
   ASSERT_NEAR(mb / ma, 27.0, 1e-3);
   const double x = (ma * double(0.4f) + mb * double(0.6f)) / (ma + mb);  // 0.5929 ..., not the midpoint
   EXPECT_NEAR(m->bodies.com[0].x(), x, 1e-7);
-  EXPECT_NEAR(m->bodies.mass[0], ma + mb, 1e-9 * (ma + mb));
+  EXPECT_NEAR(m->bodies.mass[0], ma + mb, 1e-6 * (ma + mb));  // scales are stored as float
 }
 
 TEST(ValueChecks, WindGustsTravelAlongTheDirectionAndStayWithinTheirAmplitude) {
