@@ -7,6 +7,7 @@
 
 #include "cine/io/ply.h"
 #include "cine/log.h"
+#include "cine/physics/loop_seam.h"
 #include "cine/project/trajectory_file.h"
 #include "cinemagraph_run.h"
 #include "command.h"
@@ -73,6 +74,12 @@ void run_simulate(const SimulateArgs& args) {
     }
   }
   std::printf("largest Gaussian displacement over the loop: %.4g scene units\n", max_disp);
+  for (const std::string& notice : run->loop.notices) std::printf("note: %s\n", notice.c_str());
+  if (run->loop.cycles > 0)
+    std::printf("periodic: %d cycles from rest, last cycle start moved %.3g x the median step\n", run->loop.cycles,
+                run->loop.residual);
+  const cine::LoopSeam seam = cine::measure_loop_seam(run->model, run->loop);
+  std::printf("%s loop %s\n", cine::loop_mode_name(run->project.loop.mode), seam.describe().c_str());
   std::printf("simulated %d loop frames of %zu Gaussians (%zu clusters): model %.3f s, simulation %.3f s\n", N,
               run->scene.size(), run->model.cluster_count(), run->build_s, run->simulate_s);
 }

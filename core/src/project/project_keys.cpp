@@ -185,9 +185,17 @@ const ParamTable<LoopParams>& loop_keys() {
       {{.key = "frames", .doc = "loop length N: the video has frames 0..N-1", .range = in(2, 100000)}, KEY(frames)},
       {{.key = "fps", .doc = "playback rate (simulated time per frame is physics dt)", .range = in(0, 1000, true)},
        KEY(fps)},
-      {{.key = "mode", .doc = "eq. 16 blend of a forward and a backward run, ping-pong, or no loop",
-        .names = {"blend", "pingpong", "forward"}},
+      {{.key = "mode",
+        .doc = "eq. 16 blend of a forward and a backward run, ping-pong, no loop, or periodic (fields made periodic "
+               "in the loop, cycles until the motion repeats; seamless, [physics.md](physics.md) Loops)",
+        .names = {"blend", "pingpong", "forward", "periodic"}},
        KEY(mode)},
+      {{.key = "max_cycles", .doc = "periodic: at most this many cycles of the loop, the first from rest",
+        .range = in(2, 1000)},
+       KEY(max_cycles)},
+      {{.key = "tolerance", .doc = "periodic: done when a cycle's start moves by at most this x the median frame step",
+        .range = in(0, 1e9, true)},
+       KEY(tolerance)},
   };
   return t;
 }
