@@ -1,76 +1,86 @@
-// cinesplat-cli animate PROJECT --out loop.mp4: simulate the loop, render every frame (GPU splat
-// renderer by default, the CPU reference with --cpu or when no GL 4.5 context exists), encode
-// (mp4 / gif / webm, or a PNG folder) with the video encoder. Ctrl-C cancels and leaves no file.
+// cinesplat-cli animate PROJECT [--out loop.mp4]: simulate the loop, then the export engine
+// (cine/gpu/export_loop.h, the editor's too) renders every frame from the export camera and
+// encodes it (mp4 / gif / webm, or a PNG folder). Options override the project's export section;
+// the renderer is chosen by --renderer (auto: the CPU reference where GL is a software
+// rasterizer). Ctrl-C cancels and leaves no file.
 #include <cstdio>
 
 #include "arg_parse.h"
-#include "cine/default_view.h"
-#include "cine/gpu/video_encoder.h"
+#include "cine/gpu/export_loop.h"
+#include "cinemagraph_run.h"
 #include "command.h"
 #include "interrupt.h"
-#include "cinemagraph_run.h"
 #include "progress_line.h"
-#include "render_backend.h"
+#include "renderer_option.h"
 
 namespace {
 
 struct AnimateArgs {
-  std::string project, out, size;
-  int frames = 0;
-  bool cpu = false;
+  std::string project, out, size, format, camera, view;
+  int frames = 0, video_frames = 0, crf = -1;
+  double orbit_degrees = 0, dolly = 0;
+  float fov = 0;
+  cine::cli::RendererOption renderer;
 };
+
+// The project's export section with the command line's overrides.
+cine::Status apply_overrides(const AnimateArgs& args, cine::gpu::ExportRequest& r) {
+  if (!args.out.empty()) r.path = args.out;
+  if (!args.format.empty()) {
+    auto format = cine::gpu::parse_video_format(args.format, "--format");
+    if (!format) return format.error();
+    r.path = cine::gpu::with_format(r.path, *format);
+  }
+  if (!args.size.empty()) {
+    auto size = cine::cli::parse_size(args.size);
+    if (!size) return size.error();
+    std::tie(r.width, r.height) = *size;
+  }
+  if (args.video_frames > 0) r.frames = args.video_frames;
+  if (args.crf >= 0) r.crf = args.crf;
+  if (!args.camera.empty()) {
+    auto mode = cine::parse_export_camera_mode(args.camera, "--camera");
+    if (!mode) return mode.error();
+    r.camera.mode = *mode;
+  }
+  if (!args.view.empty()) {
+    auto v = cine::cli::parse_numbers("--view", args.view, 9);
+    if (!v) return v.error();
+    const auto& n = *v;
+    r.camera.has_view = true;
+    r.camera.eye = {n[0], n[1], n[2]};
+    r.camera.target = {n[3], n[4], n[5]};
+    r.camera.up = {n[6], n[7], n[8]};
+    if (args.camera.empty()) r.camera.mode = cine::ExportCameraSettings::Mode::view;
+  }
+  if (args.fov > 0) r.camera.fov_y_deg = args.fov;
+  if (args.orbit_degrees > 0) r.camera.orbit_degrees = args.orbit_degrees;
+  if (args.dolly > 0) r.camera.dolly = args.dolly;
+  return cine::check_export_camera(r.camera, "--camera");
+}
 
 void run_animate(const AnimateArgs& args) {
   using cine::cli::report_error;
+  auto choice = cine::cli::renderer_choice(args.renderer);
+  if (!choice) return report_error(choice.message());
   auto run = cine::cli::run_project_verbose(args.project, args.frames);
   if (!run) return report_error(run.message());
-  const cine::Project& p = run->project;
-  int w = p.render.width, h = p.render.height;
-  if (!args.size.empty()) {
-    auto size = cine::cli::parse_size(args.size);
-    if (!size) return report_error(size.message());
-    std::tie(w, h) = *size;
-  }
-  const std::string out = args.out.empty() ? cine::project_relative(run->project_path, p.export_settings.path).string() : args.out;
-  auto format = cine::gpu::video_format_for_path(out);
-  if (!format) return report_error(format.message());
-  const cine::Camera camera =
-      p.camera.automatic ? cine::three_quarter_view(cine::robust_bounds(run->scene), w, h, p.camera.fov_y_deg, p.camera.up)
-                         : cine::Camera::look_at(p.camera.eye, p.camera.target, p.camera.up, p.camera.fov_y_deg, w, h);
-  cine::SplatScene posed = run->playback;
-  auto renderer = cine::cli::FrameRenderer::create(args.cpu);
-  if (auto st = renderer->set_scene(posed); !st) return report_error(st.message());
+  cine::gpu::ExportRequest request = cine::gpu::export_request(*run);
+  if (auto st = apply_overrides(args, request); !st) return report_error(st.message());
 
   const cine::cli::SigintScope sigint;
-  const int N = run->loop.frames;
-  cine::gpu::VideoOptions vo;
-  vo.total_frames = N;
-  vo.crf = p.export_settings.crf;
-  vo.cancel_flag = sigint.flag();
-  cine::gpu::VideoEncoder encoder;
-  cine::Status st = encoder.open(out, *format, w, h, run->loop.fps, vo);
   cine::cli::ProgressLine progress("render + encode");
-  for (int f = 0; st.ok() && f < N; ++f) {
-    cine::pose_frame(*run, f, posed);
-    st = renderer->update_pose(posed);
-    if (!st) break;
-    auto frame = renderer->render(camera, p.render.background);
-    if (!frame) {
-      st = frame.error();
-      break;
-    }
-    st = encoder.add_frame(frame->color);  // checks the cancel flag
-    progress.update(f + 1, N);
-  }
-  if (st.ok()) st = encoder.finish();
-  encoder.cancel();  // no-op after a successful finish; removes the temporary otherwise
-  if (!st) {
-    if (!sigint.interrupted()) return report_error(st.message());
-    report_error("animate cancelled; nothing written to " + out);
+  request.cancel = sigint.flag();
+  request.on_progress = [&](const cine::gpu::VideoProgress& p) { progress.update(p.frame, p.total); };
+  auto report = cine::gpu::export_loop(*run, request, *choice);
+  if (!report) {
+    if (!sigint.interrupted()) return report_error(report.message());
+    report_error("animate cancelled; nothing written to " + request.path.string());
     return cine::cli::set_exit_code(130);
   }
-  std::printf("wrote %s: %d frames %dx%d at %g fps (%s)\n", out.c_str(), N, w, h, run->loop.fps,
-              renderer->name().c_str());
+  std::printf("wrote %s: %d frames %dx%d at %g fps, camera %s, %.2f s (%s)\n", report->path.c_str(), report->frames,
+              report->width, report->height, report->fps, cine::export_camera_mode_name(request.camera.mode),
+              report->seconds, report->renderer.c_str());
 }
 
 const bool registered = cine::cli::register_command([](CLI::App& app) {
@@ -78,9 +88,18 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<AnimateArgs>();
   cmd->add_option("project", args->project, "Project file (*.cine.json)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Video (.mp4 .gif .webm) or a folder for PNGs; default: the project's export path");
-  cmd->add_option("--size", args->size, "Override the render size, WxH");
-  cmd->add_option("--frames", args->frames, "Override the loop length (frames)")->check(CLI::Range(2, 100000));
-  cmd->add_flag("--cpu", args->cpu, "Render with the CPU reference renderer instead of the GPU");
+  cmd->add_option("--format", args->format, "mp4, gif, webm or png (a folder of PNGs): replaces the output's extension");
+  cmd->add_option("--size", args->size, "Override the export size, WxH");
+  cmd->add_option("--frames", args->frames, "Override the loop length (frames simulated)")->check(CLI::Range(2, 100000));
+  cmd->add_option("--video-frames", args->video_frames, "Frames of video (default: the project's, else one loop); the loop repeats")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--crf", args->crf, "H.264 quality, lower is better (default: the project's, 18)")->check(CLI::Range(0, 51));
+  cmd->add_option("--camera", args->camera, "project, view (needs --view), orbit or dolly (default: the project's export camera)");
+  cmd->add_option("--view", args->view, "A given view as eye,target,up (9 numbers): the camera of 'view', the start of orbit / dolly");
+  cmd->add_option("--fov", args->fov, "Vertical field of view of --view in degrees");
+  cmd->add_option("--orbit-degrees", args->orbit_degrees, "Orbit: degrees over the video (360 turns; less swings back and forth)");
+  cmd->add_option("--dolly", args->dolly, "Dolly: fraction of the distance moved in and back, (0, 0.9]");
+  cine::cli::add_renderer_option(cmd, args->renderer);
   cmd->callback([args] { run_animate(*args); });
 });
 

@@ -16,7 +16,7 @@
 #include "cine/io/splat_io.h"
 #include "command.h"
 #include "interrupt.h"
-#include "render_backend.h"
+#include "renderer_option.h"
 
 namespace {
 
@@ -25,7 +25,7 @@ struct OrbitArgs {
   int frames = 48;
   double fps = 24;
   float fov = 40.f;
-  bool cpu = false;
+  cine::cli::RendererOption renderer;
 };
 
 void print_progress(const cine::gpu::VideoProgress& p) {
@@ -54,7 +54,9 @@ void run_orbit(const OrbitArgs& args) {
 
   const auto [w, h] = *size;
   const cine::OrbitCamera orbit = cine::OrbitCamera::framing(cine::robust_bounds(*scene), w, h, args.fov, *upv);
-  auto renderer = cine::cli::FrameRenderer::create(args.cpu);
+  auto choice = cine::cli::renderer_choice(args.renderer);
+  if (!choice) return report_error(choice.message());
+  auto renderer = cine::gpu::FrameRenderer::create(*choice);
   if (auto st = renderer->set_scene(*scene); !st) return report_error(st.message());
   cine::log::info("orbit: " + std::to_string(args.frames) + " frames of " + std::to_string(w) + "x" + std::to_string(h) +
                   " (" + renderer->name() + ") -> " + args.out);
@@ -99,7 +101,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--fov", args->fov, "Vertical field of view in degrees (default 40)");
   cmd->add_option("--up", args->up, "Up vector: the turntable axis (default 0,0,1)");
   cmd->add_option("--background", args->background, "Background colour r,g,b in [0,1] (default 0,0,0)");
-  cmd->add_flag("--cpu", args->cpu, "Use the CPU reference renderer instead of the GPU (EGL) renderer");
+  cine::cli::add_renderer_option(cmd, args->renderer);
   cmd->callback([args] { run_orbit(*args); });
 });
 

@@ -1,7 +1,8 @@
 // cinesplat-cli render FILE --out img.png: one view of a splat scene.
 // Camera: --transforms T.json --frame N | --look-at eye,target,up --fov DEG | a default 3/4 view.
-// The GPU renderer (headless EGL) by default, the CPU reference with --cpu or when no OpenGL 4.5
-// context can be made (render_backend.h); --depth always uses the CPU reference.
+// --renderer auto (default) picks the GPU renderer (headless EGL) unless GL is a software rasterizer
+// or no OpenGL 4.5 context can be made, then the CPU reference (cine/gpu/frame_renderer.h);
+// --depth always uses the CPU reference.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,7 +16,7 @@
 #include "cine/io/splat_io.h"
 #include "cine/render/raster_cpu.h"
 #include "command.h"
-#include "render_backend.h"
+#include "renderer_option.h"
 #include "arg_parse.h"
 
 namespace {
@@ -26,7 +27,7 @@ struct RenderArgs {
   std::string file, out, transforms, look_at, size, background = "0,0,0", depth_out, alpha_out, up = "0,0,1";
   int frame = 0;
   float fov = 40.f;
-  bool cpu = false;
+  cine::cli::RendererOption renderer;
 };
 
 // Depth as a grey PNG: near = white, far = dark, uncovered = black (expected depth / alpha).
@@ -90,7 +91,7 @@ void run_render(const RenderArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!args.depth_out.empty()) {
     // Expected depth is computed by the CPU reference only.
-    if (!args.cpu) cine::log::info("--depth: using the CPU reference renderer (the GPU renderer has no depth output)");
+    if (!args.renderer.cpu) cine::log::info("--depth: using the CPU reference renderer (the GPU renderer has no depth output)");
     cine::RenderOptions options;
     options.background = *background;
     const cine::RenderResult result = cine::render_cpu(*scene, camera, options);
@@ -104,7 +105,9 @@ void run_render(const RenderArgs& args) {
                     " ms (cpu reference)");
     return;
   }
-  auto renderer = cine::cli::FrameRenderer::create(args.cpu);
+  auto choice = cine::cli::renderer_choice(args.renderer);
+  if (!choice) return report_error(choice.message());
+  auto renderer = cine::gpu::FrameRenderer::create(*choice);
   if (auto st = renderer->set_scene(*scene); !st) return report_error(st.message());
   auto frame = renderer->render(camera, *background);
   if (!frame) return report_error(frame.message());
@@ -119,7 +122,7 @@ void run_render(const RenderArgs& args) {
 
 const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
-  auto* cmd = app.add_subcommand("render", "Render one view of a splat file to a PNG (GPU renderer; --cpu for the reference)");
+  auto* cmd = app.add_subcommand("render", "Render one view of a splat file to a PNG (GPU or CPU renderer, --renderer)");
   cmd->add_option("file", args->file, "Splat file (.ply, .splat, compressed .ply)")->required();
   cmd->add_option("--out,-o", args->out, "Output PNG (RGB)")->required();
   cmd->add_option("--transforms", args->transforms, "NeRF-synthetic or instant-ngp camera file (transforms*.json)");
@@ -131,7 +134,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--background", args->background, "Background colour r,g,b in [0,1] (default 0,0,0)");
   cmd->add_option("--depth", args->depth_out, "Also write expected depth as a grey PNG (near = bright)");
   cmd->add_option("--alpha", args->alpha_out, "Also write the accumulated opacity (1 - T) as a grey PNG");
-  cmd->add_flag("--cpu", args->cpu, "Use the CPU reference renderer instead of the GPU (EGL) renderer");
+  cine::cli::add_renderer_option(cmd, args->renderer);
   cmd->callback([args] { run_render(*args); });
 });
 

@@ -17,7 +17,8 @@ fs::path animate(const std::string& name, bool cpu) {
   std::vector<std::string> args = {cli_binary().string(), "-q", "animate",
                                    cine::test::source_path("assets/plant.cine.json").string(),
                                    "--size", "96x96", "--frames", "6", "--out", out.string()};
-  if (cpu) args.push_back("--cpu");
+  // Explicit: on a software GL driver `auto` would pick the CPU for both.
+  args.insert(args.end(), {"--renderer", cpu ? "cpu" : "gpu"});
   auto run = cine::gpu::run_and_capture(args);
   EXPECT_TRUE(run.ok()) << run.message();
   return out;

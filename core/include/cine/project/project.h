@@ -28,9 +28,24 @@ struct RenderSettings {
   Eigen::Vector3f background = Eigen::Vector3f::Ones();
 };
 
+// The camera of an exported video (cine/project/export_camera.h says how each moves).
+struct ExportCameraSettings {
+  enum class Mode { project, view, orbit, dolly } mode = Mode::project;
+  // A given view (the editor's current one): used by `view`, and as the start of orbit / dolly
+  // when has_view; without it they start from the project's camera.
+  bool has_view = false;
+  Eigen::Vector3f eye = Eigen::Vector3f(3, 3, 2), target = Eigen::Vector3f::Zero(), up = Eigen::Vector3f::UnitZ();
+  float fov_y_deg = 40.f;
+  double orbit_degrees = 360.0;  // orbit: 360 (a multiple) turns at constant speed; less swings +-degrees/2
+  double dolly = 0.2;            // dolly: moves in by this fraction of the distance and back, in (0, 0.9]
+};
+
 struct ExportSettings {
   std::string path = "loop.mp4";              // relative to the project file's folder
   int crf = 18;
+  int width = 0, height = 0;                  // 0: the render size
+  int frames = 0;                             // 0: one loop; more repeat the loop
+  ExportCameraSettings camera;
 };
 
 // How the simulated cluster poses move the Gaussians (docs/physics.md, choice 2).

@@ -1,0 +1,44 @@
+#pragma once
+// Picking: the surface point under a pixel and the Gaussian it belongs to, defined as where the
+// accumulated opacity along the pixel's ray first reaches `threshold` (0.5: the "median" surface,
+// the point a user sees as solid). Two ways to find it (docs/picking.md compares them on real scenes):
+//   pick_ray      a CPU ray query in 3D: every Gaussian's peak density along the ray (closed form
+//                 for an ellipsoid), alpha = min(0.99, opacity * peak), composited front to back in
+//                 order of the peak's distance. Independent of the image (any sub-pixel point).
+//   pick_rendered the rasterizer's own answer: the pixel's Gaussians in the order and with the
+//                 alphas composite_tiles blends them (EWA-projected 2D footprints, view-depth order),
+//                 so it agrees with what the frame shows.
+#include <Eigen/Core>
+#include <cstddef>
+
+#include "cine/camera.h"
+#include "cine/scene.h"
+
+namespace cine {
+
+struct Ray {
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();     // the camera centre, world
+  Eigen::Vector3f direction = Eigen::Vector3f::UnitZ(); // unit, world
+};
+// The ray through the point (px, py) in the renderers' pixel-index coordinates (pixel (x, y) is
+// sampled at (x, y), raster_cpu.h); the editor passes window coordinates minus 0.5.
+Ray pixel_ray(const Camera& camera, float px, float py);
+
+struct PickResult {
+  bool hit = false;                         // false: the ray never reaches the threshold
+  size_t gaussian = 0;                      // index into the scene
+  Eigen::Vector3f point = Eigen::Vector3f::Zero();  // world: the surface point
+  float depth = 0;                          // view-space z of `point`
+  float opacity = 0;                        // accumulated opacity 1 - T once this Gaussian is blended
+};
+
+struct PickOptions {
+  float threshold = 0.5f;  // accumulated opacity that counts as the surface, (0, 1)
+};
+
+PickResult pick_ray(const SplatScene& scene, const Camera& camera, float px, float py, const PickOptions& options = {});
+// (px, py) must be inside the image (integer pixel). The point is the pixel's ray at the picked
+// Gaussian's view depth (the rasterizer orders and weights by the centre's depth).
+PickResult pick_rendered(const SplatScene& scene, const Camera& camera, int px, int py, const PickOptions& options = {});
+
+}  // namespace cine

@@ -1,0 +1,111 @@
+#include "cine/render/pick.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "cine/parallel.h"
+#include "cine/render/raster_cpu.h"
+
+namespace cine {
+namespace {
+
+// A Gaussian met along the ray (or in a pixel's list): where, in what order, how opaque.
+struct Crossing {
+  float order = 0;   // sort key: ray parameter of the peak (pick_ray) or view depth (pick_rendered)
+  uint32_t index = 0;
+  float alpha = 0;
+  float t = 0;       // ray parameter of the surface point
+};
+
+// Front to back (ties by index, as the rasterizer's binning), the first crossing at which the
+// accumulated opacity reaches the threshold.
+PickResult composite_until(std::vector<Crossing>& crossings, const Ray& ray, const Camera& camera, float threshold) {
+  std::sort(crossings.begin(), crossings.end(), [](const Crossing& a, const Crossing& b) {
+    return a.order < b.order || (a.order == b.order && a.index < b.index);
+  });
+  PickResult r;
+  float T = 1.f;
+  for (const Crossing& c : crossings) {
+    T *= 1.f - c.alpha;
+    if (1.f - T >= threshold) {
+      r.hit = true;
+      r.gaussian = c.index;
+      r.point = ray.origin + c.t * ray.direction;
+      r.depth = camera.to_camera(r.point).z();
+      r.opacity = 1.f - T;
+      return r;
+    }
+  }
+  r.opacity = 1.f - T;
+  return r;
+}
+
+}  // namespace
+
+Ray pixel_ray(const Camera& camera, float px, float py) {
+  // Inverse of u = fx x/z + cx - 0.5 (raster_cpu.h).
+  const Eigen::Vector3f d_cam((px + 0.5f - camera.cx) / camera.fx, (py + 0.5f - camera.cy) / camera.fy, 1.f);
+  Ray ray;
+  ray.origin = camera.center();
+  ray.direction = (camera.R.transpose() * d_cam).normalized();
+  return ray;
+}
+
+PickResult pick_ray(const SplatScene& scene, const Camera& camera, float px, float py, const PickOptions& options) {
+  const Ray ray = pixel_ray(camera, px, py);
+  const Eigen::Vector3f forward = camera.R.row(2).transpose();  // view +z in world
+  const float cos_forward = ray.direction.dot(forward);
+  const size_t n = scene.size(), grain = 4096;
+  std::vector<std::vector<Crossing>> parts(chunk_count(n, grain));
+  parallel_for(n, grain, [&](size_t b, size_t e) {
+    std::vector<Crossing>& out = parts[b / grain];
+    for (size_t i = b; i < e; ++i) {
+      const float opacity = sigmoid(scene.opacity_logits[i]);
+      if (!(opacity >= kMinAlpha)) continue;
+      // In the Gaussian's frame (rotated, scaled to unit variance) the ray is o' + t d', and the
+      // Mahalanobis distance squared is |o' + t d'|^2, smallest at t* = -o'.d' / d'.d'.
+      const Eigen::Matrix3f Rt = quat_to_matrix(scene.rotation(i)).transpose();
+      const Eigen::Array3f inv_s = (-scene.log_scale(i).array()).exp();
+      const Eigen::Vector3f o = (Rt * (ray.origin - scene.position(i))).array() * inv_s;
+      const Eigen::Vector3f d = (Rt * ray.direction).array() * inv_s;
+      const float dd = d.squaredNorm();
+      if (!(dd > 0)) continue;
+      const float t = -o.dot(d) / dd;
+      const float m2 = (o + t * d).squaredNorm();  // not |o|^2 - t^2 dd: that cancels for thin splats
+      const float alpha = std::min(kMaxAlpha, opacity * std::exp(-0.5f * m2));
+      if (alpha < kMinAlpha) continue;
+      if (t * cos_forward <= kNearCull) continue;  // behind or in front of the near plane
+      out.push_back({t, uint32_t(i), alpha, t});
+    }
+  });
+  std::vector<Crossing> all;
+  for (auto& p : parts) all.insert(all.end(), p.begin(), p.end());
+  return composite_until(all, ray, camera, options.threshold);
+}
+
+PickResult pick_rendered(const SplatScene& scene, const Camera& camera, int px, int py, const PickOptions& options) {
+  std::vector<ProjectedSplat> splats;
+  preprocess_splats(scene, camera, splats);
+  const int tx = px / kTileSize, ty = py / kTileSize;
+  const Ray ray = pixel_ray(camera, float(px), float(py));
+  const Eigen::Vector3f forward = camera.R.row(2).transpose();
+  const float cos_forward = ray.direction.dot(forward);
+  std::vector<Crossing> crossings;
+  for (size_t i = 0; i < splats.size(); ++i) {
+    const ProjectedSplat& s = splats[i];
+    if (!s.visible() || tx < s.tile_min[0] || tx >= s.tile_max[0] || ty < s.tile_min[1] || ty >= s.tile_max[1]) continue;
+    if (!(s.opacity >= kMinAlpha)) continue;
+    // composite_tiles' per-pixel weight.
+    const float dx = s.mean2d[0] - float(px), dy = s.mean2d[1] - float(py);
+    const float power = -0.5f * (s.conic[0] * dx * dx + s.conic[2] * dy * dy) - s.conic[1] * dx * dy;
+    if (power > 0.0f) continue;
+    const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
+    if (alpha < kMinAlpha) continue;
+    crossings.push_back({s.depth, uint32_t(i), alpha, s.depth / cos_forward});
+  }
+  return composite_until(crossings, ray, camera, options.threshold);
+}
+
+}  // namespace cine
