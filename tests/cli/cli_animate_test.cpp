@@ -1,9 +1,11 @@
 // cinesplat-cli animate end to end (the built binary, real EGL, real physics, real encoder): the
 // default plant project exported as a PNG sequence holds exactly N frames, the sway is visible,
-// and the GPU frames match the CPU reference frames of the same posed scene.
+// the GPU frames match the CPU reference frames of the same posed scene, and an orbit export's
+// frames are byte for byte those of the export engine (cine/gpu/export_loop.h) the editor uses.
 #include <gtest/gtest.h>
 
 #include "cine/gpu/child_process.h"
+#include "cine/gpu/export_loop.h"
 #include "cine/image.h"
 #include "test_support.h"
 
@@ -41,6 +43,35 @@ TEST(CliAnimate, GpuLoopMatchesCpuReferenceFrameByFrame) {
   for (int i = 0; i < 6; ++i) EXPECT_GE(cine::psnr(frame(gpu, i), frame(cpu, i)), 40.0) << "frame " << i;
   // The wind moves the plant: mid-loop differs visibly from the rest pose at frame 0.
   EXPECT_LT(cine::psnr(frame(cpu, 0), frame(cpu, 3)), 45.0);
+}
+
+TEST(CliAnimate, OrbitExportEqualsTheEnginesFramesByteForByte) {
+  if (!fs::exists(cli_binary())) GTEST_SKIP() << cli_binary() << " is not built";
+  const fs::path project = cine::test::source_path("assets/plant.cine.json");
+  const fs::path out = cine::test::scratch_dir("cli_animate_orbit") / "frames";
+  auto run = cine::gpu::run_and_capture({cli_binary().string(), "-q", "animate", project.string(), "--size", "64x48",
+                                         "--frames", "4", "--video-frames", "6", "--camera", "orbit",
+                                         "--orbit-degrees", "60", "--renderer", "cpu", "--out", out.string()});
+  ASSERT_TRUE(run.ok()) << run.message();
+
+  auto c = cine::run_project(project, 4);
+  ASSERT_TRUE(c.ok()) << c.message();
+  cine::gpu::ExportRequest r = cine::gpu::export_request(*c);
+  r.width = 64;
+  r.height = 48;
+  r.frames = 6;
+  r.camera.mode = cine::ExportCameraSettings::Mode::orbit;
+  r.camera.orbit_degrees = 60;
+  auto renderer = cine::gpu::FrameRenderer::create_cpu();
+  cine::SplatScene posed = c->playback;
+  ASSERT_TRUE(renderer->set_scene(posed).ok());
+  const cine::ExportCameraPath path = cine::export_camera_path(r.camera, c->project.camera, c->scene);
+  for (int f = 0; f < 6; ++f) {
+    auto engine = cine::gpu::render_export_frame(*c, r, path, *renderer, f, posed);
+    ASSERT_TRUE(engine.ok()) << engine.message();
+    EXPECT_EQ(cine::to_rgb8(frame(out, f)), cine::to_rgb8(engine->color)) << "frame " << f;
+  }
+  EXPECT_NE(cine::to_rgb8(frame(out, 1)), cine::to_rgb8(frame(out, 0)));
 }
 
 }  // namespace
