@@ -42,6 +42,24 @@ PickResult composite_until(std::vector<Crossing>& crossings, const Ray& ray, con
   return r;
 }
 
+// Ray parameter of the peak density of Gaussian i along the ray (closest approach in its metric).
+float peak_along_ray(const SplatScene& scene, size_t i, const Ray& ray, float& mahalanobis2) {
+  // In the Gaussian's frame (rotated, scaled to unit variance) the ray is o' + t d', and the
+  // Mahalanobis distance squared is |o' + t d'|^2, smallest at t* = -o'.d' / d'.d'.
+  const Eigen::Matrix3f Rt = quat_to_matrix(scene.rotation(i)).transpose();
+  const Eigen::Array3f inv_s = (-scene.log_scale(i).array()).exp();
+  const Eigen::Vector3f o = (Rt * (ray.origin - scene.position(i))).array() * inv_s;
+  const Eigen::Vector3f d = (Rt * ray.direction).array() * inv_s;
+  const float dd = d.squaredNorm();
+  if (!(dd > 0)) {
+    mahalanobis2 = INFINITY;
+    return 0.f;
+  }
+  const float t = -o.dot(d) / dd;
+  mahalanobis2 = (o + t * d).squaredNorm();  // not |o|^2 - t^2 dd: that cancels for thin splats
+  return t;
+}
+
 }  // namespace
 
 Ray pixel_ray(const Camera& camera, float px, float py) {
@@ -64,16 +82,8 @@ PickResult pick_ray(const SplatScene& scene, const Camera& camera, float px, flo
     for (size_t i = b; i < e; ++i) {
       const float opacity = sigmoid(scene.opacity_logits[i]);
       if (!(opacity >= kMinAlpha)) continue;
-      // In the Gaussian's frame (rotated, scaled to unit variance) the ray is o' + t d', and the
-      // Mahalanobis distance squared is |o' + t d'|^2, smallest at t* = -o'.d' / d'.d'.
-      const Eigen::Matrix3f Rt = quat_to_matrix(scene.rotation(i)).transpose();
-      const Eigen::Array3f inv_s = (-scene.log_scale(i).array()).exp();
-      const Eigen::Vector3f o = (Rt * (ray.origin - scene.position(i))).array() * inv_s;
-      const Eigen::Vector3f d = (Rt * ray.direction).array() * inv_s;
-      const float dd = d.squaredNorm();
-      if (!(dd > 0)) continue;
-      const float t = -o.dot(d) / dd;
-      const float m2 = (o + t * d).squaredNorm();  // not |o|^2 - t^2 dd: that cancels for thin splats
+      float m2 = 0;
+      const float t = peak_along_ray(scene, i, ray, m2);
       const float alpha = std::min(kMaxAlpha, opacity * std::exp(-0.5f * m2));
       if (alpha < kMinAlpha) continue;
       if (t * cos_forward <= kNearCull) continue;  // behind or in front of the near plane
@@ -105,7 +115,16 @@ PickResult pick_rendered(const SplatScene& scene, const Camera& camera, int px, 
     if (alpha < kMinAlpha) continue;
     crossings.push_back({s.depth, uint32_t(i), alpha, s.depth / cos_forward});
   }
-  return composite_until(crossings, ray, camera, options.threshold);
+  PickResult r = composite_until(crossings, ray, camera, options.threshold);
+  if (r.hit && options.surface_point) {
+    float m2 = 0;
+    const float t = peak_along_ray(scene, r.gaussian, ray, m2);
+    if (t * cos_forward > kNearCull) {
+      r.point = ray.origin + t * ray.direction;
+      r.depth = camera.to_camera(r.point).z();
+    }
+  }
+  return r;
 }
 
 }  // namespace cine

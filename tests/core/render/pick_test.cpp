@@ -92,10 +92,16 @@ TEST(Pick, RayQueryFindsTheSurfaceOfATiltedDisk) {
     const PickResult r = pick_ray(s, cam, 32, float(py));
     ASSERT_TRUE(r.hit) << py;
     EXPECT_LT((r.point - expected).norm(), 2e-3f) << "pixel row " << py;
-    // The rasterizer orders by the centre's depth, so its point is at depth 5 on every row.
+    // The rasterizer's pick gives the ray at the centre's depth (5), as the depth map has it, and
+    // with surface_point the same point as the ray query.
     const PickResult rr = pick_rendered(s, cam, 32, py);
     ASSERT_TRUE(rr.hit) << py;
     EXPECT_NEAR(rr.depth, 5.f, 1e-4f);
+    PickOptions surface;
+    surface.surface_point = true;
+    const PickResult rs = pick_rendered(s, cam, 32, py, surface);
+    EXPECT_EQ(rs.gaussian, 0u);
+    EXPECT_LT((rs.point - expected).norm(), 2e-3f) << "pixel row " << py;
     EXPECT_GT(std::abs(expected.z() - 5.f), 0.1f) << "the test must tell the two apart";
   }
 }

@@ -7,7 +7,8 @@
 //                 order of the peak's distance. Independent of the image (any sub-pixel point).
 //   pick_rendered the rasterizer's own answer: the pixel's Gaussians in the order and with the
 //                 alphas composite_tiles blends them (EWA-projected 2D footprints, view-depth order),
-//                 so it agrees with what the frame shows.
+//                 so it agrees with what the frame shows. The one the editor uses: it hits every
+//                 pixel the frame shows as covered, the ray query misses 1-12% of them.
 #include <Eigen/Core>
 #include <cstddef>
 
@@ -34,11 +35,15 @@ struct PickResult {
 
 struct PickOptions {
   float threshold = 0.5f;  // accumulated opacity that counts as the surface, (0, 1)
+  // pick_rendered's point. false (default): the ray at the picked Gaussian's view depth, as the
+  // rasterizer's depth map has it (the closest to the rendered expected depth on real scenes,
+  // docs/picking.md). true: where the ray passes closest to the Gaussian in its own metric (its
+  // peak density along the ray): on a large tilted splat, the point of the splat's plane.
+  bool surface_point = false;
 };
 
 PickResult pick_ray(const SplatScene& scene, const Camera& camera, float px, float py, const PickOptions& options = {});
-// (px, py) must be inside the image (integer pixel). The point is the pixel's ray at the picked
-// Gaussian's view depth (the rasterizer orders and weights by the centre's depth).
+// (px, py) must be inside the image (integer pixel). The point: see PickOptions::surface_point.
 PickResult pick_rendered(const SplatScene& scene, const Camera& camera, int px, int py, const PickOptions& options = {});
 
 }  // namespace cine
