@@ -122,6 +122,20 @@ std::vector<float> motion_colours(const SplatScene& rest, const SplatScene& pose
   return heat_colours(d, 0.0, scale > 0 ? scale : 1.0);
 }
 
+std::vector<double> field_magnitudes(const SplatScene& scene, const FieldSet& fields, double t) {
+  std::vector<double> m(scene.size());
+  parallel_for(scene.size(), 1024, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) m[i] = fields.eval(scene.position(i).cast<double>(), t).norm();
+  });
+  return m;
+}
+
+std::vector<float> field_colours(const SplatScene& scene, const FieldSet& fields, double t, double scale) {
+  const std::vector<double> m = field_magnitudes(scene, fields, t);
+  if (!(scale > 0)) scale = m.empty() ? 0.0 : *std::max_element(m.begin(), m.end());
+  return heat_colours(m, 0.0, scale > 0 ? scale : 1.0);
+}
+
 std::vector<FieldGlyph> field_glyphs(const FieldSet& fields, const Aabb& box, int cells, double t, float max_length) {
   std::vector<FieldGlyph> glyphs;
   if (cells < 1) return glyphs;

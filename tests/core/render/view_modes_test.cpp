@@ -143,5 +143,28 @@ TEST(ViewModes, FieldGlyphsOnlyWhereARegionReachesAndScaledToTheStrongest) {
   EXPECT_TRUE(field_glyphs(none, box, 4, 0.0).empty());
 }
 
+TEST(ViewModes, FieldHeatMapIsTheForceAtEachGaussian) {
+  FieldSpec wind;
+  wind.type = FieldType::wind;
+  wind.strength = 2.0;
+  wind.region.global = false;
+  wind.region.center = Vec3d(0, 0, 0);
+  wind.region.radius = 1.0;
+  wind.region.falloff = 1.0;
+  auto fields = compile_fields({wind});
+  ASSERT_TRUE(fields.ok()) << fields.message();
+  SplatScene s;
+  for (float x : {0.f, 1.5f, 5.f}) test::add_splat(s, {x, 0, 0}, {0.1f, 0.1f, 0.1f}, 0.5f, {0.5f, 0.5f, 0.5f});
+  const std::vector<double> m = field_magnitudes(s, *fields, 0.0);
+  EXPECT_NEAR(m[0], 2.0, 1e-12);                 // inside the radius: full strength
+  EXPECT_GT(m[1], 0.0);                          // in the falloff: part of it
+  EXPECT_LT(m[1], 2.0);
+  EXPECT_DOUBLE_EQ(m[2], 0.0);                   // beyond radius + falloff: none
+  const std::vector<float> c = field_colours(s, *fields, 0.0);
+  EXPECT_FLOAT_EQ(c[0], heat_colour(1).x());
+  EXPECT_FLOAT_EQ(c[6], heat_colour(0).x());
+  EXPECT_FLOAT_EQ(c[4], heat_colour(float(m[1] / 2.0)).y());
+}
+
 }  // namespace
 }  // namespace cine

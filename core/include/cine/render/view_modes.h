@@ -40,6 +40,11 @@ std::vector<float> mass_colours(const std::vector<double>& masses);
 std::vector<double> displacements(const SplatScene& rest, const SplatScene& posed);
 std::vector<float> motion_colours(const SplatScene& rest, const SplatScene& posed, double scale = 0);
 
+// Force-field heat map: |F(p_i, t)| of the fields at each Gaussian's centre over `scale` (<= 0: the
+// strongest force on any Gaussian); zero force (outside every region) is the bottom of the ramp.
+std::vector<double> field_magnitudes(const SplatScene& scene, const FieldSet& fields, double t);
+std::vector<float> field_colours(const SplatScene& scene, const FieldSet& fields, double t, double scale = 0);
+
 // One arrow of a field glyph view: from a grid point along the force, world units.
 struct FieldGlyph {
   Eigen::Vector3f start = Eigen::Vector3f::Zero(), end = Eigen::Vector3f::Zero();
