@@ -4,13 +4,12 @@
 #include <cmath>
 
 #include "cine/default_view.h"
+#include "cine/project/project_keys.h"
 
 namespace cine {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-bool finite3(const Eigen::Vector3f& v) { return v.allFinite(); }
 
 }  // namespace
 
@@ -46,16 +45,9 @@ Result<ExportCameraSettings::Mode> parse_export_camera_mode(const std::string& t
 
 Status check_export_camera(const ExportCameraSettings& s, const std::string& what) {
   using M = ExportCameraSettings::Mode;
-  if (s.mode == M::view && !s.has_view) return fail(what, ": mode \"view\" needs eye, target, up and fov_y_deg");
-  if (s.has_view) {
-    if (!finite3(s.eye) || !finite3(s.target)) return fail(what, ": eye and target: expected finite numbers");
-    if ((s.eye - s.target).norm() <= 0) return fail(what, ": eye: expected a point other than the target");
-    if (!finite3(s.up) || s.up.norm() <= 0) return fail(what, ": up: expected a non-zero vector");
-    if (!(s.fov_y_deg > 0 && s.fov_y_deg < 180)) return fail(what, ": fov_y_deg: expected (0, 180), found ", s.fov_y_deg);
-  }
-  if (!(std::isfinite(s.orbit_degrees) && s.orbit_degrees > 0 && s.orbit_degrees <= 3600))
-    return fail(what, ": degrees: expected (0, 3600], found ", s.orbit_degrees);
-  if (!(s.dolly > 0 && s.dolly <= 0.9)) return fail(what, ": dolly: expected (0, 0.9], found ", s.dolly);
+  if (s.mode == M::view && !s.has_view) return fail(what, ": mode \"view\" needs a view (eye, target, up, fov_y_deg)");
+  if (auto st = check_export_camera_params(s); !st) return fail(what, ": ", st.message());  // the project file's ranges
+  if (s.has_view && !((s.eye - s.target).norm() > 0)) return fail(what, ": eye: expected a point other than the target");
   return ok_status();
 }
 

@@ -242,6 +242,20 @@ Status read_field(const std::string& label, const json& j, const std::string& at
   return ok_status();
 }
 
+// "export" / "camera", and its optional "view" (which sets has_view).
+Status read_export_camera(const std::string& label, const json& j, const std::string& at, ExportCameraSettings& c) {
+  CINE_TRY(read_params(label, j, at, export_camera_keys(), c, [&](const Reader& rd, const char* key) -> Status {
+    if (std::string(key) != "view" || !rd.has("view")) return ok_status();
+    c.has_view = true;
+    CINE_TRY(read_params(label, rd.at("view"), rd.path("view"), export_view_keys(), c));
+    if (c.eye == c.target) return rd.error(rd.path("view") + "/eye", "expected a point other than the target", rd.at("view").at("eye"));
+    return ok_status();
+  }));
+  if (c.mode == ExportCameraSettings::Mode::view && !c.has_view)
+    return Reader(label, j, at).error(at + "/mode", "\"view\" needs a \"view\" object with eye and target", j.at("mode"));
+  return ok_status();
+}
+
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json field_json(const FieldSpec& f) {
@@ -321,7 +335,12 @@ Result<Project> project_from_json(const json& j, const std::string& label) {
   CINE_TRY(read_section(label, j, "posing", posing_keys(), p.posing));
   CINE_TRY(read_section(label, j, "camera", camera_keys(), p.camera));
   CINE_TRY(read_section(label, j, "render", render_keys(), p.render));
-  CINE_TRY(read_section(label, j, "export", export_keys(), p.export_settings));
+  if (j.contains("export"))
+    CINE_TRY(read_params(label, j.at("export"), "/export", export_keys(), p.export_settings,
+                         [&](const Reader& rd, const char* key) -> Status {
+                           if (std::string(key) != "camera" || !rd.has("camera")) return ok_status();
+                           return read_export_camera(label, rd.at("camera"), rd.path("camera"), p.export_settings.camera);
+                         }));
   // Cross-field checks through the model's own validation (names the parameter).
   if (auto st = check_physics_params(p.model.physics); !st) return fail(label, ": /physics: ", st.message());
   return p;
@@ -345,6 +364,9 @@ json project_to_json(const Project& p) {
   j["camera"] = section_json(camera_keys(), p.camera);
   j["render"] = section_json(render_keys(), p.render);
   j["export"] = section_json(export_keys(), p.export_settings);
+  const ExportCameraSettings& cam = p.export_settings.camera;
+  j["export"]["camera"] = section_json(export_camera_keys(), cam);
+  if (cam.has_view) j["export"]["camera"]["view"] = section_json(export_view_keys(), cam);
   return j;
 }
 

@@ -228,10 +228,49 @@ const ParamTable<RenderSettings>& render_keys() {
 
 const ParamTable<ExportSettings>& export_keys() {
   static const ParamTable<ExportSettings> t = {
-      {{.key = "path", .doc = "the video, relative to the project file's folder"}, KEY(path)},
+      {{.key = "path", .doc = "the video (.mp4 .gif .webm, or a folder for PNGs), relative to the project file's folder"},
+       KEY(path)},
       {{.key = "crf", .doc = "H.264 quality (lower is better)", .range = in(0, 51)}, KEY(crf)},
+      {{.key = "width", .doc = "pixels; 0: the render width", .range = in(0, 16384)}, KEY(width)},
+      {{.key = "height", .doc = "pixels; 0: the render height", .range = in(0, 16384)}, KEY(height)},
+      {{.key = "frames", .doc = "video frames; 0: one loop; more repeat the loop", .range = in(0, 100000)}, KEY(frames)},
+      {{.key = "camera", .doc = "the export camera, `export` / `camera` below", .custom_type = "object"},
+       [](ExportSettings&) -> ParamRef { return CustomRef{}; }},
   };
   return t;
+}
+
+const ParamTable<ExportCameraSettings>& export_camera_keys() {
+  static const ParamTable<ExportCameraSettings> t = {
+      {{.key = "mode",
+        .doc = "the project's camera, the `view` below, a slow orbit or a dolly of it (cine/project/export_camera.h)",
+        .names = {"project", "view", "orbit", "dolly"}},
+       KEY(mode)},
+      {{.key = "degrees", .doc = "orbit: 360 (or a multiple) turns at constant speed; less swings +-degrees/2",
+        .range = in(0, 3600, true)},
+       KEY(orbit_degrees)},
+      {{.key = "dolly", .doc = "dolly: in by this fraction of the distance at mid-video, and back", .range = in(0, 0.9, true)},
+       KEY(dolly)},
+      {{.key = "view", .doc = "a given view (the editor's): the camera of `view`, the start of orbit / dolly; absent: the project's camera",
+        .custom_type = "object"},
+       [](ExportCameraSettings&) -> ParamRef { return CustomRef{}; }},
+  };
+  return t;
+}
+
+const ParamTable<ExportCameraSettings>& export_view_keys() {
+  static const ParamTable<ExportCameraSettings> t = {
+      {{.key = "eye", .doc = "camera position", .required = true}, KEY(eye)},
+      {{.key = "target", .doc = "looked-at point", .required = true}, KEY(target)},
+      {{.key = "up", .doc = "up direction", .nonzero = true}, KEY(up)},
+      {{.key = "fov_y_deg", .doc = "vertical field of view, degrees", .range = in(0, 180, true, true)}, KEY(fov_y_deg)},
+  };
+  return t;
+}
+
+Status check_export_camera_params(const ExportCameraSettings& s) {
+  if (auto st = check_params(export_camera_keys(), s, "export camera "); !st) return st;
+  return s.has_view ? check_params(export_view_keys(), s, "export camera view ") : ok_status();
 }
 
 std::string project_keys_markdown() {
@@ -250,6 +289,8 @@ std::string project_keys_markdown() {
   section("`camera`", params_markdown(camera_keys()));
   section("`render`", params_markdown(render_keys()));
   section("`export`", params_markdown(export_keys()));
+  section("`export` / `camera`", params_markdown(export_camera_keys()));
+  section("`export` / `camera` / `view`", params_markdown(export_view_keys()));
   return md;
 }
 

@@ -23,6 +23,10 @@ const ParamTable<PosingSettings>& posing_keys();
 const ParamTable<CameraSettings>& camera_keys();
 const ParamTable<RenderSettings>& render_keys();
 const ParamTable<ExportSettings>& export_keys();
+const ParamTable<ExportCameraSettings>& export_camera_keys();  // "export" / "camera"
+const ParamTable<ExportCameraSettings>& export_view_keys();    // "export" / "camera" / "view": sets has_view
+// The ranges of the two tables above (the view's only when has_view).
+Status check_export_camera_params(const ExportCameraSettings& s);
 
 // The key reference of docs/project.md: one "## `section`" heading and table per table above.
 std::string project_keys_markdown();
