@@ -45,6 +45,27 @@ TEST(CliAnimate, GpuLoopMatchesCpuReferenceFrameByFrame) {
   EXPECT_LT(cine::psnr(frame(cpu, 0), frame(cpu, 3)), 45.0);
 }
 
+// The engine's frames (CPU reference) for a project and a request adjusted by `adjust`, compared
+// byte for byte with the PNGs in `dir`.
+template <class Adjust>
+void expect_engine_frames(const fs::path& project, int frames, const fs::path& dir, Adjust adjust) {
+  auto c = cine::run_project(project, 4);
+  ASSERT_TRUE(c.ok()) << c.message();
+  cine::gpu::ExportRequest r = cine::gpu::export_request(*c);
+  adjust(r);
+  ASSERT_EQ(r.frames, frames);
+  auto renderer = cine::gpu::FrameRenderer::create_cpu();
+  cine::SplatScene posed = c->playback;
+  ASSERT_TRUE(renderer->set_scene(posed).ok());
+  const cine::ExportCameraPath path = cine::export_camera_path(r.camera, c->project.camera, c->scene);
+  for (int f = 0; f < frames; ++f) {
+    auto engine = cine::gpu::render_export_frame(*c, r, path, *renderer, f, posed);
+    ASSERT_TRUE(engine.ok()) << engine.message();
+    EXPECT_EQ(cine::to_rgb8(frame(dir, f)), cine::to_rgb8(engine->color)) << "frame " << f;
+  }
+  EXPECT_NE(cine::to_rgb8(frame(dir, 1)), cine::to_rgb8(frame(dir, 0)));
+}
+
 TEST(CliAnimate, OrbitExportEqualsTheEnginesFramesByteForByte) {
   if (!fs::exists(cli_binary())) GTEST_SKIP() << cli_binary() << " is not built";
   const fs::path project = cine::test::source_path("assets/plant.cine.json");
@@ -53,25 +74,40 @@ TEST(CliAnimate, OrbitExportEqualsTheEnginesFramesByteForByte) {
                                          "--frames", "4", "--video-frames", "6", "--camera", "orbit",
                                          "--orbit-degrees", "60", "--renderer", "cpu", "--out", out.string()});
   ASSERT_TRUE(run.ok()) << run.message();
+  expect_engine_frames(project, 6, out, [](cine::gpu::ExportRequest& r) {
+    r.width = 64;
+    r.height = 48;
+    r.frames = 6;
+    r.camera.mode = cine::ExportCameraSettings::Mode::orbit;
+    r.camera.orbit_degrees = 60;
+  });
+}
 
-  auto c = cine::run_project(project, 4);
-  ASSERT_TRUE(c.ok()) << c.message();
-  cine::gpu::ExportRequest r = cine::gpu::export_request(*c);
-  r.width = 64;
-  r.height = 48;
-  r.frames = 6;
-  r.camera.mode = cine::ExportCameraSettings::Mode::orbit;
-  r.camera.orbit_degrees = 60;
-  auto renderer = cine::gpu::FrameRenderer::create_cpu();
-  cine::SplatScene posed = c->playback;
-  ASSERT_TRUE(renderer->set_scene(posed).ok());
-  const cine::ExportCameraPath path = cine::export_camera_path(r.camera, c->project.camera, c->scene);
-  for (int f = 0; f < 6; ++f) {
-    auto engine = cine::gpu::render_export_frame(*c, r, path, *renderer, f, posed);
-    ASSERT_TRUE(engine.ok()) << engine.message();
-    EXPECT_EQ(cine::to_rgb8(frame(out, f)), cine::to_rgb8(engine->color)) << "frame " << f;
-  }
-  EXPECT_NE(cine::to_rgb8(frame(out, 1)), cine::to_rgb8(frame(out, 0)));
+TEST(CliAnimate, RepeatsTheExportSavedInTheProject) {
+  // What the editor saves after an export (size, length, a dolly from a given view), animated by
+  // the CLI with no options: the engine's frames for the saved project.
+  if (!fs::exists(cli_binary())) GTEST_SKIP() << cli_binary() << " is not built";
+  auto p = cine::read_project(cine::test::source_path("assets/plant.cine.json"));
+  ASSERT_TRUE(p.ok()) << p.message();
+  const fs::path dir = cine::test::scratch_dir("cli_animate_saved");
+  p->scene = cine::test::source_path("assets/plant.ply").string();
+  p->loop.frames = 4;
+  p->export_settings.path = "frames";
+  p->export_settings.width = 48;
+  p->export_settings.height = 40;
+  p->export_settings.frames = 5;
+  auto& cam = p->export_settings.camera;
+  cam.mode = cine::ExportCameraSettings::Mode::dolly;
+  cam.dolly = 0.3;
+  cam.has_view = true;
+  cam.eye = {0.9f, -0.9f, 0.7f};
+  cam.target = {0.f, 0.f, 0.4f};
+  cam.fov_y_deg = 35.f;
+  const fs::path project = dir / "saved.cine.json";
+  ASSERT_TRUE(cine::write_project(project, *p).ok());
+  auto run = cine::gpu::run_and_capture({cli_binary().string(), "-q", "animate", project.string(), "--renderer", "cpu"});
+  ASSERT_TRUE(run.ok()) << run.message();
+  expect_engine_frames(project, 5, dir / "frames", [](cine::gpu::ExportRequest&) {});
 }
 
 }  // namespace
