@@ -127,4 +127,47 @@ PickResult pick_rendered(const SplatScene& scene, const Camera& camera, int px, 
   return r;
 }
 
+std::vector<uint32_t> brush_select(const SplatScene& scene, const Camera& camera, float px, float py, float radius,
+                                   const BrushOptions& options) {
+  std::vector<ProjectedSplat> splats;
+  preprocess_splats(scene, camera, splats);
+  std::vector<uint8_t> chosen(splats.size(), 0);
+  const float r2 = radius * radius;
+  auto in_disc = [&](float x, float y) { return (x - px) * (x - px) + (y - py) * (y - py) <= r2; };
+  if (options.through) {
+    for (size_t i = 0; i < splats.size(); ++i)
+      chosen[i] = splats[i].visible() && in_disc(splats[i].mean2d[0], splats[i].mean2d[1]);
+  } else {
+    TileBins bins;
+    bin_splats(splats, TileGrid::for_image(camera.width, camera.height), bins);
+    const int x0 = std::max(0, int(std::floor(px - radius))), x1 = std::min(camera.width - 1, int(std::ceil(px + radius)));
+    const int y0 = std::max(0, int(std::floor(py - radius))), y1 = std::min(camera.height - 1, int(std::ceil(py + radius)));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        if (!in_disc(float(x), float(y))) continue;
+        // composite_tiles for this one pixel, noting who is blended visibly.
+        const int tile = (y / kTileSize) * bins.grid.tiles_x + x / kTileSize;
+        float T = 1.f;
+        for (uint32_t j = bins.offsets[size_t(tile)]; j < bins.offsets[size_t(tile) + 1]; ++j) {
+          const ProjectedSplat& s = splats[bins.ids[j]];
+          if (!(s.opacity >= kMinAlpha)) continue;
+          const float dx = s.mean2d[0] - float(x), dy = s.mean2d[1] - float(y);
+          const float power = -0.5f * (s.conic[0] * dx * dx + s.conic[2] * dy * dy) - s.conic[1] * dx * dy;
+          if (power > 0.0f) continue;
+          const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
+          if (alpha < kMinAlpha) continue;
+          const float next_T = T * (1 - alpha);
+          if (next_T < kTransmittanceStop) break;
+          if (alpha * T >= options.min_weight) chosen[bins.ids[j]] = 1;
+          T = next_T;
+        }
+      }
+    }
+  }
+  std::vector<uint32_t> out;
+  for (size_t i = 0; i < chosen.size(); ++i)
+    if (chosen[i]) out.push_back(uint32_t(i));
+  return out;
+}
+
 }  // namespace cine

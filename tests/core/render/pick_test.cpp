@@ -106,5 +106,22 @@ TEST(Pick, RayQueryFindsTheSurfaceOfATiltedDisk) {
   }
 }
 
+TEST(Pick, BrushPaintsTheVisibleSurfaceOrThroughIt) {
+  // Two opaque Gaussians on the axis (the back one hidden by the front one), one faint veil in
+  // front of them, and one beside them outside the brush.
+  SplatScene s;
+  test::add_splat(s, {0, 0, 6}, {0.4f, 0.4f, 0.4f}, 0.95f, kGrey);         // 0: hidden
+  test::add_splat(s, {0, 0, 3}, {0.5f, 0.5f, 0.5f}, 0.99f, kGrey);         // 1: the surface, 10 px sigma
+  test::add_splat(s, {0, 0, 2}, {0.2f, 0.2f, 0.2f}, 0.02f, kGrey);         // 2: a 2% veil
+  test::add_splat(s, {1.5f, 0, 3}, {0.05f, 0.05f, 0.05f}, 0.95f, kGrey);   // 3: 30 px to the side
+  const Camera cam = test::axis_camera(65, 60.f);
+  EXPECT_EQ(brush_select(s, cam, 32, 32, 2), std::vector<uint32_t>({1}));
+  BrushOptions through;
+  through.through = true;
+  EXPECT_EQ(brush_select(s, cam, 32, 32, 2, through), std::vector<uint32_t>({0, 1, 2}));
+  EXPECT_EQ(brush_select(s, cam, 62, 32, 3), std::vector<uint32_t>({3}));
+  EXPECT_TRUE(brush_select(s, cam, 5, 60, 2).empty());  // over the background
+}
+
 }  // namespace
 }  // namespace cine

@@ -11,6 +11,8 @@
 //                 pixel the frame shows as covered, the ray query misses 1-12% of them.
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "cine/camera.h"
 #include "cine/scene.h"
@@ -45,5 +47,17 @@ struct PickOptions {
 PickResult pick_ray(const SplatScene& scene, const Camera& camera, float px, float py, const PickOptions& options = {});
 // (px, py) must be inside the image (integer pixel). The point: see PickOptions::surface_point.
 PickResult pick_rendered(const SplatScene& scene, const Camera& camera, int px, int py, const PickOptions& options = {});
+
+// The freeze brush: the Gaussians under a screen disc of `radius` pixels around (px, py).
+struct BrushOptions {
+  // false: the Gaussians that visibly make up the disc's pixels (each blended with weight
+  // alpha T >= min_weight into one of them, as composite_tiles blends), so the brush paints the
+  // surface it is over. true: every Gaussian whose projected centre is in the disc, at any depth.
+  bool through = false;
+  float min_weight = 0.05f;
+};
+// Ascending Gaussian indices (no duplicates).
+std::vector<uint32_t> brush_select(const SplatScene& scene, const Camera& camera, float px, float py, float radius,
+                                   const BrushOptions& options = {});
 
 }  // namespace cine
