@@ -60,6 +60,16 @@ float peak_along_ray(const SplatScene& scene, size_t i, const Ray& ray, float& m
   return t;
 }
 
+// composite_tiles' alpha of a projected Gaussian at pixel (x, y); 0 where it is skipped.
+float pixel_alpha(const ProjectedSplat& s, int x, int y) {
+  if (!(s.opacity >= kMinAlpha)) return 0.f;
+  const float dx = s.mean2d[0] - float(x), dy = s.mean2d[1] - float(y);
+  const float power = -0.5f * (s.conic[0] * dx * dx + s.conic[2] * dy * dy) - s.conic[1] * dx * dy;
+  if (power > 0.0f) return 0.f;
+  const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
+  return alpha < kMinAlpha ? 0.f : alpha;
+}
+
 }  // namespace
 
 Ray pixel_ray(const Camera& camera, float px, float py) {
@@ -106,13 +116,8 @@ PickResult pick_rendered(const SplatScene& scene, const Camera& camera, int px, 
   for (size_t i = 0; i < splats.size(); ++i) {
     const ProjectedSplat& s = splats[i];
     if (!s.visible() || tx < s.tile_min[0] || tx >= s.tile_max[0] || ty < s.tile_min[1] || ty >= s.tile_max[1]) continue;
-    if (!(s.opacity >= kMinAlpha)) continue;
-    // composite_tiles' per-pixel weight.
-    const float dx = s.mean2d[0] - float(px), dy = s.mean2d[1] - float(py);
-    const float power = -0.5f * (s.conic[0] * dx * dx + s.conic[2] * dy * dy) - s.conic[1] * dx * dy;
-    if (power > 0.0f) continue;
-    const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
-    if (alpha < kMinAlpha) continue;
+    const float alpha = pixel_alpha(s, px, py);
+    if (alpha == 0.f) continue;
     crossings.push_back({s.depth, uint32_t(i), alpha, s.depth / cos_forward});
   }
   PickResult r = composite_until(crossings, ray, camera, options.threshold);
@@ -150,12 +155,8 @@ std::vector<uint32_t> brush_select(const SplatScene& scene, const Camera& camera
         float T = 1.f;
         for (uint32_t j = bins.offsets[size_t(tile)]; j < bins.offsets[size_t(tile) + 1]; ++j) {
           const ProjectedSplat& s = splats[bins.ids[j]];
-          if (!(s.opacity >= kMinAlpha)) continue;
-          const float dx = s.mean2d[0] - float(x), dy = s.mean2d[1] - float(y);
-          const float power = -0.5f * (s.conic[0] * dx * dx + s.conic[2] * dy * dy) - s.conic[1] * dx * dy;
-          if (power > 0.0f) continue;
-          const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
-          if (alpha < kMinAlpha) continue;
+          const float alpha = pixel_alpha(s, x, y);
+          if (alpha == 0.f) continue;
           const float next_T = T * (1 - alpha);
           if (next_T < kTransmittanceStop) break;
           if (alpha * T >= options.min_weight) chosen[bins.ids[j]] = 1;
