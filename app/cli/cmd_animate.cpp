@@ -3,7 +3,7 @@
 // (mp4 / gif / webm, or a PNG folder) with the video encoder. Ctrl-C cancels and leaves no file.
 #include <cstdio>
 
-#include "arg_parse.h"
+#include "cine/app/arg_parse.h"
 #include "cine/default_view.h"
 #include "cine/gpu/video_encoder.h"
 #include "command.h"
@@ -27,7 +27,7 @@ void run_animate(const AnimateArgs& args) {
   const cine::Project& p = run->project;
   int w = p.render.width, h = p.render.height;
   if (!args.size.empty()) {
-    auto size = cine::cli::parse_size(args.size);
+    auto size = cine::args::parse_size(args.size);
     if (!size) return report_error(size.message());
     std::tie(w, h) = *size;
   }

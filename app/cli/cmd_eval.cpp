@@ -10,7 +10,7 @@
 #include "cine/recon/dataset_views.h"
 #include "cine/recon/evaluate.h"
 #include "cine/io/splat_io.h"
-#include "arg_parse.h"
+#include "cine/app/arg_parse.h"
 #include "command.h"
 
 namespace {
@@ -28,7 +28,7 @@ void run(const Options& o) {
   cine::DatasetOptions dopt;
   dopt.split = o.split;
   dopt.downscale = o.downscale;
-  if (auto st = cine::cli::override_colour("--background", o.background, dopt.background); !st)
+  if (auto st = cine::args::override_colour("--background", o.background, dopt.background); !st)
     return cine::cli::report_error(st.message());
   auto ds = cine::load_dataset(o.dataset, dopt);
   if (!ds) return cine::cli::report_error(ds.message());

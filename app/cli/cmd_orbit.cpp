@@ -8,7 +8,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "arg_parse.h"
+#include "cine/app/arg_parse.h"
 #include "cine/default_view.h"
 #include "cine/gpu/video_encoder.h"
 #include "cine/log.h"
@@ -40,12 +40,12 @@ void run_orbit(const OrbitArgs& args) {
   using cine::cli::report_error;
   if (args.frames < 1 || args.frames > 100000) return report_error("--frames: expected 1..100000, found " + std::to_string(args.frames));
   if (!(args.fps > 0 && args.fps <= 1000)) return report_error("--fps: expected (0, 1000], found " + std::to_string(args.fps));
-  if (auto st = cine::cli::check_fov("--fov", args.fov); !st) return report_error(st.message());
-  auto size = cine::cli::parse_size(args.size);
+  if (auto st = cine::args::check_fov("--fov", args.fov); !st) return report_error(st.message());
+  auto size = cine::args::parse_size(args.size);
   if (!size) return report_error(size.message());
-  auto background = cine::cli::parse_colour("--background", args.background);
+  auto background = cine::args::parse_colour("--background", args.background);
   if (!background) return report_error(background.message());
-  auto upv = cine::cli::parse_direction("--up", args.up);
+  auto upv = cine::args::parse_direction("--up", args.up);
   if (!upv) return report_error(upv.message());
   auto format = cine::gpu::video_format_for_path(args.out);
   if (!format) return report_error("--out: " + format.message());

@@ -9,7 +9,7 @@
 #include "cine/recon/checkpoint.h"
 #include "cine/recon/evaluate.h"
 #include "cine/recon/reconstruction.h"
-#include "arg_parse.h"
+#include "cine/app/arg_parse.h"
 #include "command.h"
 #include "interrupt.h"
 
@@ -28,7 +28,7 @@ void run(const Options& o) {
   r::ReconstructOptions ro;
   ro.dataset = o.dataset;
   ro.dataset_options.downscale = o.downscale;
-  if (auto st = cine::cli::override_colour("--background", o.background, ro.dataset_options.background); !st)
+  if (auto st = cine::args::override_colour("--background", o.background, ro.dataset_options.background); !st)
     return cine::cli::report_error(st.message());
   if (o.loss != "l2" && o.loss != "l1ssim") return cine::cli::report_error("--loss: expected l2 or l1ssim, found '" + o.loss + "'");
   ro.holdout = o.holdout;

@@ -16,11 +16,11 @@
 #include "cine/render/raster_cpu.h"
 #include "command.h"
 #include "render_backend.h"
-#include "arg_parse.h"
+#include "cine/app/arg_parse.h"
 
 namespace {
-using cine::cli::parse_numbers;
-using cine::cli::parse_size;
+using cine::args::parse_numbers;
+using cine::args::parse_size;
 
 struct RenderArgs {
   std::string file, out, transforms, look_at, size, background = "0,0,0", depth_out, alpha_out, up = "0,0,1";
@@ -53,7 +53,7 @@ void run_render(const RenderArgs& args) {
   using cine::cli::report_error;
   auto scene = cine::read_splat_file(args.file);
   if (!scene) return report_error(scene.message());
-  auto background = cine::cli::parse_colour("--background", args.background);
+  auto background = cine::args::parse_colour("--background", args.background);
   if (!background) return report_error(background.message());
 
   std::optional<std::pair<int, int>> size;
@@ -72,7 +72,7 @@ void run_render(const RenderArgs& args) {
     camera = *cam;
   } else {
     const auto [w, h] = size.value_or(std::pair{800, 800});
-    if (auto st = cine::cli::check_fov("--fov", args.fov); !st) return report_error(st.message());
+    if (auto st = cine::args::check_fov("--fov", args.fov); !st) return report_error(st.message());
     if (!args.look_at.empty()) {
       auto v = parse_numbers("--look-at", args.look_at, 9);
       if (!v) return report_error(v.message());
@@ -81,7 +81,7 @@ void run_render(const RenderArgs& args) {
       if (upv.norm() < 1e-9f) return report_error("--look-at: the up vector is zero");
       camera = cine::Camera::look_at(eye, target, upv, args.fov, w, h);
     } else {
-      auto upv = cine::cli::parse_direction("--up", args.up);
+      auto upv = cine::args::parse_direction("--up", args.up);
       if (!upv) return report_error(upv.message());
       camera = cine::three_quarter_view(cine::robust_bounds(*scene), w, h, args.fov, *upv);
     }

@@ -1,140 +1,42 @@
-// cinesplat: the interactive editor (GLFW window + Dear ImGui) over the same core as the CLI.
-//   cinesplat [SCENE.ply] [--up x,y,z] [--open-dataset DIR [--downscale N] [--iterations N]]
-//             [--screenshot out.png [--frames N]]
-// Shows the scene with the GPU splat renderer; drag to rotate, wheel to zoom. The Open-dataset
-// panel (or --open-dataset, which starts it at once) reconstructs a scene from posed images on a
-// worker thread while the viewer shows it forming. --screenshot renders N frames (default 5; after a
-// started reconstruction has finished), saves the window's framebuffer (scene + panels) and exits,
-// for checks under Xvfb.
+// cinesplat: the cinemagraph editor (GLFW window + Dear ImGui) over the same core as the CLI.
+//   cinesplat [SCENE | PROJECT.cine.json] [--script FILE] [--screenshot out.png [--frames N]] ...
+// A thin loop: panels (ui/) draw from the EditorState and return Actions, which are applied here;
+// the live preview (ui/loop_preview.h) re-simulates on a worker thread after every change and the
+// viewport plays its loop. docs/editor.md describes the window; `--help` lists the options.
 #include <glad/gl.h>
 // glad first: it provides the GL declarations GLFW would otherwise pull from the system.
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
+#include <imgui_internal.h>
 
-#include <array>
+#include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
-#include <optional>
-#include <sstream>
 #include <string>
 #include <thread>
 
-#include "cine/default_view.h"
+#include "cine/app/arg_parse.h"
 #include "cine/gpu/gl_context.h"
-#include "cine/gpu/splat_renderer.h"
 #include "cine/image.h"
-#include "cine/io/splat_io.h"
-#include "cine/recon/training_job.h"
+#include "cine/ui/document.h"
+#include "cine/ui/editor_panels.h"
+#include "cine/ui/field_handles.h"
+#include "cine/ui/frame_view.h"
+#include "cine/ui/loop_preview.h"
 #include "cine/ui/orbit_controls.h"
-#include "cine/ui/reconstruct_panel.h"
-#include "cine/ui/viewer_panels.h"
+#include "cine/ui/script.h"
 
 namespace {
 
 struct EditorArgs {
-  std::string scene, screenshot, dataset;
-  int frames = 5, downscale = 4, iterations = 3000;
-  Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+  std::string document, script, screenshot, size = "1280x800", up;
+  int frames = 5;
+  bool no_recover = false;
 };
-
-constexpr const char* kUsage =
-    "cinesplat [SCENE.ply] [--up x,y,z] [--open-dataset DIR [--downscale N] [--iterations N]] "
-    "[--screenshot out.png [--frames N]]";
-
-int usage(const char* why) {
-  std::fprintf(stderr,
-               "cinesplat: error: %s\nusage: %s\n",
-               why, kUsage);
-  return 2;
-}
-
-std::optional<EditorArgs> parse_args(int argc, char** argv, int& exit_code) {
-  EditorArgs a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        exit_code = usage((std::string(name) + " needs a value").c_str());
-        return nullptr;
-      }
-      return argv[++i];
-    };
-    if (arg == "--screenshot") {
-      const char* v = value("--screenshot");
-      if (!v) return std::nullopt;
-      a.screenshot = v;
-    } else if (arg == "--frames" || arg == "--downscale" || arg == "--iterations") {
-      const char* v = value(arg.c_str());
-      if (!v) return std::nullopt;
-      char* end = nullptr;
-      const long n = std::strtol(v, &end, 10);
-      const long most = arg == "--downscale" ? 64 : 1000000;
-      if (*end || n < 1 || n > most) {
-        exit_code = usage((arg + ": expected a count 1.." + std::to_string(most)).c_str());
-        return std::nullopt;
-      }
-      (arg == "--frames" ? a.frames : arg == "--downscale" ? a.downscale : a.iterations) = int(n);
-    } else if (arg == "--open-dataset") {
-      const char* v = value("--open-dataset");
-      if (!v) return std::nullopt;
-      a.dataset = v;
-    } else if (arg == "--up") {
-      const char* v = value("--up");
-      if (!v) return std::nullopt;
-      float x, y, z;
-      char extra;
-      if (std::sscanf(v, "%f,%f,%f%c", &x, &y, &z, &extra) != 3 || Eigen::Vector3f(x, y, z).norm() < 1e-9f) {
-        exit_code = usage("--up: expected x,y,z (not zero)");
-        return std::nullopt;
-      }
-      a.up = Eigen::Vector3f(x, y, z).normalized();
-    } else if (arg == "-h" || arg == "--help") {
-      std::printf("usage: %s\n", kUsage);
-      exit_code = 0;
-      return std::nullopt;
-    } else if (!arg.empty() && arg[0] == '-') {
-      exit_code = usage(("unknown option " + arg).c_str());
-      return std::nullopt;
-    } else if (a.scene.empty()) {
-      a.scene = arg;
-    } else {
-      exit_code = usage("more than one scene given");
-      return std::nullopt;
-    }
-  }
-  return a;
-}
-
-// Copies the renderer's output texture (row 0 = top) to the window, flipped to GL's bottom-up rows.
-class Presenter {
- public:
-  ~Presenter() {
-    if (fbo_) glDeleteFramebuffers(1, &fbo_);
-  }
-  void present(GLuint texture, int w, int h) {
-    if (!fbo_) glCreateFramebuffers(1, &fbo_);
-    if (texture != attached_) {
-      glNamedFramebufferTexture(fbo_, GL_COLOR_ATTACHMENT0, texture, 0);
-      attached_ = texture;
-    }
-    glBlitNamedFramebuffer(fbo_, 0, 0, 0, w, h, 0, h, w, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  }
-
- private:
-  GLuint fbo_ = 0, attached_ = 0;
-};
-
-// Everything a splat render depends on, to skip renders of an unchanged view.
-using RenderKey = std::array<float, 16>;
-RenderKey render_key(int w, int h, const cine::OrbitCamera& o, const Eigen::Vector3f& background, int scene_generation) {
-  return {float(w), float(h), o.target.x(), o.target.y(), o.target.z(), o.up.x(), o.up.y(), o.up.z(), o.distance,
-          o.azimuth_deg, o.elevation_deg, o.fov_y_deg, background.x(), background.y(), background.z(),
-          float(scene_generation)};
-}
 
 cine::Status save_back_buffer(const std::string& path, int w, int h) {
   std::vector<uint8_t> rgb(size_t(w) * h * 3);
@@ -148,42 +50,81 @@ cine::Status save_back_buffer(const std::string& path, int w, int h) {
   return cine::write_png(path, img);
 }
 
+int error_exit(const std::string& message) {
+  std::fprintf(stderr, "cinesplat: error: %s\n", message.c_str());
+  return 1;
+}
+
+// The viewport: the window between the side panels, below the menu and above the timeline.
+struct ViewportRect {
+  float x = 0, y = 0, w = 1, h = 1;
+};
+ViewportRect viewport_rect(int win_w, int win_h) {
+  const float side = 340.f, top = ImGui::GetFrameHeight(), bottom = cine::ui::bottom_strip_height();
+  return {side, top, std::max(1.f, win_w - 2 * side), std::max(1.f, win_h - top - bottom)};
+}
+
+// Everything the viewport picture depends on, to skip renders of an unchanged frame.
+struct RenderKey {
+  cine::Camera camera;
+  const void* loop = nullptr;
+  const void* scene = nullptr;
+  int frame = -1;
+  Eigen::Vector3f background = Eigen::Vector3f::Zero();
+  bool operator==(const RenderKey& o) const {
+    return camera.width == o.camera.width && camera.height == o.camera.height && camera.fx == o.camera.fx &&
+           camera.R == o.camera.R && camera.t == o.camera.t && loop == o.loop && scene == o.scene && frame == o.frame &&
+           background == o.background;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int exit_code = 0;
-  auto parsed = parse_args(argc, argv, exit_code);
-  if (!parsed) return exit_code;
-  const EditorArgs& args = *parsed;
+  EditorArgs args;
+  CLI::App app{"cinesplat: the cinemagraph editor (docs/editor.md)"};
+  app.add_option("document", args.document, "a splat scene (.ply, .splat) or a project (.cine.json) to open");
+  app.add_option("--script", args.script, "run the commands of FILE (docs/editor.md), then exit")->check(CLI::ExistingFile);
+  app.add_option("--screenshot", args.screenshot, "after --frames frames, save the window to this PNG and exit");
+  app.add_option("--frames", args.frames, "frames before --screenshot (default 5; the preview is waited for)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--size", args.size, "window size WxH (default 1280x800)");
+  app.add_option("--up", args.up, "up axis x,y,z of the camera (default: the project's, else 0,0,1)");
+  app.add_flag("--no-recover", args.no_recover, "do not offer to recover an autosave");
+  CLI11_PARSE(app, argc, argv);
+  auto size = cine::args::parse_size(args.size);
+  if (!size) return error_exit(size.message());
 
-  cine::SplatScene scene;
-  if (!args.scene.empty()) {
-    auto loaded = cine::read_splat_file(args.scene);
-    if (!loaded) {
-      std::fprintf(stderr, "cinesplat: error: %s\n", loaded.message().c_str());
-      return 1;
-    }
-    scene = std::move(*loaded);
+  cine::ui::EditorState state;
+  cine::ui::UiState ui;
+  state.recent_list = cine::ui::recent_files_path();
+  state.view.viewport_w = size->first - 680, state.view.viewport_h = size->second - 140;
+  std::unique_ptr<cine::ui::ScriptDriver> script;
+  if (!args.script.empty()) {
+    auto commands = cine::ui::read_script(args.script);
+    if (!commands) return error_exit(commands.message());
+    script = std::make_unique<cine::ui::ScriptDriver>(std::move(*commands));
+    state.recent_list.clear();  // scripted sessions leave the user's recent files alone
   }
+  if (!args.document.empty()) {
+    cine::ui::open_path(args.document).apply(state);
+    if (!state.has_document()) return error_exit(state.message.text);
+    if (!args.up.empty()) {
+      auto up = cine::args::parse_direction("--up", args.up);
+      if (!up) return error_exit(up.message());
+      cine::ui::frame_scene(state, up->normalized());
+    }
+  }
+  if (!args.no_recover && !script && args.screenshot.empty()) ui.recovery = cine::ui::recovery_file(state.path);
+  ui.recent = cine::ui::read_recent(state.recent_list);
 
   cine::gpu::WindowOptions wo;
-  wo.title = args.scene.empty() ? "cinesplat" : "cinesplat - " + args.scene;
-  wo.vsync = args.screenshot.empty();
+  wo.width = size->first, wo.height = size->second;
+  wo.title = cine::ui::window_title(state);
+  wo.vsync = args.screenshot.empty() && !script;
   auto window = cine::gpu::create_window_gl_context(wo);
-  if (!window) {
-    std::fprintf(stderr, "cinesplat: error: %s\n", window.message().c_str());
-    return 1;
-  }
+  if (!window) return error_exit(window.message());
   auto& ctx = **window;
-  auto renderer = cine::gpu::SplatRenderer::create();
-  if (!renderer) {
-    std::fprintf(stderr, "cinesplat: error: %s\n", renderer.message().c_str());
-    return 1;
-  }
-  if (auto st = (*renderer)->set_scene(scene); !st) {
-    std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
-    return 1;
-  }
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -191,123 +132,182 @@ int main(int argc, char** argv) {
   ImGui_ImplGlfw_InitForOpenGL(ctx.window(), true);
   ImGui_ImplOpenGL3_Init("#version 450");
 
-  int fb_w = 0, fb_h = 0;
-  glfwGetFramebufferSize(ctx.window(), &fb_w, &fb_h);
-  auto framing = [&](const cine::SplatScene& s) {
-    const cine::Aabb box = s.size() ? cine::robust_bounds(s) : cine::Aabb{};
-    return cine::OrbitCamera::framing(box, std::max(fb_w, 1), std::max(fb_h, 1), 40.f, args.up);
-  };
-  cine::OrbitCamera home = framing(scene);
-  cine::OrbitCamera orbit = home;
-  cine::ui::ViewSettings view;
-  cine::ui::SceneInfo info = cine::ui::describe_scene(args.scene, scene, ctx.info().renderer);
-  Presenter presenter;
+  auto preview = std::make_unique<cine::ui::LoopPreview>();
+  std::optional<cine::ui::PreviewLoop> playing;  // the loop the viewport plays
+  uint64_t submitted = 0;                        // change_count last sent to the preview
+  cine::SplatScene posed;                        // the playing loop's frame, posed
+  auto frame_view = std::make_unique<cine::ui::FrameView>();
+  RenderKey last_render;
+  std::string title = wo.title;
+  auto last_autosave = std::chrono::steady_clock::now();
+  uint64_t autosaved_change = state.change_count;
+  int frame_count = 0;
+  int exit_code = 0;
 
-  // Open dataset: the form, the running reconstruction and whether its first scene has been framed.
-  cine::ui::ReconstructForm form;
-  form.downscale = args.downscale, form.iterations = args.iterations;
-  std::unique_ptr<cine::recon::TrainingJob> job;
-  std::string form_error;
-  bool job_framed = false;
-  int scene_generation = 0;  // bumped when the viewed scene is replaced
-  RenderKey last_render{};
-  auto start_job = [&] {
-    auto options = cine::ui::reconstruct_options(form);
-    form_error = options ? "" : options.message();
-    if (!options) return;
-    job = std::make_unique<cine::recon::TrainingJob>(std::move(*options), cine::ui::output_path(form));
-    job_framed = false;
-  };
-  if (!args.dataset.empty()) {
-    form.dataset = args.dataset;
-    start_job();
-  }
-
-  int frame = 0;
-  while (!ctx.should_close()) {
+  while (!ui.quit) {
     glfwPollEvents();
+    if (ctx.should_close()) {  // the window's close button: ask when there are unsaved changes
+      glfwSetWindowShouldClose(ctx.window(), GLFW_FALSE);
+      (state.dirty() ? ui.confirm_quit : ui.quit) = true;
+    }
+    int fb_w = 0, fb_h = 0;
+    glfwGetFramebufferSize(ctx.window(), &fb_w, &fb_h);
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    ImGuiIO& io = ImGui::GetIO();
+    if (script) script->feed_input(io);
     ImGui::NewFrame();
-    const ImGuiIO& io = ImGui::GetIO();
-    if (!io.WantCaptureMouse) {
-      cine::ui::OrbitInput input;
-      if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-        input.drag_dx = io.MouseDelta.x;
-        input.drag_dy = io.MouseDelta.y;
-      }
-      input.wheel = io.MouseWheel;
-      cine::ui::apply_orbit_input(orbit, input);
+
+    // The preview's newest loop replaces the playing one at the same frame.
+    if (auto ready = preview->take_ready()) {
+      playing = std::move(ready);
+      posed = playing->cinemagraph->playback;
     }
-    cine::ui::scene_panel(info, io.Framerate);
-    cine::ui::view_panel(view, orbit, home);
-    const cine::recon::TrainingProgress progress = job ? job->progress() : cine::recon::TrainingProgress{};
-    switch (cine::ui::reconstruct_panel(form, job ? &progress : nullptr, form_error)) {
-      case cine::ui::ReconstructAction::start: start_job(); break;
-      case cine::ui::ReconstructAction::cancel: job->cancel(); break;
-      case cine::ui::ReconstructAction::none: break;
+    const cine::ui::PreviewStatus pstatus = preview->status();
+    cine::ui::PreviewInfo info;
+    info.status = pstatus;
+    info.has_loop = playing.has_value();
+    if (playing) {
+      const cine::Cinemagraph& c = *playing->cinemagraph;
+      info.frames = c.loop.frames, info.fps = c.loop.fps;
+      info.clusters = c.model.cluster_count(), info.gaussians = c.scene.size();
+      info.latency_s = playing->latency_s;
     }
-    ImGui::Render();
-    // The reconstruction's newest scene replaces the viewed one; the first is framed.
-    if (job) {
-      if (auto snapshot = job->take_snapshot()) {
-        if (auto st = (*renderer)->set_scene(*snapshot); !st) {
-          std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
-          return 1;
-        }
-        info = cine::ui::describe_scene(job->output().string(), *snapshot, ctx.info().renderer);
-        ++scene_generation;
-        if (!job_framed) {  // the first scene: framed, on the background it was trained on
-          home = framing(*snapshot), orbit = home, job_framed = true;
-          view.background = job->progress().background;
-        }
-      }
+    info.render_ms = frame_view->last_render_ms();
+    info.ui_fps = io.Framerate;
+
+    // Playback: the frame follows the clock at the loop's rate.
+    if (info.frames > 0) {
+      if (ui.play_time < 0) ui.play_time = ui.frame / info.fps;
+      if (ui.playing) ui.play_time += io.DeltaTime;
+      const double period = info.frames / info.fps;
+      ui.play_time = std::fmod(ui.play_time, period);
+      ui.frame = std::clamp(int(ui.play_time * info.fps), 0, info.frames - 1);
     }
 
-    glfwGetFramebufferSize(ctx.window(), &fb_w, &fb_h);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glViewport(0, 0, fb_w, fb_h);
-    glClearColor(view.background.x(), view.background.y(), view.background.z(), 1.f);
-    glClear(GL_COLOR_BUFFER_BIT);
-    if (fb_w > 0 && fb_h > 0) {
-      // Re-render only when the view or the scene changed: on the software rasterizer a render per
-      // frame would take the CPU from a running reconstruction.
-      const RenderKey key = render_key(fb_w, fb_h, orbit, view.background, scene_generation);
-      if (key != last_render) {
-        cine::gpu::RenderSettings settings;
-        settings.background = view.background;
-        if (auto st = (*renderer)->render(orbit.camera(fb_w, fb_h), settings); !st) {
-          std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
-          return 1;
+    std::vector<cine::ui::Action> actions;
+    auto take = [&](std::vector<cine::ui::Action> more) {
+      for (auto& a : more) actions.push_back(std::move(a));
+    };
+    take(cine::ui::main_menu(state, ui));
+    take(cine::ui::shortcuts(state, ui));
+    take(cine::ui::parameter_panel(state, info));
+    take(cine::ui::fields_panel(state, ui));
+    take(cine::ui::timeline_panel(state, ui, info));
+    take(cine::ui::dialogs(state, ui));
+
+    // Viewport: the picture, the handles over it, and the camera under the rest of the mouse.
+    const ViewportRect rect = viewport_rect(fb_w, fb_h);
+    state.view.viewport_w = int(rect.w), state.view.viewport_h = int(rect.h);
+    const int rw = std::max(16, int(rect.w * state.view.preview_scale));
+    const int rh = std::max(16, int(rect.h * state.view.preview_scale));
+    cine::ui::ViewProjection vp;
+    vp.camera = state.view.orbit.camera(rw, rh);
+    vp.origin = Eigen::Vector2f(rect.x, rect.y);
+    vp.scale = rect.w / float(rw);
+    ImDrawList* bg = ImGui::GetBackgroundDrawList();
+    if (frame_view->texture())
+      bg->AddImage(ImTextureID(intptr_t(frame_view->texture())), ImVec2(rect.x, rect.y),
+                   ImVec2(rect.x + rect.w, rect.y + rect.h));
+    const bool on_handle =
+        cine::ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, bg, actions);
+    const bool in_view = io.MousePos.x >= rect.x && io.MousePos.x < rect.x + rect.w && io.MousePos.y >= rect.y &&
+                         io.MousePos.y < rect.y + rect.h;
+    if (!io.WantCaptureMouse && !on_handle && in_view) {
+      cine::ui::OrbitInput input;
+      const bool pan = ImGui::IsMouseDown(ImGuiMouseButton_Middle) || (io.KeyShift && ImGui::IsMouseDown(ImGuiMouseButton_Left));
+      if (pan) input.pan_dx = io.MouseDelta.x, input.pan_dy = io.MouseDelta.y, input.view_height = rect.h;
+      else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) input.drag_dx = io.MouseDelta.x, input.drag_dy = io.MouseDelta.y;
+      input.wheel = io.MouseWheel;
+      cine::ui::apply_orbit_input(state.view.orbit, input);
+    }
+    // A drag ends when the mouse lets go of every widget and handle: the next edit is a new step.
+    if (!ImGui::IsAnyItemActive() && !ui.drag.active && state.open_gesture != 0) actions.push_back(cine::ui::end_gesture());
+
+    if (script) {
+      cine::ui::ScriptDriver::Frame f;
+      f.preview_settled = !pstatus.busy && submitted == state.change_count &&
+                          ((playing && playing->change == submitted) || pstatus.error_change == submitted ||
+                           !state.has_document());
+      f.view = &vp;
+      f.hidden_fields = ui.hidden_fields;
+      take(script->step(state, ui, f));
+    }
+    cine::ui::apply_actions(state, actions);
+    ImGui::Render();
+
+    // A changed document goes to the preview; an opened one resets playback.
+    if (state.has_document() && state.change_count != submitted) {
+      if (playing && playing->cinemagraph->scene.size() != state.scene->size()) playing.reset();
+      preview->submit(state.scene, state.doc.project, state.path.empty() ? state.scene_path : state.path,
+                      state.change_count);
+      submitted = state.change_count;
+    }
+    if (const std::string t = cine::ui::window_title(state); t != title) glfwSetWindowTitle(ctx.window(), t.c_str()), title = t;
+
+    // The viewport picture for the next frame: the loop's frame, or the still scene before it.
+    if (state.has_document()) {
+      RenderKey key{vp.camera, playing ? playing->cinemagraph.get() : nullptr, state.scene.get(), playing ? ui.frame : -1,
+                    state.doc.project.render.background};
+      if (!(key == last_render)) {
+        if (playing) {
+          cine::pose_frame(*playing->cinemagraph, ui.frame, posed);
+          frame_view->render(posed, vp.camera, key.background);
+        } else {
+          frame_view->render(*state.scene, vp.camera, key.background);
         }
         last_render = key;
       }
-      presenter.present((*renderer)->output_texture(), fb_w, fb_h);
     }
+
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb_w, fb_h);
+    const Eigen::Vector3f& bgc = state.doc.project.render.background;
+    glClearColor(bgc.x() * 0.5f, bgc.y() * 0.5f, bgc.z() * 0.5f, 1.f);
+    glClear(GL_COLOR_BUFFER_BIT);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    // A screenshot waits for a started reconstruction to finish, then counts its frames (polling
-    // at ~20 Hz meanwhile: screenshot mode has no vsync to pace it).
-    const bool waiting = job && !progress.finished();
-    if (!waiting) ++frame;
-    else if (!args.screenshot.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (!args.screenshot.empty() && frame >= args.frames) {
-      glFinish();
-      auto st = save_back_buffer(args.screenshot, fb_w, fb_h);
-      if (!st) {
-        std::fprintf(stderr, "cinesplat: error: %s\n", st.message().c_str());
-        exit_code = 1;
-      } else {
-        std::printf("cinesplat: %s: %dx%d after %d frames\n", args.screenshot.c_str(), fb_w, fb_h, frame);
+
+    // Autosave: every 60 s while there are changes not yet in the side file.
+    const auto now = std::chrono::steady_clock::now();
+    if (state.dirty() && state.change_count != autosaved_change && now - last_autosave > std::chrono::seconds(60)) {
+      if (auto st = cine::ui::write_autosave(state); !st) state.message = {st.message(), true};
+      last_autosave = now, autosaved_change = state.change_count;
+    }
+
+    // Screenshots: the script's, or --screenshot once the preview has its loop.
+    ++frame_count;
+    glFinish();
+    if (script) {
+      if (auto shot = script->pending_screenshot()) {
+        if (auto st = save_back_buffer(shot->string(), fb_w, fb_h); !st) return error_exit(st.message());
+        std::printf("cinesplat: %s: %dx%d\n", shot->string().c_str(), fb_w, fb_h);
+        script->screenshot_taken();
       }
-      break;
+      if (!script->error().empty()) {
+        std::fprintf(stderr, "cinesplat: error: %s\n", script->error().c_str());
+        exit_code = script->exit_code();
+        break;
+      }
+      if (script->finished() && !ui.confirm_quit) break;
+      if (pstatus.busy) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    } else if (!args.screenshot.empty()) {
+      const bool settled = !state.has_document() || (!pstatus.busy && (playing || !pstatus.error.empty()));
+      if (!settled) {
+        --frame_count;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      } else if (frame_count >= args.frames) {
+        if (auto st = save_back_buffer(args.screenshot, fb_w, fb_h); !st) return error_exit(st.message());
+        std::printf("cinesplat: %s: %dx%d after %d frames\n", args.screenshot.c_str(), fb_w, fb_h, frame_count);
+        break;
+      }
     }
     ctx.swap_buffers();
   }
+  cine::ui::remove_autosave(state);  // only a crash leaves an autosave to recover
+  preview.reset();
+  frame_view.reset();  // GL objects go before the context
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
-  renderer->reset();  // GL objects go before the context
   return exit_code;
 }

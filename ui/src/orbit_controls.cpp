@@ -12,7 +12,15 @@ bool apply_orbit_input(OrbitCamera& orbit, const OrbitInput& in, const OrbitSens
   orbit.elevation_deg = std::clamp(orbit.elevation_deg + in.drag_dy * s.degrees_per_pixel, -89.f, 89.f);
   if (in.wheel != 0)
     orbit.distance = std::clamp(orbit.distance * std::pow(s.zoom_per_step, in.wheel), s.min_distance, s.max_distance);
-  return orbit.azimuth_deg != before.azimuth_deg || orbit.elevation_deg != before.elevation_deg ||
+  if ((in.pan_dx != 0 || in.pan_dy != 0) && in.view_height > 0) {
+    // World units per pixel at the target's depth, so the point under the mouse stays under it.
+    const float per_pixel = 2.f * orbit.distance * std::tan(orbit.fov_y_deg * 0.5f * 3.14159265f / 180.f) / in.view_height;
+    const Camera cam = orbit.camera(16, 16);
+    const Eigen::Vector3f right = cam.R.transpose() * Eigen::Vector3f::UnitX();
+    const Eigen::Vector3f down = cam.R.transpose() * Eigen::Vector3f::UnitY();
+    orbit.target -= per_pixel * (in.pan_dx * right + in.pan_dy * down);
+  }
+  return orbit.target != before.target || orbit.azimuth_deg != before.azimuth_deg || orbit.elevation_deg != before.elevation_deg ||
          orbit.distance != before.distance;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Mouse controls of the viewer's orbit camera as a pure function of the input, so they can be
-// tested without a window: drag to rotate around the target, wheel to zoom.
+// tested without a window: drag to rotate around the target, pan (middle or shift drag) to move
+// the target in the view plane, wheel to zoom.
 #include "cine/orbit_camera.h"
 
 namespace cine::ui {
@@ -8,6 +9,8 @@ namespace cine::ui {
 struct OrbitInput {
   float drag_dx = 0, drag_dy = 0;  // pixels the mouse moved with the left button held
   float wheel = 0;                 // wheel steps (positive = towards the screen = zoom in)
+  float pan_dx = 0, pan_dy = 0;    // pixels the mouse moved while panning
+  float view_height = 0;           // viewport height in pixels (pan speed: the target follows the mouse)
 };
 
 struct OrbitSensitivity {

@@ -21,6 +21,8 @@ class UndoStack {
   }
   bool can_undo() const { return !undo_.empty(); }
   bool can_redo() const { return !redo_.empty(); }
+  size_t undo_count() const { return undo_.size(); }
+  size_t redo_count() const { return redo_.size(); }
   // Swaps `current` with the previous state; returns false if there is none.
   bool undo(State& current) { return step(undo_, redo_, current); }
   bool redo(State& current) { return step(redo_, undo_, current); }

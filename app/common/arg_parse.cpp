@@ -1,11 +1,11 @@
-#include "arg_parse.h"
+#include "cine/app/arg_parse.h"
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
-namespace cine::cli {
+namespace cine::args {
 
 // "a,b,c" -> exactly n finite numbers, or an error naming the option.
 Result<std::vector<float>> parse_numbers(const std::string& option, const std::string& text, size_t n) {
@@ -64,4 +64,4 @@ Result<std::pair<int, int>> parse_size(const std::string& text) {
   return std::pair{w, h};
 }
 
-}  // namespace cine::cli
+}  // namespace cine::args

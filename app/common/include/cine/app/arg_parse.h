@@ -1,6 +1,7 @@
 #pragma once
-// Option values shared by several subcommands: "a,b,c" number lists, colours, directions, "WxH"
-// sizes and fields of view; every error names the option and what was expected.
+// Option values shared by the CLI's subcommands and the editor's arguments: "a,b,c" number lists,
+// colours, directions, "WxH" sizes and fields of view; every error names the option and what was
+// expected. Both executables link cine_app_args (app/CMakeLists.txt).
 #include <string>
 #include <utility>
 #include <vector>
@@ -8,7 +9,7 @@
 #include "cine/result.h"
 #include "cine/scene.h"
 
-namespace cine::cli {
+namespace cine::args {
 
 // "a,b,c" -> exactly n finite numbers, or an error naming the option.
 Result<std::vector<float>> parse_numbers(const std::string& option, const std::string& text, size_t n);
@@ -23,4 +24,4 @@ Status check_fov(const std::string& option, float degrees);
 // "WxH" with 1 <= W, H <= 16384, or an error naming --size.
 Result<std::pair<int, int>> parse_size(const std::string& text);
 
-}  // namespace cine::cli
+}  // namespace cine::args

@@ -1,0 +1,64 @@
+#pragma once
+// The editor's panels: each draws from the EditorState (and the window-only UiState) and returns
+// the Actions the user asked for; nothing here changes the document itself. Call between
+// ImGui::NewFrame() and ImGui::Render().
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cine/ui/editor_state.h"
+#include "cine/ui/field_handles.h"
+#include "cine/ui/file_picker.h"
+#include "cine/ui/loop_preview.h"
+
+namespace cine::ui {
+
+// What the window shows besides the document: playback, dialogs, the drag in progress.
+struct UiState {
+  bool playing = true;
+  double play_time = 0;           // seconds into the loop
+  int frame = 0;                  // frame shown
+  FilePicker picker;
+  enum class Pick { none, open, save_as } pick = Pick::none;
+  bool confirm_quit = false;      // quit asked with unsaved changes: the dialog is up
+  bool quit = false;              // the main loop ends
+  std::optional<std::filesystem::path> recovery;  // an autosave to offer
+  std::vector<std::string> recent;
+  std::vector<uint8_t> hidden_fields;  // per field index: its handles are hidden
+  uint64_t next_gesture = uint64_t(1) << 40;  // ids of handle drags (ImGui item ids are below)
+  HandleDrag drag;                // the handle being dragged in the viewport
+};
+
+// What the timeline and the parameter panels show of the preview.
+struct PreviewInfo {
+  PreviewStatus status;
+  bool has_loop = false;
+  int frames = 0;                 // of the loop playing
+  double fps = 24;
+  size_t clusters = 0, gaussians = 0;
+  double latency_s = 0;           // last change -> its loop ready
+  double render_ms = 0;           // last viewport render
+  float ui_fps = 0;
+};
+
+std::vector<Action> main_menu(const EditorState& s, UiState& ui);
+// File picker, quit confirmation, autosave recovery.
+std::vector<Action> dialogs(const EditorState& s, UiState& ui);
+// Keyboard shortcuts: Ctrl+Z, Ctrl+Shift+Z / Ctrl+Y, Ctrl+S, Ctrl+O, Space (play), F (frame all).
+std::vector<Action> shortcuts(const EditorState& s, UiState& ui);
+std::vector<Action> parameter_panel(const EditorState& s, const PreviewInfo& info);
+std::vector<Action> fields_panel(const EditorState& s, UiState& ui);
+std::vector<Action> timeline_panel(const EditorState& s, UiState& ui, const PreviewInfo& info);
+void status_bar(const EditorState& s, const PreviewInfo& info);
+
+// Height of the bottom strip (timeline + status bar) the viewport leaves free.
+float bottom_strip_height();
+
+// Adds a field of `type` with defaults scaled to the scene, selected (one undo step).
+Action add_field(FieldType type, const Aabb& bounds);
+Action add_anchor(AnchorRegion::Shape shape, const Aabb& bounds);
+Action remove_selected();
+
+}  // namespace cine::ui

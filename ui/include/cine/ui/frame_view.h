@@ -1,0 +1,37 @@
+#pragma once
+// The viewport's picture: the posed splats rendered at preview resolution by the CPU rasterizer
+// (on this machine's llvmpipe it is faster than GL: docs/editor.md) into a GL texture that the
+// viewport draws scaled to its rectangle. Needs a current GL context.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "cine/camera.h"
+#include "cine/render/raster_cpu.h"
+#include "cine/scene.h"
+
+namespace cine::ui {
+
+class FrameView {
+ public:
+  FrameView() = default;
+  ~FrameView();
+  FrameView(const FrameView&) = delete;
+  FrameView& operator=(const FrameView&) = delete;
+
+  // Renders `scene` through `camera` (whose size is the render size) and uploads it.
+  void render(const SplatScene& scene, const Camera& camera, const Eigen::Vector3f& background);
+  unsigned texture() const { return texture_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double last_render_ms() const { return last_ms_; }
+
+ private:
+  RenderWorkspace workspace_;
+  std::vector<uint8_t> rgba_;
+  unsigned texture_ = 0;
+  int width_ = 0, height_ = 0, tex_w_ = 0, tex_h_ = 0;
+  double last_ms_ = 0;
+};
+
+}  // namespace cine::ui

@@ -1,0 +1,72 @@
+#pragma once
+// The live loop preview's worker: a submitted project is simulated on a worker thread (cancelling
+// the run in flight) through the core's cinemagraph pipeline (cine/project/cinemagraph.h). Only a
+// change of masses, clusters, graph, anchors or posing rebuilds the model; anything else updates
+// the last built one (cine/project/model_update.h) and re-simulates. The editor keeps playing the
+// last good loop until take_ready() hands it a new one; a diverging run leaves the core's message
+// in status().error and no new loop.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "cine/project/cinemagraph.h"
+
+namespace cine::ui {
+
+struct PreviewLoop {
+  std::shared_ptr<const Cinemagraph> cinemagraph;  // model, playback scene and loop
+  uint64_t change = 0;      // the EditorState::change_count it was computed for
+  double latency_s = 0;     // submit -> ready, seconds
+  bool rebuilt = false;     // the model was rebuilt (not only updated)
+};
+
+struct PreviewStatus {
+  bool busy = false;        // a run is in flight or queued
+  int done = 0, total = 0;  // frames simulated of the run in flight
+  std::string error;        // the last run's failure (empty after a success)
+  uint64_t error_change = 0;
+};
+
+class LoopPreview {
+ public:
+  LoopPreview();
+  ~LoopPreview();  // cancels and joins
+  LoopPreview(const LoopPreview&) = delete;
+  LoopPreview& operator=(const LoopPreview&) = delete;
+
+  void submit(std::shared_ptr<const SplatScene> scene, const Project& project,
+              const std::filesystem::path& project_path, uint64_t change);
+  std::optional<PreviewLoop> take_ready();
+  PreviewStatus status() const;
+
+ private:
+  struct Request {
+    std::shared_ptr<const SplatScene> scene;
+    Project project;
+    std::filesystem::path project_path;
+    uint64_t change = 0;
+    std::chrono::steady_clock::time_point submitted;
+  };
+  void run();
+  void compute(const Request& r);
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<Request> pending_;
+  std::optional<PreviewLoop> ready_;
+  PreviewStatus status_;
+  std::atomic<bool> cancel_{false}, quit_{false};
+  std::atomic<int> done_{0}, total_{0};
+  // Worker-only: the last model built and the scene it was built on.
+  std::shared_ptr<const Cinemagraph> base_;
+  std::shared_ptr<const SplatScene> base_scene_;
+  std::thread worker_;
+};
+
+}  // namespace cine::ui

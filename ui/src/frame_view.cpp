@@ -1,0 +1,39 @@
+#include "cine/ui/frame_view.h"
+
+#include <glad/gl.h>
+
+#include <algorithm>
+#include <chrono>
+
+namespace cine::ui {
+
+FrameView::~FrameView() {
+  if (texture_) glDeleteTextures(1, &texture_);
+}
+
+void FrameView::render(const SplatScene& scene, const Camera& camera, const Eigen::Vector3f& background) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RenderOptions options;
+  options.background = background;
+  const RenderResult r = render_cpu(scene, camera, options, workspace_);
+  width_ = camera.width, height_ = camera.height;
+  rgba_.resize(size_t(width_) * height_ * 4);
+  const float* c = r.color.pixels.data();
+  for (size_t i = 0, n = size_t(width_) * height_; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) rgba_[4 * i + k] = uint8_t(std::clamp(c[3 * i + k], 0.f, 1.f) * 255.f + 0.5f);
+    rgba_[4 * i + 3] = 255;
+  }
+  if (!texture_ || tex_w_ != width_ || tex_h_ != height_) {
+    if (texture_) glDeleteTextures(1, &texture_);
+    glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
+    glTextureStorage2D(texture_, 1, GL_RGBA8, width_, height_);
+    glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    tex_w_ = width_, tex_h_ = height_;
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(texture_, 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba_.data());
+  last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace cine::ui

@@ -1,0 +1,99 @@
+#include "cine/ui/loop_preview.h"
+
+#include "cine/project/model_update.h"
+
+namespace cine::ui {
+
+LoopPreview::LoopPreview() : worker_([this] { run(); }) {}
+
+LoopPreview::~LoopPreview() {
+  {
+    std::lock_guard lock(mutex_);
+    quit_ = true;
+    cancel_ = true;
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+void LoopPreview::submit(std::shared_ptr<const SplatScene> scene, const Project& project,
+                         const std::filesystem::path& project_path, uint64_t change) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_ = Request{std::move(scene), project, project_path, change, std::chrono::steady_clock::now()};
+    status_.busy = true;
+    cancel_ = true;  // the run in flight (if any) stops at its next frame
+  }
+  wake_.notify_all();
+}
+
+std::optional<PreviewLoop> LoopPreview::take_ready() {
+  std::lock_guard lock(mutex_);
+  auto out = std::move(ready_);
+  ready_.reset();
+  return out;
+}
+
+PreviewStatus LoopPreview::status() const {
+  std::lock_guard lock(mutex_);
+  PreviewStatus s = status_;
+  s.done = done_;
+  s.total = total_;
+  return s;
+}
+
+void LoopPreview::run() {
+  for (;;) {
+    Request r;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return quit_ || pending_; });
+      if (quit_) return;
+      r = std::move(*pending_);
+      pending_.reset();
+      cancel_ = false;
+    }
+    compute(r);
+    std::lock_guard lock(mutex_);
+    if (!pending_) status_.busy = false;
+  }
+}
+
+void LoopPreview::compute(const Request& r) {
+  auto fail_with = [&](const std::string& message) {
+    std::lock_guard lock(mutex_);
+    if (cancel_) return;  // superseded: its error no longer matters
+    status_.error = message;
+    status_.error_change = r.change;
+  };
+  std::shared_ptr<Cinemagraph> c;
+  bool rebuilt = false;
+  if (base_ && base_scene_ == r.scene && !needs_rebuild(base_->project, r.project)) {
+    c = std::make_shared<Cinemagraph>(*base_);
+    c->project = r.project;
+    c->project_path = r.project_path;
+    if (auto st = update_model(*c); !st) return fail_with(st.message());
+  } else {
+    c = std::make_shared<Cinemagraph>();
+    c->project_path = r.project_path;
+    c->project = r.project;
+    c->scene = *r.scene;
+    if (auto st = build_model(*c); !st) return fail_with(st.message());
+    rebuilt = true;
+  }
+  if (cancel_) return;
+  base_ = c, base_scene_ = r.scene;  // a good model, whatever the simulation does
+  done_ = 0, total_ = 0;
+  const auto progress = [&](int done, int total) { done_ = done, total_ = total; };
+  if (auto st = simulate(*c, progress, &cancel_); !st) {
+    if (!cancel_) fail_with(st.message());
+    return;
+  }
+  const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.submitted).count();
+  std::lock_guard lock(mutex_);
+  if (cancel_) return;
+  ready_ = PreviewLoop{c, r.change, latency, rebuilt};
+  status_.error.clear();
+}
+
+}  // namespace cine::ui

@@ -1,0 +1,48 @@
+#include "cine/ui/parameter_specs.h"
+
+#include <cstring>
+
+namespace cine::ui {
+
+namespace {
+using K = ParameterSpec::Kind;
+// Reader ranges (core/src/project/project.cpp) in comments where the slider shows less.
+constexpr ParameterSpec kSpecs[] = {
+    {"/physics/dt", "dt (s)", K::real, 0.01, 1.0, true, nullptr, "simulated time per frame; reader: (0, 10]", "Physics"},
+    {"/physics/steps_per_frame", "sub-steps", K::integer, 1, 32, false, nullptr, "steps per frame; reader: 1..10000", "Physics"},
+    {"/physics/C_k", "C_k", K::real, 1e-4, 1.0, true, nullptr, "stiffness k = C_k min(1/dt^2, 1/dt) (eq. 24)", "Physics"},
+    {"/physics/C_zeta", "C_zeta", K::real, 1e-4, 1.0, true, nullptr, "damping zeta = C_zeta min(1/dt^2, 1/dt)", "Physics"},
+    {"/physics/density", "density rho", K::real, 1.0, 1e5, true, nullptr, "mass per unit volume (eq. 12)", "Physics"},
+    {"/physics/confidence", "confidence lambda", K::real, 0.5, 0.999, false, nullptr, "ellipsoid confidence (eq. 12); reader: (0, 1)", "Physics"},
+    {"/physics/integrator", "integrator", K::choice, 0, 0, false, "explicit_euler|semi_implicit_euler|implicit_euler", "", "Physics"},
+    {"/physics/graph_scale", "graph spring scale", K::real, 0.0, 10.0, false, nullptr, "edge k = scale k (n_a + n_b) / 2", "Physics"},
+    {"/physics/rest_elastic", "pull to rest", K::boolean, 0, 1, false, nullptr, "eq. 9", "Ablations"},
+    {"/physics/rest_damping", "rest damping", K::boolean, 0, 1, false, nullptr, "eq. 10", "Ablations"},
+    {"/physics/graph_elastic", "graph springs", K::boolean, 0, 1, false, nullptr, "", "Ablations"},
+    {"/physics/graph_damping", "graph damping", K::boolean, 0, 1, false, nullptr, "", "Ablations"},
+    {"/physics/restore_orientation", "restore orientation", K::boolean, 0, 1, false, nullptr, "", "Ablations"},
+    {"/physics/own_inertia", "own inertia", K::boolean, 0, 1, false, nullptr, "each Gaussian's ellipsoid inertia", "Ablations"},
+    {"/physics/active_set", "active set", K::boolean, 0, 1, false, nullptr, "freeze clusters no field reaches", "Ablations"},
+    {"/physics/force_sampling", "force sampling", K::choice, 0, 0, false, "sigma_points|per_gaussian", "", "Ablations"},
+    {"/clustering/voxel_size", "cluster voxel size", K::real, 0.005, 0.5, true, nullptr, "SuperGaussian resolution, scene units", "Clusters"},
+    {"/clustering/color_weight", "colour weight", K::real, 0.0, 10.0, false, nullptr, "", "Clusters"},
+    {"/clustering/iterations", "cluster iterations", K::integer, 0, 20, false, nullptr, "reader: 0..100", "Clusters"},
+    {"/graph/k", "graph k", K::integer, 0, 64, false, nullptr, "neighbours per cluster", "Clusters"},
+    {"/graph/mode", "graph mode", K::choice, 0, 0, false, "knn|global", "", "Clusters"},
+    {"/loop/frames", "loop frames", K::integer, 2, 480, false, nullptr, "reader: 2..100000", "Loop"},
+    {"/loop/fps", "fps", K::real, 1, 60, false, nullptr, "reader: (0, 1000]", "Loop"},
+    {"/loop/mode", "loop mode", K::choice, 0, 0, false, "blend|pingpong|forward", "", "Loop"},
+    {"/posing/mode", "posing", K::choice, 0, 0, false, "rigid|skinned", "", "Loop"},
+    {"/posing/sigma_voxels", "skinning width", K::real, 0.05, 4.0, false, nullptr, "voxels; reader: (0, 100]", "Loop"},
+};
+}  // namespace
+
+std::span<const ParameterSpec> parameter_specs() { return kSpecs; }
+
+const ParameterSpec* find_parameter(const char* pointer) {
+  for (const auto& s : kSpecs)
+    if (std::strcmp(s.pointer, pointer) == 0) return &s;
+  return nullptr;
+}
+
+}  // namespace cine::ui

@@ -1,0 +1,239 @@
+#include "cine/ui/script.h"
+
+#include <imgui.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "cine/ui/document.h"
+
+namespace cine::ui {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+// verb -> (least, most) arguments.
+const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
+    {"open", {1, 1}},        {"add-field", {1, 64}}, {"add-anchor", {1, 1}},  {"select", {2, 2}},
+    {"set", {2, 2}},         {"click", {2, 2}},      {"drag", {4, 5}},        {"drag-handle", {5, 5}},
+    {"key", {1, 1}},         {"undo", {0, 0}},       {"redo", {0, 0}},        {"wait", {1, 1}},
+    {"wait-preview", {0, 1}}, {"frame", {1, 1}},     {"play", {0, 0}},        {"pause", {0, 0}},
+    {"screenshot", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
+};
+
+const std::map<std::string, Handle::Kind> kHandleKinds = {
+    {"region_center", Handle::Kind::region_center}, {"region_radius", Handle::Kind::region_radius},
+    {"direction", Handle::Kind::direction_tip},     {"spiral_center", Handle::Kind::spiral_center},
+    {"axis", Handle::Kind::axis_tip},               {"anchor_center", Handle::Kind::anchor_center},
+    {"anchor_size", Handle::Kind::anchor_size},
+};
+
+float number(const std::string& s) { return std::stof(s); }
+
+// A JSON value as written in a script: JSON if it parses, else the text as a string.
+json script_value(const std::string& text) {
+  try {
+    return json::parse(text);
+  } catch (const json::exception&) {
+    return json(text);
+  }
+}
+
+std::optional<FieldType> field_type(const std::string& name) {
+  for (FieldType t : {FieldType::wind, FieldType::spiral, FieldType::oscillatory, FieldType::noise, FieldType::painted})
+    if (name == field_type_name(t)) return t;
+  return std::nullopt;
+}
+
+}  // namespace
+
+Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const std::string& label) {
+  std::vector<ScriptCommand> out;
+  std::istringstream in(text);
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream words(line);
+    ScriptCommand c;
+    c.line = line_no;
+    if (!(words >> c.verb)) continue;
+    for (std::string w; words >> w;) c.args.push_back(w);
+    auto it = kVerbs.find(c.verb);
+    if (it == kVerbs.end()) return fail(label, ":", line_no, ": unknown command '", c.verb, "' (docs/editor.md lists them)");
+    if (c.args.size() < it->second.first || c.args.size() > it->second.second)
+      return fail(label, ":", line_no, ": ", c.verb, ": expected ", it->second.first, "..", it->second.second,
+                  " arguments, found ", c.args.size());
+    if (c.verb == "add-field" && !field_type(c.args[0]))
+      return fail(label, ":", line_no, ": add-field: expected wind, spiral, oscillatory or noise, found '", c.args[0], "'");
+    if (c.verb == "drag-handle" && !kHandleKinds.count(c.args[2]))
+      return fail(label, ":", line_no, ": drag-handle: unknown handle '", c.args[2], "'");
+    for (const char* v : {"click", "drag"})
+      if (c.verb == v)
+        for (size_t i = 0; i < 4 && i < c.args.size(); ++i) {
+          try {
+            (void)number(c.args[i]);
+          } catch (const std::exception&) {
+            return fail(label, ":", line_no, ": ", c.verb, ": expected window coordinates, found '", c.args[i], "'");
+          }
+        }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+Result<std::vector<ScriptCommand>> read_script(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return fail(path.string(), ": cannot open the script");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_script(ss.str(), path.string());
+}
+
+ScriptDriver::ScriptDriver(std::vector<ScriptCommand> commands) : commands_(std::move(commands)) {}
+
+void ScriptDriver::feed_input(ImGuiIO& io) {
+  if (last_.key >= 0) io.KeysDown[last_.key] = false;
+  InputFrame f = last_;
+  f.key = -1, f.wheel = 0;
+  if (!input_.empty()) {
+    f = input_.front();
+    input_.pop_front();
+  }
+  io.MousePos = ImVec2(f.mouse.x(), f.mouse.y());
+  for (int b = 0; b < 3; ++b) io.MouseDown[b] = f.buttons[b];
+  io.MouseWheel += f.wheel;
+  io.KeyCtrl = f.ctrl, io.KeyShift = f.shift;
+  if (f.key >= 0) io.KeysDown[f.key] = true;
+  last_ = f;
+}
+
+void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps) {
+  InputFrame f;
+  f.mouse = from;
+  input_.push_back(f);  // move there (hover) first
+  f.buttons[button] = true;
+  input_.push_back(f);  // press
+  for (int i = 1; i <= steps; ++i) {
+    f.mouse = from + (to - from) * (float(i) / float(steps));
+    input_.push_back(f);
+  }
+  input_.push_back(f);  // hold at the end one frame
+  f.buttons[button] = false;
+  input_.push_back(f);  // release
+  input_.push_back(f);
+}
+
+void ScriptDriver::key(int code, bool ctrl, bool shift) {
+  InputFrame f = last_;
+  f.buttons[0] = f.buttons[1] = f.buttons[2] = false;
+  f.ctrl = ctrl, f.shift = shift, f.key = code;
+  input_.push_back(f);
+  f.key = -1, f.ctrl = f.shift = false;
+  input_.push_back(f);
+}
+
+void ScriptDriver::fail(const ScriptCommand& c, const std::string& why) {
+  error_ = "script line " + std::to_string(c.line) + ": " + c.verb + ": " + why;
+  exit_code_ = 1;
+  next_ = commands_.size();
+  input_.clear();
+}
+
+std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const Frame& frame) {
+  std::vector<Action> out;
+  if (!input_.empty() || screenshot_) return out;  // the last command's input is still being fed
+  if (wait_frames_ > 0) {
+    --wait_frames_;
+    return out;
+  }
+  while (next_ < commands_.size() && input_.empty() && !screenshot_ && wait_frames_ == 0) {
+    const ScriptCommand& c = commands_[next_];
+    const auto& a = c.args;
+    if (c.verb == "wait-preview") {
+      if (!frame.preview_settled) {
+        const int limit_frames = a.empty() ? 20000 : int(std::stof(a[0]) * 100);  // polled at ~100 Hz
+        if (++waited_ > limit_frames) fail(c, "the preview did not finish in time");
+        return out;
+      }
+      waited_ = 0;
+    } else if (c.verb == "open") {
+      out.push_back(open_path(a[0]));
+    } else if (c.verb == "add-field") {
+      const Aabb bounds = s.scene ? s.scene->bounds() : Aabb{};
+      out.push_back(add_field(*field_type(a[0]), bounds));
+      const size_t index = s.doc.project.model.fields.size();
+      for (size_t i = 1; i < a.size(); ++i) {
+        const auto eq = a[i].find('=');
+        if (eq == std::string::npos) return fail(c, "expected key=value, found '" + a[i] + "'"), out;
+        out.push_back(set_key("/fields/" + std::to_string(index) + "/" + a[i].substr(0, eq), script_value(a[i].substr(eq + 1))));
+      }
+    } else if (c.verb == "add-anchor") {
+      if (a[0] != "box" && a[0] != "sphere") return fail(c, "expected box or sphere"), out;
+      out.push_back(add_anchor(a[0] == "box" ? AnchorRegion::Shape::box : AnchorRegion::Shape::sphere,
+                               s.scene ? s.scene->bounds() : Aabb{}));
+    } else if (c.verb == "select") {
+      out.push_back(select({a[0] == "anchor" ? Selection::Kind::anchor : Selection::Kind::field, std::stoi(a[1])}));
+    } else if (c.verb == "set") {
+      out.push_back(set_key(a[0], script_value(a[1])));
+    } else if (c.verb == "click") {
+      const Eigen::Vector2f p(number(a[0]), number(a[1]));
+      drag(p, p, 0, 1);
+    } else if (c.verb == "drag") {
+      const int button = a.size() > 4 && a[4] == "middle" ? 2 : a.size() > 4 && a[4] == "right" ? 1 : 0;
+      drag({number(a[0]), number(a[1])}, {number(a[2]), number(a[3])}, button, 8);
+    } else if (c.verb == "drag-handle") {
+      if (!frame.view || !s.has_document()) return fail(c, "no viewport"), out;
+      const Selection owner{a[0] == "anchor" ? Selection::Kind::anchor : Selection::Kind::field, std::stoi(a[1])};
+      const Handle::Kind kind = kHandleKinds.at(a[2]);
+      const Eigen::Vector3f right = frame.view->camera.R.transpose() * Eigen::Vector3f::UnitX();
+      const Aabb bounds = s.scene->bounds();
+      const float arrow = 0.25f * std::max(1e-6f, bounds.size().norm());
+      std::optional<Eigen::Vector2f> at;
+      for (const Handle& h : handles_of(s.doc.project, frame.hidden_fields, bounds, right, arrow))
+        if (h.owner == owner && h.kind == kind) at = frame.view->to_window(h.world);
+      if (!at) return fail(c, "no such handle in view"), out;
+      drag(*at, *at + Eigen::Vector2f(number(a[3]), number(a[4])), 0, 8);
+    } else if (c.verb == "key" || c.verb == "undo" || c.verb == "redo") {
+      std::string chord = c.verb == "undo" ? "ctrl+z" : c.verb == "redo" ? "ctrl+shift+z" : a[0];
+      bool ctrl = false, shift = false;
+      for (size_t plus; (plus = chord.find('+')) != std::string::npos; chord = chord.substr(plus + 1)) {
+        const std::string mod = chord.substr(0, plus);
+        ctrl |= mod == "ctrl", shift |= mod == "shift";
+      }
+      int code = -1;
+      if (chord.size() == 1) code = std::toupper(static_cast<unsigned char>(chord[0]));
+      else if (chord == "space") code = ' ';
+      else if (chord == "delete") code = ImGui::GetKeyIndex(ImGuiKey_Delete);
+      if (code < 0) return fail(c, "unknown key '" + chord + "'"), out;
+      key(code, ctrl, shift);
+    } else if (c.verb == "wait") {
+      wait_frames_ = std::max(0, std::stoi(a[0]));
+    } else if (c.verb == "frame") {
+      ui.playing = false;
+      ui.frame = std::stoi(a[0]);
+      ui.play_time = -1;  // the editor re-derives the time from the frame
+    } else if (c.verb == "play") {
+      ui.playing = true;
+    } else if (c.verb == "pause") {
+      ui.playing = false;
+    } else if (c.verb == "screenshot") {
+      screenshot_ = fs::path(a[0]);
+    } else if (c.verb == "save") {
+      out.push_back(a.empty() ? save() : save_as(a[0]));
+    } else if (c.verb == "quit") {
+      (s.dirty() ? ui.confirm_quit : ui.quit) = true;
+    } else if (c.verb == "quit!") {
+      ui.quit = true;
+    }
+    ++next_;
+    if (!out.empty() && c.verb != "set") break;  // actions that add refer to the state after them: one a frame
+  }
+  return out;
+}
+
+}  // namespace cine::ui
