@@ -28,6 +28,9 @@ endfunction()
 cine_test_suite(cine_core_tests core core cine_core)
 cine_test_suite(cine_gpu_tests gl gpu cine_gpu)
 cine_test_suite(cine_ui_tests ui ui cine_ui)
+# The editor end-to-end test runs the built editor under Xvfb (skips without xvfb-run).
+target_compile_definitions(cine_ui_tests PRIVATE CINE_EDITOR_BINARY="$<TARGET_FILE:cinesplat>")
+add_dependencies(cine_ui_tests cinesplat)
 cine_test_suite(cine_cli_tests cli cli cine_gpu)
 add_dependencies(cine_cli_tests cinesplat-cli)
 

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -35,7 +36,7 @@ namespace {
 struct EditorArgs {
   std::string document, script, screenshot, size = "1280x800", up;
   int frames = 5;
-  bool no_recover = false;
+  bool no_recover = false, stats = false;
 };
 
 cine::Status save_back_buffer(const std::string& path, int w, int h) {
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
   app.add_option("--size", args.size, "window size WxH (default 1280x800)");
   app.add_option("--up", args.up, "up axis x,y,z of the camera (default: the project's, else 0,0,1)");
   app.add_flag("--no-recover", args.no_recover, "do not offer to recover an autosave");
+  app.add_flag("--stats", args.stats, "print each new loop's latency and, at exit, the playback frame rate");
   CLI11_PARSE(app, argc, argv);
   auto size = cine::args::parse_size(args.size);
   if (!size) return error_exit(size.message());
@@ -143,6 +145,11 @@ int main(int argc, char** argv) {
   uint64_t autosaved_change = state.change_count;
   int frame_count = 0;
   int exit_code = 0;
+  // --stats: loop frames shown while playing, over the wall time they took.
+  long stats_frames = 0;
+  double stats_render_ms = 0, stats_play_s = 0;
+  bool first_frame_pending = false;  // a new loop whose first frame is not shown yet
+  std::map<uint64_t, std::chrono::steady_clock::time_point> submit_time;
 
   while (!ui.quit) {
     glfwPollEvents();
@@ -162,6 +169,7 @@ int main(int argc, char** argv) {
     if (auto ready = preview->take_ready()) {
       playing = std::move(ready);
       posed = playing->cinemagraph->playback;
+      first_frame_pending = true;
     }
     const cine::ui::PreviewStatus pstatus = preview->status();
     cine::ui::PreviewInfo info;
@@ -242,6 +250,7 @@ int main(int argc, char** argv) {
       preview->submit(state.scene, state.doc.project, state.path.empty() ? state.scene_path : state.path,
                       state.change_count);
       submitted = state.change_count;
+      submit_time[submitted] = std::chrono::steady_clock::now();
     }
     if (const std::string t = cine::ui::window_title(state); t != title) glfwSetWindowTitle(ctx.window(), t.c_str()), title = t;
 
@@ -250,6 +259,7 @@ int main(int argc, char** argv) {
       RenderKey key{vp.camera, playing ? playing->cinemagraph.get() : nullptr, state.scene.get(), playing ? ui.frame : -1,
                     state.doc.project.render.background};
       if (!(key == last_render)) {
+        if (playing && ui.playing) ++stats_frames;
         if (playing) {
           cine::pose_frame(*playing->cinemagraph, ui.frame, posed);
           frame_view->render(posed, vp.camera, key.background);
@@ -257,6 +267,19 @@ int main(int argc, char** argv) {
           frame_view->render(*state.scene, vp.camera, key.background);
         }
         last_render = key;
+        if (playing && first_frame_pending) {
+          first_frame_pending = false;
+          const auto t = submit_time.find(playing->change);
+          if (args.stats && t != submit_time.end())
+            std::printf("cinesplat: stats: change %llu -> first frame of its loop %.3f s (%s %.3f s, simulate %.3f s, "
+                        "render %.0f ms)\n",
+                        (unsigned long long)playing->change,
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - t->second).count(),
+                        playing->rebuilt ? "build" : "update", playing->rebuilt ? playing->cinemagraph->build_s : 0.0,
+                        playing->cinemagraph->simulate_s, frame_view->last_render_ms());
+          submit_time.erase(submit_time.begin(), t);
+        }
+        if (playing && ui.playing) stats_render_ms += frame_view->last_render_ms();
       }
     }
 
@@ -266,6 +289,8 @@ int main(int argc, char** argv) {
     glClearColor(bgc.x() * 0.5f, bgc.y() * 0.5f, bgc.z() * 0.5f, 1.f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+    if (playing && ui.playing) stats_play_s += io.DeltaTime;
 
     // Autosave: every 60 s while there are changes not yet in the side file.
     const auto now = std::chrono::steady_clock::now();
@@ -303,6 +328,10 @@ int main(int argc, char** argv) {
     }
     ctx.swap_buffers();
   }
+  if (args.stats && stats_frames > 0)
+    std::printf("cinesplat: stats: playback %.1f fps over %ld frames (render %.1f ms a frame at %dx%d)\n",
+                stats_play_s > 0 ? stats_frames / stats_play_s : 0.0, stats_frames, stats_render_ms / stats_frames,
+                frame_view->width(), frame_view->height());
   cine::ui::remove_autosave(state);  // only a crash leaves an autosave to recover
   preview.reset();
   frame_view.reset();  // GL objects go before the context

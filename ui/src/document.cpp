@@ -77,11 +77,11 @@ Action save_as(fs::path path) {
   return {"Save as " + path.string(), [path](EditorState& s) {
             if (!s.has_document()) return void(s.message = {"Nothing to save: open a scene or a project first", true});
             const fs::path target = absolute_or(path);
-            // The scene path is written relative to the project's folder where it can be.
-            std::error_code ec;
-            fs::path rel = fs::relative(s.scene_path, target.parent_path(), ec);
+            // The scene path is written relative to the project's folder (lexically: a linked
+            // scene stays the link the user chose).
+            const fs::path rel = s.scene_path.lexically_relative(target.parent_path());
             Project p = s.doc.project;
-            p.scene = ec || rel.empty() ? s.scene_path.string() : rel.string();
+            p.scene = rel.empty() ? s.scene_path.string() : rel.string();
             if (auto st = write_project(target, p); !st) return void(s.message = {st.message(), true});
             remove_autosave(s);
             s.doc.project.scene = p.scene;

@@ -222,6 +222,13 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
     } else if (c.verb == "pause") {
       ui.playing = false;
     } else if (c.verb == "screenshot") {
+      // Two frames first, so the panels and the picture show the state the commands before made.
+      if (shot_countdown_ < 0) shot_countdown_ = 2;
+      if (shot_countdown_ > 0) {
+        --shot_countdown_;
+        return out;
+      }
+      shot_countdown_ = -1;
       screenshot_ = fs::path(a[0]);
     } else if (c.verb == "save") {
       out.push_back(a.empty() ? save() : save_as(a[0]));

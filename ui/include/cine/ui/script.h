@@ -75,6 +75,7 @@ class ScriptDriver {
   InputFrame last_;
   int wait_frames_ = 0;
   int waited_ = 0;
+  int shot_countdown_ = -1;
   std::optional<std::filesystem::path> screenshot_;
   int exit_code_ = 0;
   std::string error_;

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Regenerates the editor screenshots in docs/images/ (docs/editor.md shows them) by scripted
+# sessions under Xvfb on the demo plant project, and prints the preview timings of the session
+# (the numbers docs/editor.md quotes). Needs a built editor (scripts/setup.sh) and xvfb-run.
+#   scripts/editor_screenshots.sh [BUILD_DIR]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$root/build}"
+editor="$build/app/cinesplat"
+out="$root/docs/images"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$out"
+cp "$root/assets/plant.cine.json" "$tmp/plant.cine.json"
+ln -s "$root/assets/plant.ply" "$tmp/plant.ply"
+run() {  # run SCRIPT_TEXT: one scripted session on the plant project, with timings
+  printf '%s\n' "$1" > "$tmp/script.txt"
+  xvfb-run -a -s "-screen 0 1280x800x24" "$editor" "$tmp/plant.cine.json" --script "$tmp/script.txt" --stats
+}
+
+# The window on opening: parameters, viewport with the wind arrow and the pot's anchor box, timeline.
+run "wait-preview
+frame 18
+screenshot $out/editor-window.png
+quit!"
+
+# A spiral field added from the menu and selected: its panel, region sphere and axis handles;
+# then a stiffer C_k and a finer cluster voxel (the count updates), measured.
+run "wait-preview
+add-field spiral tangential=1.5
+drag-handle field 1 region_center 50 -60
+wait-preview
+set /physics/C_k 0.02
+wait-preview
+set /physics/C_k 0.03
+wait-preview
+set /fields/1/strength 0.004
+wait-preview
+frame 18
+screenshot $out/editor-spiral.png
+set /clustering/voxel_size 0.03
+wait-preview
+play
+wait 60
+quit!"
+
+# The box anchor selected: its handles and panel.
+run "wait-preview
+select anchor 0
+frame 0
+screenshot $out/editor-anchor.png
+quit!"
+
+# The in-window file picker (Ctrl+O).
+run "wait-preview
+key ctrl+o
+wait 3
+screenshot $out/editor-open.png
+quit!"
+
+# Quitting with unsaved changes asks.
+run "wait-preview
+set /physics/C_zeta 0.02
+wait-preview
+quit
+wait 3
+screenshot $out/editor-quit.png
+quit!"
+echo "editor_screenshots: wrote $(ls "$out"/editor-*.png | wc -l) screenshots to $out"

@@ -1,0 +1,112 @@
+// The editor end to end under Xvfb: a scripted session on the demo plant project (open, add a
+// spiral and drag its region handle, drag a slider-equivalent key, undo twice, save, quit), then
+// the saved project re-opened. Checks the saved projects and the screenshots (not blank, the side
+// panels and the viewport where they belong, the field arrows drawn). Skips without xvfb-run.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "cine/image.h"
+#include "cine/project/project.h"
+#include "test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
+
+int run_editor(const std::string& args, const fs::path& log) {
+  const std::string cmd = "xvfb-run -a -s \"-screen 0 1280x800x24\" " CINE_EDITOR_BINARY " " + args + " > " +
+                          log.string() + " 2>&1";
+  return std::system(cmd.c_str());
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Fraction of pixels in a window rectangle that satisfy `pred` (rgb in [0, 1]).
+template <class Pred>
+double fraction(const cine::Image& im, int x0, int y0, int x1, int y1, Pred pred) {
+  size_t n = 0, hit = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x, ++n) hit += pred(im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2));
+  return n ? double(hit) / double(n) : 0.0;
+}
+
+void expect_editor_layout(const fs::path& png) {
+  auto im = cine::read_image(png);
+  ASSERT_TRUE(im) << im.message();
+  ASSERT_EQ(im->width, 1280);
+  ASSERT_EQ(im->height, 800);
+  auto dark = [](float r, float g, float b) { return r < 0.2f && g < 0.2f && b < 0.2f; };
+  // Side panels (ImGui's dark windows) left and right of the viewport.
+  EXPECT_GT(fraction(*im, 5, 620, 330, 660, dark), 0.8) << png;
+  EXPECT_GT(fraction(*im, 950, 620, 1275, 660, dark), 0.8) << png;
+  // The viewport shows the plant on its white background: white and green pixels.
+  auto white = [](float r, float g, float b) { return r > 0.95f && g > 0.95f && b > 0.95f; };
+  auto green = [](float r, float g, float b) { return g > r + 0.05f && g > b + 0.05f; };
+  EXPECT_GT(fraction(*im, 345, 30, 935, 670, white), 0.2) << png;
+  EXPECT_GT(fraction(*im, 345, 30, 935, 670, green), 0.03) << png;
+}
+
+TEST(EditorSession, ScriptedSessionSavesWhatWasDoneAndUndone) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed; the editor's end-to-end test needs it";
+  const fs::path dir = cine::test::scratch_dir("editor_session");
+  fs::copy_file(cine::test::source_path("assets/plant.cine.json"), dir / "plant.cine.json");
+  fs::create_symlink(fs::absolute(cine::test::source_path("assets/plant.ply")), dir / "plant.ply");
+  const std::string d = dir.string();
+  std::ofstream(dir / "session.txt") << "wait-preview\n"
+                                        "frame 12\n"
+                                        "screenshot " << d << "/open.png\n"
+                                        "add-field spiral\n"
+                                        "drag-handle field 1 region_center 60 -40\n"
+                                        "set /physics/C_k 0.03\n"
+                                        "wait-preview\n"
+                                        "screenshot " << d << "/spiral.png\n"
+                                        "save " << d << "/edited.cine.json\n"
+                                        "undo\n"
+                                        "undo\n"
+                                        "save " << d << "/undone.cine.json\n"
+                                        "quit\n";
+  ASSERT_EQ(run_editor((dir / "plant.cine.json").string() + " --script " + d + "/session.txt", dir / "session.log"), 0)
+      << slurp(dir / "session.log");
+  expect_editor_layout(dir / "open.png");
+  expect_editor_layout(dir / "spiral.png");
+  // The spiral's axis and the wind's direction: arrows in the handles' orange.
+  auto im = cine::read_image(dir / "spiral.png");
+  ASSERT_TRUE(im);
+  auto orange = [](float r, float g, float b) { return r > 0.9f && g > 0.6f && g < 0.85f && b < 0.3f; };
+  EXPECT_GT(fraction(*im, 345, 30, 935, 670, orange), 0.0005);
+
+  auto edited = cine::read_project(dir / "edited.cine.json");
+  ASSERT_TRUE(edited) << edited.message();
+  ASSERT_EQ(edited->model.fields.size(), 2u);
+  EXPECT_EQ(edited->model.fields[1].type, cine::FieldType::spiral);
+  EXPECT_EQ(edited->model.physics.C_k, 0.03);
+  auto undone = cine::read_project(dir / "undone.cine.json");
+  ASSERT_TRUE(undone) << undone.message();
+  ASSERT_EQ(undone->model.fields.size(), 2u);  // two undos: the key and the drag, not the spiral
+  EXPECT_EQ(undone->model.physics.C_k, 0.01);
+  EXPECT_GT((edited->model.fields[1].region.center - undone->model.fields[1].region.center).norm(), 1e-3)
+      << "the region handle drag moved the centre, and undo moved it back";
+  EXPECT_EQ(undone->scene, "plant.ply");
+
+  // The saved project opens again.
+  ASSERT_EQ(run_editor((dir / "undone.cine.json").string() + " --screenshot " + d + "/reopened.png", dir / "reopen.log"), 0)
+      << slurp(dir / "reopen.log");
+  expect_editor_layout(dir / "reopened.png");
+}
+
+TEST(EditorSession, ABadFileIsRefusedWithTheLoadersMessage) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed; the editor's end-to-end test needs it";
+  const fs::path dir = cine::test::scratch_dir("editor_bad_file");
+  std::ofstream(dir / "bad.cine.json") << "{\"format\": \"cinesplat-project\", \"version\": 1}";
+  EXPECT_NE(run_editor((dir / "bad.cine.json").string() + " --screenshot " + dir.string() + "/x.png", dir / "log"), 0);
+  EXPECT_NE(slurp(dir / "log").find("/scene: missing"), std::string::npos) << slurp(dir / "log");
+}
+
+}  // namespace

@@ -1,0 +1,62 @@
+// The live preview's worker on a small scene: a submitted project comes back as a loop, a newer
+// submission supersedes the one in flight, a parameter change re-uses the built model, and a
+// setting that diverges leaves the core's message and no new loop.
+#include "cine/ui/loop_preview.h"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "core/physics/physics_scenes.h"
+
+namespace {
+
+std::optional<cine::ui::PreviewLoop> wait_ready(cine::ui::LoopPreview& p) {
+  for (int i = 0; i < 6000; ++i) {
+    if (auto r = p.take_ready()) return r;
+    if (!p.status().busy) return p.take_ready();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return std::nullopt;
+}
+
+TEST(LoopPreview, SimulatesUpdatesAndReportsDivergence) {
+  auto scene = std::make_shared<const cine::SplatScene>(
+      cine::test::blob_scene(400, 9, {-0.5f, -0.5f, 0.f}, {0.5f, 0.5f, 1.f}));
+  cine::Project p;
+  p.model.clustering.voxel_size = 0.25;
+  p.model.fields = {cine::FieldSpec{}};
+  p.model.fields[0].strength = 0.01;
+  p.loop.frames = 8;
+  cine::ui::LoopPreview preview;
+  preview.submit(scene, p, "blob.cine.json", 1);
+  auto first = wait_ready(preview);
+  ASSERT_TRUE(first) << preview.status().error;
+  EXPECT_EQ(first->change, 1u);
+  EXPECT_TRUE(first->rebuilt);
+  EXPECT_EQ(first->cinemagraph->loop.frames, 8);
+
+  // Two quick submissions: only the newest comes back; a C_k change does not rebuild.
+  p.model.physics.C_k = 0.02;
+  preview.submit(scene, p, "blob.cine.json", 2);
+  p.model.physics.C_k = 0.03;
+  preview.submit(scene, p, "blob.cine.json", 3);
+  auto second = wait_ready(preview);
+  ASSERT_TRUE(second);
+  EXPECT_EQ(second->change, 3u);
+  EXPECT_FALSE(second->rebuilt);
+  EXPECT_EQ(second->cinemagraph->model.params.C_k, 0.03);
+  EXPECT_NE(cine::trajectory_hash(second->cinemagraph->loop), cine::trajectory_hash(first->cinemagraph->loop));
+
+  // Explicit Euler with a huge step diverges: the core's message, no loop.
+  p.model.physics.integrator = cine::Integrator::explicit_euler;
+  p.model.physics.C_k = 1e6;
+  p.model.physics.stiffness = 1e9;
+  preview.submit(scene, p, "blob.cine.json", 4);
+  EXPECT_FALSE(wait_ready(preview));
+  const auto st = preview.status();
+  EXPECT_FALSE(st.error.empty());
+  EXPECT_EQ(st.error_change, 4u);
+}
+
+}  // namespace
