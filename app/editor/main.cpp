@@ -145,6 +145,7 @@ int main(int argc, char** argv) {
   uint64_t autosaved_change = state.change_count;
   int frame_count = 0;
   int exit_code = 0;
+  bool camera_moving = false;  // the camera changed last frame
   // --stats: loop frames shown while playing, over the wall time they took.
   long stats_frames = 0;
   double stats_render_ms = 0, stats_play_s = 0;
@@ -207,8 +208,10 @@ int main(int argc, char** argv) {
     // Viewport: the picture, the handles over it, and the camera under the rest of the mouse.
     const ViewportRect rect = viewport_rect(fb_w, fb_h);
     state.view.viewport_w = int(rect.w), state.view.viewport_h = int(rect.h);
-    const int rw = std::max(16, int(rect.w * state.view.preview_scale));
-    const int rh = std::max(16, int(rect.h * state.view.preview_scale));
+    // While the camera moves the picture renders at half the preview size, and refines when still.
+    const float scale = camera_moving ? 0.5f * state.view.preview_scale : state.view.preview_scale;
+    const int rw = std::max(16, int(rect.w * scale));
+    const int rh = std::max(16, int(rect.h * scale));
     cine::ui::ViewProjection vp;
     vp.camera = state.view.orbit.camera(rw, rh);
     vp.origin = Eigen::Vector2f(rect.x, rect.y);
@@ -227,7 +230,9 @@ int main(int argc, char** argv) {
       if (pan) input.pan_dx = io.MouseDelta.x, input.pan_dy = io.MouseDelta.y, input.view_height = rect.h;
       else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) input.drag_dx = io.MouseDelta.x, input.drag_dy = io.MouseDelta.y;
       input.wheel = io.MouseWheel;
-      cine::ui::apply_orbit_input(state.view.orbit, input);
+      camera_moving = cine::ui::apply_orbit_input(state.view.orbit, input);
+    } else {
+      camera_moving = false;
     }
     // A drag ends when the mouse lets go of every widget and handle: the next edit is a new step.
     if (!ImGui::IsAnyItemActive() && !ui.drag.active && state.open_gesture != 0) actions.push_back(cine::ui::end_gesture());

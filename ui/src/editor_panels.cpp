@@ -214,6 +214,15 @@ std::vector<Action> main_menu(const EditorState& s, UiState& ui) {
     bool handles = s.view.show_handles;
     if (ImGui::MenuItem("Field handles", nullptr, &handles))
       out.push_back({"", [handles](EditorState& st) { st.view.show_handles = handles; }});
+    if (ImGui::BeginMenu("Preview resolution")) {
+      for (float f : {0.25f, 0.35f, 0.5f, 0.75f, 1.f}) {
+        char label[32];
+        std::snprintf(label, sizeof label, "%.0f%% of the viewport", 100 * f);
+        if (ImGui::MenuItem(label, nullptr, s.view.preview_scale == f))
+          out.push_back({"", [f](EditorState& st) { st.view.preview_scale = f; }});
+      }
+      ImGui::EndMenu();
+    }
     if (ImGui::MenuItem("Frame all", "F"))
       out.push_back({"", [](EditorState& st) { st.view.orbit = st.view.home; }});
     ImGui::EndMenu();

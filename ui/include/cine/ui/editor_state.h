@@ -41,7 +41,7 @@ struct ViewState {
   OrbitCamera orbit, home;          // current camera, and the framing F returns to
   ViewMode mode = ViewMode::colour;
   bool show_handles = true;         // field regions and direction handles in the viewport
-  float preview_scale = 0.5f;       // preview render size / viewport size (llvmpipe / CPU: keep low)
+  float preview_scale = 0.5f;       // preview render size / viewport size (halved while the camera moves)
   int viewport_w = 1280, viewport_h = 800;  // window size in pixels, for framing
 };
 
