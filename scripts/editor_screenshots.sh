@@ -66,4 +66,20 @@ quit
 wait 3
 screenshot $out/editor-quit.png
 quit!"
+# Timings: five parameter changes on a playing, fully rendered loop (each waits for its loop and
+# a full pass of playback), then playback from memory. Medians of the --stats lines.
+timing="wait-preview
+play
+wait 80"
+for ck in 0.012 0.014 0.016 0.018 0.02; do
+  timing="$timing
+set /physics/C_k $ck
+wait-preview
+wait 80"
+done
+run "$timing
+quit!" | tee "$tmp/timing.log" | grep stats || true
+awk '/-> first frame/ && /update/ {print $11}' "$tmp/timing.log" | sort -n |
+  awk '{v[NR]=$1} END {if (NR) printf "editor_screenshots: change -> first frame of the new loop, median of %d: %.3f s\n", NR, v[int((NR+1)/2)]}'
+grep "stats: playback" "$tmp/timing.log" | sed 's/^cinesplat: stats:/editor_screenshots:/'
 echo "editor_screenshots: wrote $(ls "$out"/editor-*.png | wc -l) screenshots to $out"

@@ -68,7 +68,7 @@ ViewportRect viewport_rect(int win_w, int win_h) {
 // Everything the viewport picture depends on, to skip renders of an unchanged frame.
 struct RenderKey {
   cine::Camera camera;
-  const void* loop = nullptr;
+  uint64_t loop = 0;  // the playing loop's change id + 1 (0: no loop)
   const void* scene = nullptr;
   int frame = -1;
   Eigen::Vector3f background = Eigen::Vector3f::Zero();
@@ -78,6 +78,18 @@ struct RenderKey {
            background == o.background;
   }
 };
+
+// The view part of a key (everything but the frame), for the frames the viewport keeps.
+uint64_t view_hash(const RenderKey& k) {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* p, size_t n) {
+    for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<const unsigned char*>(p)[i]) * 1099511628211ull;
+  };
+  mix(&k.camera.width, sizeof(int)), mix(&k.camera.height, sizeof(int)), mix(&k.camera.fx, sizeof(float));
+  mix(k.camera.R.data(), 9 * sizeof(float)), mix(k.camera.t.data(), 3 * sizeof(float));
+  mix(&k.loop, sizeof(k.loop)), mix(&k.scene, sizeof(k.scene)), mix(k.background.data(), 3 * sizeof(float));
+  return h;
+}
 
 }  // namespace
 
@@ -147,7 +159,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   bool camera_moving = false;  // the camera changed last frame
   // --stats: loop frames shown while playing, over the wall time they took.
-  long stats_frames = 0;
+  long stats_frames = 0, stats_rendered = 0;
   double stats_render_ms = 0, stats_play_s = 0;
   bool first_frame_pending = false;  // a new loop whose first frame is not shown yet
   std::map<uint64_t, std::chrono::steady_clock::time_point> submit_time;
@@ -261,13 +273,19 @@ int main(int argc, char** argv) {
 
     // The viewport picture for the next frame: the loop's frame, or the still scene before it.
     if (state.has_document()) {
-      RenderKey key{vp.camera, playing ? playing->cinemagraph.get() : nullptr, state.scene.get(), playing ? ui.frame : -1,
+      RenderKey key{vp.camera, playing ? playing->change + 1 : 0, state.scene.get(), playing ? ui.frame : -1,
                     state.doc.project.render.background};
       if (!(key == last_render)) {
         if (playing && ui.playing) ++stats_frames;
         if (playing) {
-          cine::pose_frame(*playing->cinemagraph, ui.frame, posed);
-          frame_view->render(posed, vp.camera, key.background);
+          // Loop frames of an unchanged view are rendered once, then shown from memory.
+          frame_view->use_view(view_hash(key), playing->cinemagraph->loop.frames);
+          if (!frame_view->show_kept(ui.frame)) {
+            cine::pose_frame(*playing->cinemagraph, ui.frame, posed);
+            frame_view->render(posed, vp.camera, key.background);
+            frame_view->keep(ui.frame);
+            if (ui.playing) stats_render_ms += frame_view->last_render_ms(), ++stats_rendered;
+          }
         } else {
           frame_view->render(*state.scene, vp.camera, key.background);
         }
@@ -284,7 +302,6 @@ int main(int argc, char** argv) {
                         playing->cinemagraph->simulate_s, frame_view->last_render_ms());
           submit_time.erase(submit_time.begin(), t);
         }
-        if (playing && ui.playing) stats_render_ms += frame_view->last_render_ms();
       }
     }
 
@@ -334,9 +351,10 @@ int main(int argc, char** argv) {
     ctx.swap_buffers();
   }
   if (args.stats && stats_frames > 0)
-    std::printf("cinesplat: stats: playback %.1f fps over %ld frames (render %.1f ms a frame at %dx%d)\n",
-                stats_play_s > 0 ? stats_frames / stats_play_s : 0.0, stats_frames, stats_render_ms / stats_frames,
-                frame_view->width(), frame_view->height());
+    std::printf("cinesplat: stats: playback %.1f fps over %ld frames, %ld of them rendered (%.1f ms each at %dx%d), "
+                "the others shown from memory\n",
+                stats_play_s > 0 ? stats_frames / stats_play_s : 0.0, stats_frames, stats_rendered,
+                stats_rendered ? stats_render_ms / stats_rendered : 0.0, frame_view->width(), frame_view->height());
   cine::ui::remove_autosave(state);  // only a crash leaves an autosave to recover
   preview.reset();
   frame_view.reset();  // GL objects go before the context

@@ -23,6 +23,28 @@ void FrameView::render(const SplatScene& scene, const Camera& camera, const Eige
     for (int k = 0; k < 3; ++k) rgba_[4 * i + k] = uint8_t(std::clamp(c[3 * i + k], 0.f, 1.f) * 255.f + 0.5f);
     rgba_[4 * i + 3] = 255;
   }
+  upload();
+  last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void FrameView::use_view(uint64_t view, int frames) {
+  if (view == view_ && int(kept_.size()) == frames) return;
+  view_ = view;
+  kept_.assign(size_t(std::max(frames, 0)), {});
+}
+
+bool FrameView::show_kept(int frame) {
+  if (frame < 0 || frame >= int(kept_.size()) || kept_[size_t(frame)].empty()) return false;
+  rgba_ = kept_[size_t(frame)];
+  upload();
+  return true;
+}
+
+void FrameView::keep(int frame) {
+  if (frame >= 0 && frame < int(kept_.size())) kept_[size_t(frame)] = rgba_;
+}
+
+void FrameView::upload() {
   if (!texture_ || tex_w_ != width_ || tex_h_ != height_) {
     if (texture_) glDeleteTextures(1, &texture_);
     glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
@@ -33,7 +55,6 @@ void FrameView::render(const SplatScene& scene, const Camera& camera, const Eige
   }
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTextureSubImage2D(texture_, 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba_.data());
-  last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace cine::ui

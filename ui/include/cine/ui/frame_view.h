@@ -1,7 +1,9 @@
 #pragma once
 // The viewport's picture: the posed splats rendered at preview resolution by the CPU rasterizer
 // (on this machine's llvmpipe it is faster than GL: docs/editor.md) into a GL texture that the
-// viewport draws scaled to its rectangle. Needs a current GL context.
+// viewport draws scaled to its rectangle. Rendered loop frames are kept while the view stays the
+// same (same loop, camera, size, background), so a loop renders once and then plays from memory.
+// Needs a current GL context.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -21,6 +23,12 @@ class FrameView {
 
   // Renders `scene` through `camera` (whose size is the render size) and uploads it.
   void render(const SplatScene& scene, const Camera& camera, const Eigen::Vector3f& background);
+  // Frames of one view: a different `view` key forgets the frames kept for the previous one.
+  void use_view(uint64_t view, int frames);
+  // Shows frame f if it was kept for the current view; false if it must be rendered.
+  bool show_kept(int frame);
+  // Keeps the last rendered picture as frame f of the current view.
+  void keep(int frame);
   unsigned texture() const { return texture_; }
   int width() const { return width_; }
   int height() const { return height_; }
@@ -29,6 +37,9 @@ class FrameView {
  private:
   RenderWorkspace workspace_;
   std::vector<uint8_t> rgba_;
+  void upload();
+  uint64_t view_ = 0;
+  std::vector<std::vector<uint8_t>> kept_;  // (frames) RGBA8 of width_ x height_, empty: not kept
   unsigned texture_ = 0;
   int width_ = 0, height_ = 0, tex_w_ = 0, tex_h_ = 0;
   double last_ms_ = 0;
