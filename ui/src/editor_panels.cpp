@@ -42,16 +42,18 @@ std::vector<std::string> split_choices(const char* choices) {
 std::optional<json> parameter_widget(const ParameterSpec& p, const json& value) {
   using K = ParameterSpec::Kind;
   const ImGuiSliderFlags flags = ImGuiSliderFlags_AlwaysClamp | (p.logarithmic ? ImGuiSliderFlags_Logarithmic : 0);
+  double lo = p.lo, hi = p.hi;
+  slider_range(p, lo, hi);  // inside the range the core accepts
   switch (p.kind) {
     case K::real: {
-      double v = value.is_number() ? value.get<double>() : p.lo;
-      if (ImGui::SliderScalar(p.label, ImGuiDataType_Double, &v, &p.lo, &p.hi, "%.4g", flags)) return json(v);
+      double v = value.is_number() ? value.get<double>() : lo;
+      if (ImGui::SliderScalar(p.label, ImGuiDataType_Double, &v, &lo, &hi, "%.4g", flags)) return json(v);
       break;
     }
     case K::integer: {
-      int v = value.is_number() ? value.get<int>() : int(p.lo);
-      const int lo = int(p.lo), hi = int(p.hi);
-      if (ImGui::SliderInt(p.label, &v, lo, hi, "%d", flags)) return json(v);
+      int v = value.is_number() ? value.get<int>() : int(lo);
+      const int ilo = int(std::ceil(lo)), ihi = int(std::floor(hi));
+      if (ImGui::SliderInt(p.label, &v, ilo, ihi, "%d", flags)) return json(v);
       break;
     }
     case K::boolean: {
@@ -60,7 +62,10 @@ std::optional<json> parameter_widget(const ParameterSpec& p, const json& value) 
       break;
     }
     case K::choice: {
-      const auto names = split_choices(p.choices);
+      const ParamInfo* core = core_parameter(p.pointer);
+      std::vector<std::string> names;
+      if (core && !core->names.empty()) names.assign(core->names.begin(), core->names.end());  // the core's spelling
+      else names = split_choices(p.choices);
       const std::string cur = value.is_string() ? value.get<std::string>() : "";
       if (ImGui::BeginCombo(p.label, cur.c_str())) {
         std::optional<json> picked;
@@ -72,7 +77,11 @@ std::optional<json> parameter_widget(const ParameterSpec& p, const json& value) 
       break;
     }
   }
-  if (p.help[0] && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", p.help);
+  if (ImGui::IsItemHovered()) {
+    const ParamInfo* core = core_parameter(p.pointer);
+    if (core && core->doc[0]) ImGui::SetTooltip("%s: %s%s%s", core->key, core->doc, p.help[0] ? "\n" : "", p.help);
+    else if (p.help[0]) ImGui::SetTooltip("%s", p.help);
+  }
   return std::nullopt;
 }
 

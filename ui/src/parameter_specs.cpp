@@ -1,6 +1,10 @@
 #include "cine/ui/parameter_specs.h"
 
+#include <algorithm>
 #include <cstring>
+#include <string>
+
+#include "cine/project/project_keys.h"
 
 namespace cine::ui {
 
@@ -43,6 +47,34 @@ const ParameterSpec* find_parameter(const char* pointer) {
   for (const auto& s : kSpecs)
     if (std::strcmp(s.pointer, pointer) == 0) return &s;
   return nullptr;
+}
+
+const ParamInfo* core_parameter(const char* pointer) {
+  const std::string p(pointer);
+  const size_t slash = p.find('/', 1);
+  if (p.empty() || p[0] != '/' || slash == std::string::npos) return nullptr;
+  const std::string section = p.substr(1, slash - 1), key = p.substr(slash + 1);
+  const ParamInfo* found = nullptr;
+  auto look = [&](const auto& table) {
+    for (const auto& row : table)
+      if (key == row.info.key) found = &row.info;
+  };
+  if (section == "physics") look(physics_keys());
+  else if (section == "clustering") look(clustering_keys());
+  else if (section == "graph") look(graph_keys());
+  else if (section == "loop") look(loop_keys());
+  else if (section == "posing") look(posing_keys());
+  return found;
+}
+
+void slider_range(const ParameterSpec& spec, double& lo, double& hi) {
+  lo = spec.lo, hi = spec.hi;
+  const ParamInfo* core = core_parameter(spec.pointer);
+  if (!core) return;
+  const ParamRange& r = core->range;
+  const double eps = 1e-9 * std::max(1.0, std::abs(spec.hi - spec.lo));
+  lo = std::max(lo, r.lo_open ? r.lo + eps : r.lo);
+  hi = std::min(hi, r.hi_open ? r.hi - eps : r.hi);
 }
 
 }  // namespace cine::ui

@@ -1,8 +1,12 @@
 #pragma once
 // The project keys the parameter panels edit (docs/project.md), each with the slider range shown
-// to the artist. The range is a sub-range of what the project reader accepts; every edit still goes
-// through the reader (cine::ui::set_key), so a value the core refuses never enters the document.
+// to the artist. The range the core accepts and the key's doc line come from the core's parameter
+// tables (cine/project/project_keys.h); the slider shows the part of it an artist uses, clamped to
+// it (a test checks every slider lies inside), and every edit still goes through the reader
+// (cine::ui::set_key), so a value the core refuses never enters the document.
 #include <span>
+
+#include "cine/project/param_table.h"
 
 namespace cine::ui {
 
@@ -22,5 +26,10 @@ struct ParameterSpec {
 std::span<const ParameterSpec> parameter_specs();
 // The spec of one key, or null.
 const ParameterSpec* find_parameter(const char* pointer);
+// The core's row for a pointer "/section/key" of the physics, clustering, graph, loop or posing
+// tables, or null.
+const ParamInfo* core_parameter(const char* pointer);
+// The slider range of a spec: its own, inside the core's (open ends moved in by a hair).
+void slider_range(const ParameterSpec& spec, double& lo, double& hi);
 
 }  // namespace cine::ui
