@@ -5,7 +5,7 @@
 // rasterizer). Ctrl-C cancels and leaves no file.
 #include <cstdio>
 
-#include "arg_parse.h"
+#include "cine/app/arg_parse.h"
 #include "cine/gpu/export_loop.h"
 #include "cinemagraph_run.h"
 #include "command.h"
@@ -32,7 +32,7 @@ cine::Status apply_overrides(const AnimateArgs& args, cine::gpu::ExportRequest& 
     r.path = cine::gpu::with_format(r.path, *format);
   }
   if (!args.size.empty()) {
-    auto size = cine::cli::parse_size(args.size);
+    auto size = cine::args::parse_size(args.size);
     if (!size) return size.error();
     std::tie(r.width, r.height) = *size;
   }
@@ -44,7 +44,7 @@ cine::Status apply_overrides(const AnimateArgs& args, cine::gpu::ExportRequest& 
     r.camera.mode = *mode;
   }
   if (!args.view.empty()) {
-    auto v = cine::cli::parse_numbers("--view", args.view, 9);
+    auto v = cine::args::parse_numbers("--view", args.view, 9);
     if (!v) return v.error();
     const auto& n = *v;
     r.camera.has_view = true;
@@ -65,8 +65,9 @@ void run_animate(const AnimateArgs& args) {
   if (!choice) return report_error(choice.message());
   auto run = cine::cli::run_project_verbose(args.project, args.frames);
   if (!run) return report_error(run.message());
-  cine::gpu::ExportRequest request = cine::gpu::export_request(*run);
-  if (auto st = apply_overrides(args, request); !st) return report_error(st.message());
+#include "cine/app/arg_parse.h"
+#include "cine/gpu/export_loop.h"
+#include "cinemagraph_run.h"
 
   const cine::cli::SigintScope sigint;
   cine::cli::ProgressLine progress("render + encode");
