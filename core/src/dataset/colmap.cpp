@@ -1,6 +1,7 @@
 #include "cine/dataset/colmap.h"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -252,6 +253,41 @@ Status read_points_txt(const fs::path& path, ColmapModel& m) {
 }
 
 }  // namespace
+
+Result<DistortedCamera> colmap_lens(const ColmapCamera& c) {
+  using Kind = LensDistortion::Kind;
+  const int expected = params_of_model(c.model);
+  if (expected < 0 || c.params.size() != size_t(expected))
+    return fail("camera ", c.id, " (", c.model, ") has ", c.params.size(), " parameters, expected ", expected);
+  const auto& p = c.params;
+  DistortedCamera out;
+  Intrinsics& in = out.intrinsics;
+  LensDistortion& l = out.lens;
+  in.width = c.width, in.height = c.height;
+  // Models with one focal length: f cx cy ...; the others fx fy cx cy ...
+  auto single = [&] { in.fx = in.fy = p[0], in.cx = p[1], in.cy = p[2]; };
+  auto pair = [&] { in.fx = p[0], in.fy = p[1], in.cx = p[2], in.cy = p[3]; };
+  if (c.model == "SIMPLE_PINHOLE") single();
+  else if (c.model == "PINHOLE") pair();
+  else if (c.model == "SIMPLE_RADIAL") single(), l.kind = Kind::radial_tangential, l.k[0] = p[3];
+  else if (c.model == "RADIAL") single(), l.kind = Kind::radial_tangential, l.k[0] = p[3], l.k[1] = p[4];
+  else if (c.model == "OPENCV" || c.model == "FULL_OPENCV") {
+    pair();
+    l.kind = Kind::radial_tangential;
+    l.k[0] = p[4], l.k[1] = p[5], l.p1 = p[6], l.p2 = p[7];
+    if (c.model == "FULL_OPENCV") l.k[2] = p[8], l.d = {p[9], p[10], p[11]};
+  } else if (c.model == "OPENCV_FISHEYE") pair(), l.kind = Kind::fisheye, l.k = {p[4], p[5], p[6], p[7]};
+  else if (c.model == "SIMPLE_RADIAL_FISHEYE") single(), l.kind = Kind::fisheye, l.k[0] = p[3];
+  else if (c.model == "RADIAL_FISHEYE") single(), l.kind = Kind::fisheye, l.k[0] = p[3], l.k[1] = p[4];
+  else
+    return fail("camera ", c.id, " uses the camera model ", c.model,
+                ", which is not supported (supported: SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, "
+                "FULL_OPENCV, OPENCV_FISHEYE, SIMPLE_RADIAL_FISHEYE, RADIAL_FISHEYE)");
+  if (!(in.fx > 0) || !(in.fy > 0)) return fail("camera ", c.id, " (", c.model, ") has a focal length that is not positive");
+  for (double v : p)
+    if (!std::isfinite(v)) return fail("camera ", c.id, " (", c.model, ") has a parameter that is not finite");
+  return out;
+}
 
 Result<ColmapModel> read_colmap_model(const fs::path& dir) {
   ColmapModel m;

@@ -1,5 +1,5 @@
-// COLMAP sparse models as a Dataset: PINHOLE / SIMPLE_PINHOLE cameras directly; distorted models are
-// refused (the images would first need undistorting, which COLMAP's image_undistorter does).
+// COLMAP sparse models as a Dataset: pinhole cameras directly, distorted ones (colmap_lens) as the
+// pinhole cameras their images are undistorted into at load.
 #include <map>
 
 #include "cine/dataset/colmap.h"
@@ -16,16 +16,20 @@ Result<Dataset> load_colmap(const std::filesystem::path& root, const std::filesy
   const std::string cameras_file = (model_dir / (model->format == "binary" ? "cameras.bin" : "cameras.txt")).string();
   const std::string images_file = (model_dir / (model->format == "binary" ? "images.bin" : "images.txt")).string();
 
-  std::map<uint32_t, const ColmapCamera*> cameras;
+  struct Lens {
+    DistortedCamera camera;
+    std::optional<Undistortion> undistortion;
+  };
+  std::map<uint32_t, Lens> cameras;
   for (const ColmapCamera& c : model->cameras) {
-    if (c.model != "PINHOLE" && c.model != "SIMPLE_PINHOLE")
-      return fail(cameras_file, ": camera ", c.id, " uses the distorted model ", c.model,
-                  "; only PINHOLE and SIMPLE_PINHOLE are supported: undistort the images first "
-                  "(colmap image_undistorter) and load the undistorted model");
+    auto lens = colmap_lens(c);
+    if (!lens) return fail(cameras_file, ": ", lens.message());
     if (c.width / options.downscale < 1 || c.height / options.downscale < 1)
       return fail(cameras_file, ": downscale factor ", options.downscale, " is larger than camera ", c.id, "'s ",
                   c.width, "x", c.height, " image");
-    cameras[c.id] = &c;
+    auto undistortion = plan_undistortion(*lens);
+    if (!undistortion) return fail(cameras_file, ": camera ", c.id, " (", c.model, "): ", undistortion.message());
+    cameras[c.id] = Lens{*lens, *undistortion};
   }
 
   Dataset d;
@@ -33,11 +37,13 @@ Result<Dataset> load_colmap(const std::filesystem::path& root, const std::filesy
   d.root = std::filesystem::absolute(root).lexically_normal();
   d.background = options.background;
   d.downscale = options.downscale;
-  std::string first_missing;
+  d.masks = options.masks;
+  d.alpha = options.alpha;
+  std::vector<std::string> missing;
   for (const ColmapImage& im : model->images) {
     auto it = cameras.find(im.camera_id);
     if (it == cameras.end()) return fail(images_file, ": image ", im.id, " (", im.name, ") refers to unknown camera ", im.camera_id);
-    const ColmapCamera& c = *it->second;
+    const Lens& lens = it->second;
     const double qn = im.qvec.norm();
     if (!(qn > 1e-12)) return fail(images_file, ": image ", im.id, " (", im.name, ") has a zero rotation quaternion");
     DatasetView v;
@@ -45,31 +51,18 @@ Result<Dataset> load_colmap(const std::filesystem::path& root, const std::filesy
     v.name = v.image_path.stem().string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(v.image_path, ec)) {
-      if (d.missing_images++ == 0) first_missing = v.image_path.string();
+      missing.push_back(v.image_path.string());
       continue;
     }
-    Camera cam;
-    cam.width = c.width;
-    cam.height = c.height;
-    if (c.model == "PINHOLE") {
-      cam.fx = float(c.params[0]);
-      cam.fy = float(c.params[1]);
-      cam.cx = float(c.params[2]);
-      cam.cy = float(c.params[3]);
-    } else {
-      cam.fx = cam.fy = float(c.params[0]);
-      cam.cx = float(c.params[1]);
-      cam.cy = float(c.params[2]);
-    }
     const Eigen::Vector4d q = im.qvec / qn;
-    cam.R = quat_to_matrix(q.cast<float>());
-    cam.t = im.tvec.cast<float>();
-    v.camera = cam.downscaled(options.downscale);
+    v.camera = view_camera(lens.camera, lens.undistortion, quat_to_matrix(q.cast<float>()), im.tvec.cast<float>(),
+                           options.downscale);
+    v.undistortion = lens.undistortion;
+    v.mask_path = find_mask(d.root, im.name);
     d.views.push_back(std::move(v));
   }
-  if (d.missing_images > 0)
-    log::warning(images_file + ": skipped " + std::to_string(d.missing_images) + " of " +
-                 std::to_string(model->images.size()) + " images that are missing (first: " + first_missing + ")");
+  d.missing_images = missing.size();
+  if (auto s = report_missing(images_file, missing, model->images.size(), options); !s) return s.error();
   if (d.views.empty())
     return fail(images_file, ": no usable images (", model->images.size(), " registered, ", d.missing_images,
                 " missing under ", images_dir.string(), ")");

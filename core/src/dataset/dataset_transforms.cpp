@@ -1,5 +1,7 @@
 // NeRF-synthetic and instant-ngp transforms files: camera-to-world matrices in OpenGL axes, with
-// intrinsics either as camera_angle_x (NeRF) or fl_x/fl_y/cx/cy/w/h (instant-ngp, per frame or global).
+// intrinsics either as camera_angle_x (NeRF) or fl_x/fl_y/cx/cy/w/h (instant-ngp, per frame or global),
+// and lens distortion as k1 k2 k3 k4 p1 p2 (radial-tangential, nerfstudio's polynomial k4) or, with
+// is_fisheye (instant-ngp) or camera_model OPENCV_FISHEYE (nerfstudio), k1..k4 of a fisheye.
 #include <stb_image.h>
 
 #include <Eigen/Dense>
@@ -93,7 +95,7 @@ Result<Camera> frame_camera(const Json& frame, const Where& fw, const Json& top,
                                  w, h);
 }
 
-// The parsed file, checked for what every frame needs: an object with a frames array, no distortion.
+// The parsed file, checked for what every frame needs: an object with a frames array.
 Result<Json> read_transforms(const std::filesystem::path& json_path) {
   auto parsed = json_file::read(json_path);
   if (!parsed) return parsed.error();
@@ -102,13 +104,71 @@ Result<Json> read_transforms(const std::filesystem::path& json_path) {
   if (!top.is_object()) return tw.error("expected an object with 'frames'");
   auto frames_it = top.find("frames");
   if (frames_it == top.end() || !frames_it->is_array()) return (tw / "frames").error("expected an array of frames");
-  for (const char* k : {"k1", "k2", "k3", "k4", "p1", "p2"}) {
-    auto v = json_file::optional_number(top, tw, k);
-    if (!v) return v.error();
-    if (*v && **v != 0.0)
-      return (tw / k).error("lens distortion is not supported: undistort the images first (e.g. with COLMAP's image_undistorter)");
-  }
   return parsed;
+}
+
+// A per-frame flag or string, else the file-level one: the JSON value and where it is, or null.
+std::pair<const Json*, Where> setting(const Json& frame, const Where& fw, const Json& top, const Where& tw,
+                                      const std::string& key) {
+  if (auto it = frame.find(key); it != frame.end()) return {&*it, fw / key};
+  if (auto it = top.find(key); it != top.end()) return {&*it, tw / key};
+  return {nullptr, tw / key};
+}
+
+// The frame's lens: distortion coefficients per frame or file-level, the fisheye flags.
+Result<LensDistortion> frame_lens(const Json& frame, const Where& fw, const Json& top, const Where& tw) {
+  bool fisheye = false;
+  if (auto [v, w] = setting(frame, fw, top, tw, "is_fisheye"); v) {
+    if (!v->is_boolean()) return w.error(std::string("expected true or false, found ") + v->type_name());
+    fisheye = v->get<bool>();
+  }
+  if (auto [v, w] = setting(frame, fw, top, tw, "camera_model"); v) {
+    const std::string model = v->is_string() ? v->get<std::string>() : "";
+    if (model == "OPENCV_FISHEYE") fisheye = true;
+    else if (model != "OPENCV" && model != "PINHOLE" && model != "SIMPLE_PINHOLE")
+      return w.error("unknown camera model '" + (v->is_string() ? model : std::string(v->type_name())) +
+                     "' (expected OPENCV, OPENCV_FISHEYE, PINHOLE or SIMPLE_PINHOLE)");
+  }
+  for (const char* k : {"ftheta_p0", "ftheta_p1"})
+    if (frame.contains(k) || top.contains(k))
+      return (frame.contains(k) ? fw / k : tw / k).error("f-theta lenses are not supported (expected k1..k4, p1, p2)");
+  LensDistortion lens;
+  const char* keys[] = {"k1", "k2", "k3", "k4", "p1", "p2"};
+  double v[6] = {0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < 6; ++i) {
+    auto value = intrinsic(frame, fw, top, tw, keys[i]);
+    if (!value) return value.error();
+    if (*value) v[i] = **value;
+  }
+  if (fisheye) {
+    if (v[4] != 0 || v[5] != 0)
+      return (frame.contains("p1") || frame.contains("p2") ? fw : tw)
+          .error("p1/p2 (tangential distortion) are set on a fisheye camera, which has none");
+    lens.kind = LensDistortion::Kind::fisheye;
+    lens.k = {v[0], v[1], v[2], v[3]};
+  } else if (v[0] != 0 || v[1] != 0 || v[2] != 0 || v[3] != 0 || v[4] != 0 || v[5] != 0) {
+    lens.kind = LensDistortion::Kind::radial_tangential;
+    lens.k = {v[0], v[1], v[2], v[3]};
+    lens.p1 = v[4], lens.p2 = v[5];
+  }
+  return lens;
+}
+
+// The frame's camera as training uses it: the pinhole camera its image is undistorted into when
+// its lens is distorted (then *undistortion is set), else its own. `cache` keeps the last plan:
+// the frames of one capture share their lens.
+Result<Camera> pinhole_frame_camera(const Camera& camera, const LensDistortion& lens, const Where& fw,
+                                    std::optional<Undistortion>* undistortion,
+                                    std::optional<std::pair<DistortedCamera, std::optional<Undistortion>>>& cache) {
+  DistortedCamera distorted{{camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy}, lens};
+  if (!cache || !(cache->first == distorted)) {
+    auto plan = plan_undistortion(distorted);
+    if (!plan) return fw.error(plan.message());
+    cache.emplace(distorted, *plan);
+  }
+  const auto& plan = cache->second;
+  if (undistortion) *undistortion = plan;
+  return view_camera(distorted, plan, camera.R, camera.t, 1);
 }
 
 bool has_image_extension(const std::filesystem::path& p) {
@@ -140,8 +200,11 @@ Result<Dataset> load_transforms(const std::filesystem::path& json_path, const st
   d.root = std::filesystem::absolute(json_path.parent_path()).lexically_normal();
   d.background = options.background;
   d.downscale = options.downscale;
-  size_t missing = 0;
-  std::string first_missing;
+  d.masks = options.masks;
+  d.alpha = options.alpha;
+  std::vector<std::string> missing;
+  std::optional<std::pair<DistortedCamera, std::optional<Undistortion>>> lens_cache;
+  std::optional<std::tuple<int, int, size_t>> first_size;  // w, h, frame index
   for (size_t i = 0; i < frames.size(); ++i) {
     const Json& frame = frames[i];
     const Where fw = tw / "frames" / i;
@@ -155,7 +218,7 @@ Result<Dataset> load_transforms(const std::filesystem::path& json_path, const st
     if (!size) return size.error();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(image, ec)) {
-      if (missing++ == 0) first_missing = image.string();
+      missing.push_back(image.string());
       continue;
     }
     int w = 0, h = 0;
@@ -167,23 +230,38 @@ Result<Dataset> load_transforms(const std::filesystem::path& json_path, const st
         return fail(image.string(), ": cannot read the image size (", stbi_failure_reason(), "), needed by ", file, fw.pointer);
     }
     if (w <= 0 || h <= 0) return (fw / "w").error("image size must be positive");
+    if (!first_size) first_size.emplace(w, h, i);
+    if (auto [w0, h0, i0] = *first_size; w != w0 || h != h0)
+      return fw.error("frame is " + std::to_string(w) + "x" + std::to_string(h) + " (" + image.string() + ") but /frames/" +
+                      std::to_string(i0) + " is " + std::to_string(w0) + "x" + std::to_string(h0) +
+                      ": all frames of a transforms file must have one size (resize the images or split the file)");
     if (w / options.downscale < 1 || h / options.downscale < 1)
       return fail(file, ": downscale factor ", options.downscale, " is larger than the ", w, "x", h, " image");
     auto camera = frame_camera(frame, fw, top, tw, *c2w, w, h);
     if (!camera) return camera.error();
+    auto lens = frame_lens(frame, fw, top, tw);
+    if (!lens) return lens.error();
 
     DatasetView view;
     view.name = image.stem().string();
     view.image_path = image;
-    view.camera = camera->downscaled(options.downscale);
+    auto pinhole = pinhole_frame_camera(*camera, *lens, fw, &view.undistortion, lens_cache);
+    if (!pinhole) return pinhole.error();
+    view.camera = pinhole->downscaled(options.downscale);
+    if (auto it = frame.find("mask_path"); it != frame.end()) {
+      if (!it->is_string()) return (fw / "mask_path").error(std::string("expected a string, found ") + it->type_name());
+      view.mask_path = (d.root / it->get<std::string>()).lexically_normal();
+      if (!std::filesystem::is_regular_file(view.mask_path, ec))
+        return (fw / "mask_path").error("mask " + view.mask_path.string() + " does not exist");
+    } else {
+      view.mask_path = find_mask(d.root, image.filename());
+    }
     d.views.push_back(std::move(view));
   }
-  d.missing_images = missing;
-  if (missing > 0)
-    log::warning(file + ": skipped " + std::to_string(missing) + " of " + std::to_string(frames.size()) +
-                 " frames whose image is missing (first: " + first_missing + ")");
+  d.missing_images = missing.size();
+  if (auto s = report_missing(file, missing, frames.size(), options); !s) return s.error();
   if (d.views.empty())
-    return fail(file, ": no usable frames (", frames.size(), " listed, ", missing, " with a missing image)");
+    return fail(file, ": no usable frames (", frames.size(), " listed, ", missing.size(), " with a missing image)");
   return d;
 }
 
@@ -219,13 +297,21 @@ Result<Camera> transforms_frame_camera(const std::filesystem::path& json_path, i
   const bool requested = width > 0 && height > 0;
   // Angles give the focal length at any size (square pixels unless camera_angle_y says otherwise);
   // pixel intrinsics belong to the frame's own size and are scaled from it.
-  if (native && requested && has_pixel_intrinsics(frame, top)) {
+  auto lens = frame_lens(frame, fw, top, tw);
+  if (!lens) return lens.error();
+  std::optional<std::pair<DistortedCamera, std::optional<Undistortion>>> cache;
+  // A distorted lens is undistorted at the frame's own size, as load_dataset does, then resized.
+  if (native && requested && (has_pixel_intrinsics(frame, top) || !lens->is_identity())) {
     auto camera = frame_camera(frame, fw, top, tw, *c2w, native->first, native->second);
     if (!camera) return camera.error();
-    return camera->resized(width, height);
+    auto pinhole = pinhole_frame_camera(*camera, *lens, fw, nullptr, cache);
+    if (!pinhole) return pinhole.error();
+    return pinhole->resized(width, height);
   }
   const auto [w, h] = requested ? std::pair{width, height} : native.value_or(std::pair{800, 800});
-  return frame_camera(frame, fw, top, tw, *c2w, w, h);
+  auto camera = frame_camera(frame, fw, top, tw, *c2w, w, h);
+  if (!camera) return camera.error();
+  return pinhole_frame_camera(*camera, *lens, fw, nullptr, cache);
 }
 
 }  // namespace cine

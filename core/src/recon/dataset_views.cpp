@@ -19,14 +19,14 @@ Result<std::vector<TrainView>> load_views(const Dataset& dataset, const std::vec
   parallel_for(indices.size(), 1, [&](size_t b, size_t e) {
     for (size_t k = b; k < e; ++k) {
       const DatasetView& v = dataset.views[indices[k]];
-      auto img = load_view_image(dataset, v);
+      auto img = load_view(dataset, v);
       if (!img) { errors[k] = img.error(); continue; }
-      if (img->width != v.camera.width || img->height != v.camera.height) {
-        errors[k] = fail(v.image_path.string(), ": image is ", img->width, "x", img->height, ", camera expects ",
-                         v.camera.width, "x", v.camera.height);
+      if (img->image.width != v.camera.width || img->image.height != v.camera.height) {
+        errors[k] = fail(v.image_path.string(), ": image is ", img->image.width, "x", img->image.height,
+                         ", camera expects ", v.camera.width, "x", v.camera.height);
         continue;
       }
-      views[k] = TrainView{v.name, v.camera, std::move(*img)};
+      views[k] = TrainView{v.name, v.camera, std::move(img->image), std::move(img->weight)};
     }
   });
   for (auto& e : errors)

@@ -98,7 +98,8 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
     parallel_for(views.size(), 1, [&](size_t b, size_t e) {
       for (size_t i = b; i < e; ++i)
         t.coarse_views[i] = TrainView{views[i].name, views[i].camera.downscaled(c.coarse_factor),
-                                      downscale(views[i].image, c.coarse_factor)};
+                                      downscale(views[i].image, c.coarse_factor),
+                                      views[i].weight.empty() ? Image() : downscale(views[i].weight, c.coarse_factor)};
     });
   }
   if (!coarse && !t.coarse_views.empty()) t.coarse_views = {};
@@ -109,16 +110,33 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
   rs.sh_degree = active_sh_degree(t);
   render_forward(t.params, view.camera, rs, t.forward);
   const Image& img = t.forward.image;
+  // Weighted pixels: the target is blended towards the render (so a pixel of weight 0 has no error,
+  // also inside SSIM's windows) and the gradient scaled by the weight.
+  const Image* target = &view.image;
+  if (!view.weight.empty()) {
+    t.weighted_target = view.image;
+    for (size_t p = 0; p < view.weight.pixels.size(); ++p) {
+      const float w = view.weight.pixels[p];
+      for (int ch = 0; ch < 3; ++ch) {
+        float& v = t.weighted_target.pixels[3 * p + size_t(ch)];
+        v = w * v + (1.f - w) * img.pixels[3 * p + size_t(ch)];
+      }
+    }
+    target = &t.weighted_target;
+  }
   double loss = 0;
   if (c.loss == PhotoLoss::l2) {
-    loss = l2_loss(img, view.image, t.dl_dimage);
+    loss = l2_loss(img, *target, t.dl_dimage);
     info.psnr = loss > 0 ? -10.0 * std::log10(loss) : 99.0;
   } else {
     t.dl_dimage.assign(img.pixels.size(), 0.f);
-    loss = (1.0 - c.ssim_weight) * l1_loss(img, view.image, t.dl_dimage, 1.f - c.ssim_weight);
-    loss += c.ssim_weight * dssim_loss(img, view.image, t.dl_dimage, c.ssim_weight, t.ssim_ws);
-    info.psnr = psnr(img, view.image);
+    loss = (1.0 - c.ssim_weight) * l1_loss(img, *target, t.dl_dimage, 1.f - c.ssim_weight);
+    loss += c.ssim_weight * dssim_loss(img, *target, t.dl_dimage, c.ssim_weight, t.ssim_ws);
+    info.psnr = psnr(img, *target);
   }
+  if (!view.weight.empty())
+    for (size_t p = 0; p < view.weight.pixels.size(); ++p)
+      for (int ch = 0; ch < 3; ++ch) t.dl_dimage[3 * p + size_t(ch)] *= view.weight.pixels[p];
   render_backward(t.params, view.camera, rs, t.forward, t.dl_dimage, t.grads, &t.mean2d_grad);
   if (c.shape_lambda > 0.f) loss += c.shape_lambda * shape_loss(t.params, t.grads.log_scales, c.shape_lambda);
   info.loss = loss;

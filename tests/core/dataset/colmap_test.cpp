@@ -109,16 +109,37 @@ TEST(Colmap, TextModelLoadsLikeTheBinaryOneAndDownscales) {
   EXPECT_EQ(img->height, b->views[0].camera.height);
 }
 
-TEST(Colmap, RadialCameraIsRefusedAndTruncationReported) {
+TEST(Colmap, DistortedCameraIsUndistortedAndBadModelsAndTruncationReported) {
   CINE_REQUIRE_SHARED(root, "colmap/house23");
   auto m = read_colmap_model(root / "sparse/0");
   ASSERT_TRUE(m.ok()) << m.message();
   const fs::path dir = test::scratch_dir("colmap_radial");
-  write_text_model(*m, dir / "sparse" / "0", "OPENCV");
-  auto d = load_dataset(dir);
+  write_text_model(*m, dir / "sparse" / "0", "OPENCV");  // k1 = 0.01
+  fs::create_directory_symlink(fs::absolute(root / "images"), dir / "images");
+  DatasetOptions opt;
+  opt.downscale = 4;
+  auto d = load_dataset(dir, opt);
+  ASSERT_TRUE(d.ok()) << d.message();
+  ASSERT_TRUE(d->views[0].undistortion.has_value());
+  EXPECT_DOUBLE_EQ(d->views[0].undistortion->source.lens.k[0], 0.01);
+  // Pincushion (k1 > 0): the pinhole that keeps the photo's border zooms in slightly.
+  EXPECT_GT(d->views[0].camera.fx, m->cameras[0].params[0] / 4);
+  auto img = load_view(*d, d->views[0]);
+  ASSERT_TRUE(img.ok()) << img.message();
+  EXPECT_EQ(img->image.width, d->views[0].camera.width);
+  ASSERT_EQ(img->weight.width, d->views[0].camera.width);
+  size_t valid = 0;
+  for (float w : img->weight.pixels) valid += w > 0.999f;
+  EXPECT_GT(double(valid), 0.99 * double(img->weight.pixels.size()));
+
+  // An unsupported model names the file, the camera and the model.
+  std::string cams = test::read_bytes(dir / "sparse/0/cameras.txt");
+  for (size_t at; (at = cams.find("OPENCV")) != std::string::npos;) cams.replace(at, 6, "FOV");
+  test::write_bytes(dir / "sparse/0/cameras.txt", cams);
+  d = load_dataset(dir);
   ASSERT_FALSE(d.ok());
-  EXPECT_NE(d.message().find("cameras.txt: camera 1 uses the distorted model OPENCV"), std::string::npos) << d.message();
-  EXPECT_NE(d.message().find("undistort"), std::string::npos) << d.message();
+  EXPECT_NE(d.message().find("cameras.txt: camera 1 uses the camera model FOV, which is not supported"), std::string::npos)
+      << d.message();
 
   const fs::path cut = test::scratch_dir("colmap_truncated");
   for (const char* f : {"images.bin", "points3D.bin"}) fs::copy_file(root / "sparse/0" / f, cut / f);

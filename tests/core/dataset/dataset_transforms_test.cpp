@@ -88,9 +88,20 @@ std::filesystem::path make_ngp(const std::string& name, const std::string& extra
   return dir;
 }
 
+// Loads with skip_missing_images (make_ngp's b.png is missing).
+Result<Dataset> load_skipping(const std::filesystem::path& path) {
+  DatasetOptions opt;
+  opt.skip_missing_images = true;
+  return load_dataset(path, opt);
+}
+
 TEST(InstantNgp, IntrinsicsOverridesAndMissingImages) {
   const auto dir = make_ngp("ngp_basic");
-  auto d = load_dataset(dir);
+  auto refused = load_dataset(dir);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("transforms.json: 1 of 3 listed images are missing: " + (dir / "images/b.png").string()),
+            std::string::npos) << refused.message();
+  auto d = load_skipping(dir);
   ASSERT_TRUE(d.ok()) << d.message();
   EXPECT_EQ(d->kind, "instant_ngp");
   ASSERT_EQ(d->views.size(), 2u);
@@ -110,12 +121,54 @@ TEST(InstantNgp, IntrinsicsOverridesAndMissingImages) {
   EXPECT_NEAR(img->at(3, 3, 0), 0.5f * 0.5f + 0.5f, 3e-3);  // 0.5 grey at alpha 0.5 on white
 }
 
-TEST(InstantNgp, DistortionIsRefused) {
-  const auto dir = make_ngp("ngp_distorted", "\"k1\": 0.1,");
+TEST(InstantNgp, DistortedFramesBecomePinholeViews) {
+  const auto dir = make_ngp("ngp_distorted", "\"k1\": -0.05, \"p1\": 0.001,");
+  auto d = load_skipping(dir);
+  ASSERT_TRUE(d.ok()) << d.message();
+  const DatasetView& v = d->views[0];
+  ASSERT_TRUE(v.undistortion.has_value());
+  EXPECT_EQ(v.undistortion->source.lens.kind, LensDistortion::Kind::radial_tangential);
+  EXPECT_DOUBLE_EQ(v.undistortion->source.lens.k[0], -0.05);
+  EXPECT_DOUBLE_EQ(v.undistortion->source.lens.p1, 0.001);
+  EXPECT_FLOAT_EQ(v.camera.fx, float(v.undistortion->pinhole.fx));
+  auto img = load_view(*d, v);
+  ASSERT_TRUE(img.ok()) << img.message();
+  EXPECT_EQ(img->image.width, 8);
+  ASSERT_EQ(img->weight.width, 8);  // undistorted views carry the weights of valid pixels
+  // The frame camera a render uses is the same pinhole.
+  auto frame = transforms_frame_camera(dir / "transforms.json", 0);
+  ASSERT_TRUE(frame.ok()) << frame.message();
+  EXPECT_FLOAT_EQ(frame->fx, v.camera.fx);
+  EXPECT_FLOAT_EQ(frame->cy, v.camera.cy);
+
+  const auto fish = make_ngp("ngp_fisheye", "\"is_fisheye\": true, \"k1\": 0.01, \"k2\": -0.002,");
+  d = load_skipping(fish);
+  ASSERT_TRUE(d.ok()) << d.message();
+  ASSERT_TRUE(d->views[0].undistortion.has_value());
+  EXPECT_EQ(d->views[0].undistortion->source.lens.kind, LensDistortion::Kind::fisheye);
+
+  const auto bad = make_ngp("ngp_bad_model", "\"camera_model\": \"EQUIRECTANGULAR\",");
+  d = load_skipping(bad);
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.message().find("transforms.json: /camera_model: unknown camera model 'EQUIRECTANGULAR'"), std::string::npos)
+      << d.message();
+  const auto tangential_fisheye = make_ngp("ngp_bad_fisheye", "\"is_fisheye\": true, \"p2\": 0.1,");
+  d = load_skipping(tangential_fisheye);
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.message().find("p1/p2 (tangential distortion) are set on a fisheye camera"), std::string::npos) << d.message();
+}
+
+TEST(InstantNgp, FramesOfDifferentSizesAreNamed) {
+  const auto dir = make_ngp("ngp_sizes");
+  write_text(dir / "transforms.json", R"({"fl_x": 10.0,
+    "frames": [
+      {"file_path": "images/a.png", "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,5],[0,0,0,1]]},
+      {"file_path": "images/c.png", "w": 16, "h": 12, "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,5],[0,0,0,1]]}
+    ]})");
   auto d = load_dataset(dir);
   ASSERT_FALSE(d.ok());
-  EXPECT_NE(d.message().find("transforms.json: /k1: lens distortion"), std::string::npos) << d.message();
-  EXPECT_NE(d.message().find("undistort"), std::string::npos) << d.message();
+  EXPECT_NE(d.message().find("transforms.json: /frames/1: frame is 16x12"), std::string::npos) << d.message();
+  EXPECT_NE(d.message().find("but /frames/0 is 8x6"), std::string::npos) << d.message();
 }
 
 TEST(Transforms, JsonErrorsNameFileAndPath) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cine/dataset/lens_distortion.h"
 #include "cine/result.h"
 
 namespace cine {
@@ -50,5 +51,12 @@ struct ColmapModel {
 // count is checked against the file size before anything is allocated; errors name the file and
 // the byte offset (binary) or line (text).
 Result<ColmapModel> read_colmap_model(const std::filesystem::path& dir);
+
+// A camera's intrinsics and lens as its model defines them (COLMAP src/colmap/sensor/models.h):
+// SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, FULL_OPENCV (radial-tangential, see
+// lens_distortion.h), OPENCV_FISHEYE, SIMPLE_RADIAL_FISHEYE, RADIAL_FISHEYE (fisheye). The other
+// models (FOV, THIN_PRISM_FISHEYE, RAD_TAN_THIN_PRISM_FISHEYE) are an error that names the model
+// and what is supported; the caller adds the file.
+Result<DistortedCamera> colmap_lens(const ColmapCamera& camera);
 
 }  // namespace cine

@@ -28,6 +28,7 @@ struct TrainView {
   std::string name;
   Camera camera;
   Image image;  // (h x w x 3), composited on the training background
+  Image weight; // (h x w x 1) how much each pixel counts in the loss (masks, undistortion); empty = all fully
 };
 
 enum class PhotoLoss { l2, l1_ssim };
@@ -90,6 +91,7 @@ struct Trainer {
   ForwardState forward;
   SplatGradients grads;
   std::vector<float> dl_dimage, mean2d_grad;
+  Image weighted_target;  // the view's image blended towards the render where its weight is < 1
   SsimWorkspace ssim_ws;
 };
 
