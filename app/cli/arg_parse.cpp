@@ -64,4 +64,14 @@ Result<std::pair<int, int>> parse_size(const std::string& text) {
   return std::pair{w, h};
 }
 
+Result<double> parse_duration(const std::string& option, const std::string& text) {
+  double v = 0;
+  char unit = 's', extra = 0;
+  const int n = std::sscanf(text.c_str(), "%lf%c%c", &v, &unit, &extra);
+  const double scale = unit == 's' ? 1 : unit == 'm' ? 60 : unit == 'h' ? 3600 : 0;
+  if (n < 1 || n > 2 || scale == 0 || !std::isfinite(v) || !(v > 0))
+    return cine::fail(option, ": expected a positive duration such as 90s, 10m or 1.5h, found '", text, "'");
+  return v * scale;
+}
+
 }  // namespace cine::cli

@@ -1,6 +1,6 @@
 #pragma once
 // Option values shared by several subcommands: "a,b,c" number lists, colours, directions, "WxH"
-// sizes and fields of view; every error names the option and what was expected.
+// sizes, durations and fields of view; every error names the option and what was expected.
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,5 +22,8 @@ Result<Vec3f> parse_direction(const std::string& option, const std::string& text
 Status check_fov(const std::string& option, float degrees);
 // "WxH" with 1 <= W, H <= 16384, or an error naming --size.
 Result<std::pair<int, int>> parse_size(const std::string& text);
+// A duration: a positive number with an optional unit s, m or h ("90s", "10m", "1.5h"; seconds
+// without one), in seconds.
+Result<double> parse_duration(const std::string& option, const std::string& text);
 
 }  // namespace cine::cli

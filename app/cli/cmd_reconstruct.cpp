@@ -1,7 +1,9 @@
-// cinesplat-cli reconstruct DATASET --out scene.ply: trains a 3DGS scene on the CPU, holding out every
-// N-th view for evaluation; Ctrl-C stops after the current iteration and still saves the PLY.
+// cinesplat-cli reconstruct DATASET --out scene.ply: trains a 3DGS scene on the CPU (for --iterations,
+// or fitted to a --time budget), holding out every N-th view for evaluation; Ctrl-C stops after the
+// current iteration and still saves the PLY.
 #include <nlohmann/json.hpp>
 #include <cstdio>
+#include <tuple>
 #include <sstream>
 
 #include "cine/log.h"
@@ -16,7 +18,9 @@
 namespace {
 
 struct Options {
-  std::string dataset, out, loss = "l2", background, resume, checkpoint, eval_json;
+  std::string dataset, out, loss = "l2", background, resume, checkpoint, eval_json, time, masks = "ignore",
+      alpha = "background";
+  bool skip_missing = false;
   int iterations = 7000, downscale = 1, holdout = 8, checkpoint_every = 0, sh_degree = 3, progress_every = 100;
   float shape_lambda = 0.f, densify_threshold = 0.f;  // 0 = the trainer's default for the loss
   size_t init_points = 0, max_gaussians = 1000000;  // init_points 0 = by image size
@@ -31,6 +35,20 @@ void run(const Options& o) {
   if (auto st = cine::cli::override_colour("--background", o.background, ro.dataset_options.background); !st)
     return cine::cli::report_error(st.message());
   if (o.loss != "l2" && o.loss != "l1ssim") return cine::cli::report_error("--loss: expected l2 or l1ssim, found '" + o.loss + "'");
+  for (auto [option, text, use] : {std::tuple{"--masks", &o.masks, &ro.dataset_options.masks},
+                                   std::tuple{"--alpha", &o.alpha, &ro.dataset_options.alpha}}) {
+    if (*text != "ignore" && *text != "background")
+      return cine::cli::report_error(std::string(option) + ": expected ignore or background, found '" + *text + "'");
+    *use = *text == "ignore" ? cine::MaskUse::ignore : cine::MaskUse::background;
+  }
+  ro.dataset_options.skip_missing_images = o.skip_missing;
+  if (!o.time.empty()) {
+    auto budget = cine::cli::parse_duration("--time", o.time);
+    if (!budget) return cine::cli::report_error(budget.message());
+    if (!o.resume.empty())
+      return cine::cli::report_error("--time and --resume cannot be combined: a timed run's schedule follows its own clock");
+    ro.config.time_budget_seconds = *budget;
+  }
   ro.holdout = o.holdout;
   ro.init_points = o.init_points;
   r::TrainConfig& c = ro.config;
@@ -93,7 +111,12 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto o = std::make_shared<Options>();
   cmd->add_option("dataset", o->dataset, "Dataset folder or transforms*.json")->required();
   cmd->add_option("--out", o->out, "Output PLY")->required();
-  cmd->add_option("--iterations", o->iterations, "Training iterations")->check(CLI::PositiveNumber);
+  auto* iterations = cmd->add_option("--iterations", o->iterations, "Training iterations")->check(CLI::PositiveNumber);
+  cmd->add_option("--time", o->time, "Wall-clock budget (90s, 10m, 1.5h): the schedule is fitted to it and the run ends on time")
+      ->excludes(iterations);
+  cmd->add_flag("--skip-missing", o->skip_missing, "Train without listed images that are missing (default: an error listing them)");
+  cmd->add_option("--masks", o->masks, "Pixels a mask (masks/ folder) masks out: ignore (no loss, default) or background (trained to it)");
+  cmd->add_option("--alpha", o->alpha, "Transparent pixels of RGBA images: background (composited, default) or ignore (no loss)");
   cmd->add_option("--downscale", o->downscale, "Integer image downscale factor")->check(CLI::PositiveNumber);
   cmd->add_option("--holdout", o->holdout, "Hold out every N-th view for evaluation (0 = none)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--background", o->background, "Background colour r,g,b (default: the dataset's)");

@@ -65,13 +65,14 @@ ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::Training
   if (running && ImGui::Button("Cancel")) action = ReconstructAction::cancel;
   if (!form_error.empty()) error_text(form_error);
   if (progress) {
-    const float fraction = progress->iterations > 0 ? float(progress->iteration) / float(progress->iterations) : 0.f;
     char overlay[64];
-    std::snprintf(overlay, sizeof overlay, "%d / %d", progress->iteration, progress->iterations);
-    ImGui::ProgressBar(fraction, ImVec2(-1.f, 0.f), overlay);
+    if (progress->time_budget_seconds > 0) std::snprintf(overlay, sizeof overlay, "%d iterations", progress->iteration);
+    else std::snprintf(overlay, sizeof overlay, "%d / %d", progress->iteration, progress->iterations);
+    ImGui::ProgressBar(float(progress->fraction), ImVec2(-1.f, 0.f), overlay);
     ImGui::Text("%s  %zu Gaussians", recon::stage_name(progress->stage), progress->gaussians);
-    if (progress->stage == Stage::training)
-      ImGui::Text("PSNR %.2f dB  %.1f it/s  ETA %.0f s", progress->psnr, progress->iterations_per_second, progress->eta_seconds);
+    if (progress->stage == Stage::training && progress->remaining_seconds >= 0)
+      ImGui::Text("PSNR %.2f dB  %.1f it/s  %.0f s left", progress->psnr, progress->iterations_per_second,
+                  progress->remaining_seconds);
     if (!progress->message.empty()) {
       if (progress->stage == Stage::failed) error_text(progress->message);
       else ImGui::TextWrapped("%s", progress->message.c_str());

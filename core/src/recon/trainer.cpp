@@ -32,6 +32,7 @@ std::string describe_options(const TrainConfig& c) {
   put("max_screen_size", c.densify.max_screen_size), put("max_world_scale", c.densify.max_world_scale);
   put("max_gaussians", double(c.densify.max_gaussians)), put("extent", c.extent);
   put("coarse_factor", c.coarse_factor), put("coarse_fraction", c.coarse_fraction), put("seed", double(c.seed));
+  if (c.time_budget_seconds > 0) put("time_budget_seconds", c.time_budget_seconds);  // absent: older checkpoints match
   return out;
 }
 
@@ -76,9 +77,57 @@ Trainer make_trainer(SplatScene initial, const std::vector<TrainView>& views, co
   return t;
 }
 
+bool is_timed(const TrainConfig& c) { return c.time_budget_seconds > 0; }
+
+double run_fraction(const Trainer& t) {
+  if (is_timed(t.config)) return std::clamp(t.elapsed_seconds / t.config.time_budget_seconds, 0.0, 1.0);
+  return std::clamp(double(t.iteration) / std::max(1, t.config.iterations), 0.0, 1.0);
+}
+
+bool run_finished(const Trainer& t) {
+  return is_timed(t.config) ? t.elapsed_seconds >= t.config.time_budget_seconds : t.iteration >= t.config.iterations;
+}
+
 int active_sh_degree(const Trainer& t) {
+  if (is_timed(t.config) && t.config.sh_interval <= 0)
+    return std::min(t.config.sh_degree, int(30.0 * run_fraction(t)));
   return std::min(t.config.sh_degree, t.iteration / t.schedule.sh_interval);
 }
+
+namespace {
+
+// What the schedule does at one step (1-based), on iterations or on the clock.
+struct StepPlan {
+  bool coarse = false, collect_stats = false, densify = false, screen_prune = false, opacity_reset = false;
+  double lr_fraction = 0;
+};
+
+StepPlan plan_step(const Trainer& t, int step) {
+  const TrainConfig& c = t.config;
+  const Schedule& s = t.schedule;
+  StepPlan p;
+  if (!is_timed(c)) {
+    p.coarse = c.coarse_factor > 1 && step <= int(c.coarse_fraction * float(c.iterations));
+    p.collect_stats = step < s.densify_until;
+    p.densify = p.collect_stats && step > s.densify_from && step % s.densify_interval == 0;
+    p.screen_prune = step > s.opacity_reset_interval;
+    p.opacity_reset = p.collect_stats && step % s.opacity_reset_interval == 0;
+    p.lr_fraction = double(step) / c.iterations;
+    return p;
+  }
+  const double f = run_fraction(t);
+  p.coarse = c.coarse_factor > 1 && f < c.coarse_fraction;
+  p.collect_stats = c.densify_until >= 0 ? step < c.densify_until : f < 0.5;
+  const bool started = c.densify_from >= 0 ? step > c.densify_from : (step > 500 || f >= 0.05);
+  p.densify = p.collect_stats && started && step % s.densify_interval == 0;
+  p.screen_prune = t.opacity_resets > 0;
+  const int min_gap = c.opacity_reset_interval >= 0 ? std::max(1, c.opacity_reset_interval) : 1000;
+  p.opacity_reset = p.collect_stats && step - t.last_reset_step >= min_gap && f - t.last_reset_fraction >= 0.1;
+  p.lr_fraction = f;
+  return p;
+}
+
+}  // namespace
 
 StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
   StepInfo info;
@@ -92,7 +141,9 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
   }
   const uint32_t view_index = t.order[t.order_pos++];
   const int step = t.iteration + 1;  // 1-based as in 3DGS
-  const bool coarse = c.coarse_factor > 1 && step <= int(c.coarse_fraction * float(c.iterations));
+  const StepPlan plan = plan_step(t, step);
+  const bool coarse = plan.coarse;
+  info.coarse = coarse;
   if (coarse && t.coarse_views.size() != views.size()) {
     t.coarse_views.resize(views.size());
     parallel_for(views.size(), 1, [&](size_t b, size_t e) {
@@ -107,7 +158,7 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
   // 2. Forward, loss, backward.
   RasterSettings rs;
   rs.background = c.background;
-  rs.sh_degree = active_sh_degree(t);
+  rs.sh_degree = info.sh_degree = active_sh_degree(t);
   render_forward(t.params, view.camera, rs, t.forward);
   const Image& img = t.forward.image;
   // Weighted pixels: the target is blended towards the render (so a pixel of weight 0 has no error,
@@ -141,23 +192,26 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
   if (c.shape_lambda > 0.f) loss += c.shape_lambda * shape_loss(t.params, t.grads.log_scales, c.shape_lambda);
   info.loss = loss;
   // 3. Densification statistics (before the parameters move, as 3DGS).
-  if (step < t.schedule.densify_until) t.stats.add_view(t.mean2d_grad, t.forward.radius, view.camera.width, view.camera.height);
+  if (plan.collect_stats) t.stats.add_view(t.mean2d_grad, t.forward.radius, view.camera.width, view.camera.height);
   // 4. Adam.
   LearningRates lr = c.lr;
-  lr.position = exponential_lr(c.lr.position * t.extent, c.position_lr_final * t.extent, double(step) / c.iterations);
+  lr.position = exponential_lr(c.lr.position * t.extent, c.position_lr_final * t.extent, plan.lr_fraction);
   adam_step(t.params, t.grads, t.adam, lr);
   // 5. Density control.
-  if (step < t.schedule.densify_until) {
-    if (step > t.schedule.densify_from && step % t.schedule.densify_interval == 0) {
-      DensifyConfig dc = c.densify;
-      dc.extent = t.extent;
-      dc.grad_threshold = c.densify_grad_threshold > 0.f ? c.densify_grad_threshold
-                          : c.loss == PhotoLoss::l2 ? 2e-5f : 2e-4f;
-      if (step <= t.schedule.opacity_reset_interval) dc.max_screen_size = 0.f;
-      else if (dc.max_screen_size <= 0.f) dc.max_screen_size = 20.f;
-      info.densify = densify_and_prune(t.params, t.adam, t.stats, dc, t.rng);
-    }
-    if (step % t.schedule.opacity_reset_interval == 0) reset_opacity(t.params, t.adam, 0.01f);
+  if (plan.densify) {
+    DensifyConfig dc = c.densify;
+    dc.extent = t.extent;
+    dc.grad_threshold = c.densify_grad_threshold > 0.f ? c.densify_grad_threshold
+                        : c.loss == PhotoLoss::l2 ? 2e-5f : 2e-4f;
+    if (!plan.screen_prune) dc.max_screen_size = 0.f;
+    else if (dc.max_screen_size <= 0.f) dc.max_screen_size = 20.f;
+    info.densify = densify_and_prune(t.params, t.adam, t.stats, dc, t.rng);
+    info.densified = true;
+  }
+  if (plan.opacity_reset) {
+    reset_opacity(t.params, t.adam, 0.01f);
+    info.opacity_reset = true;
+    t.last_reset_step = step, t.last_reset_fraction = run_fraction(t), ++t.opacity_resets;
   }
   t.iteration = step;
   return info;
@@ -178,22 +232,35 @@ Status train(Trainer& t, const std::vector<TrainView>& views, const TrainLoopOpt
   if (views.empty()) return fail("reconstruct: no training views");
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  const double elapsed_before = t.elapsed_seconds;
+  const bool timed = is_timed(t.config);
+  auto seconds = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
   const int first = t.iteration;
   double loss_sum = 0, psnr_sum = 0;
   int window = 0;
-  while (t.iteration < t.config.iterations) {
+  for (;;) {
+    if (timed) t.elapsed_seconds = elapsed_before + seconds();
+    if (run_finished(t)) break;
     if (o.stop && o.stop->load()) break;
     const StepInfo info = train_step(t, views);
     if (!std::isfinite(info.loss)) return fail("reconstruct: loss became ", info.loss, " at iteration ", t.iteration);
     loss_sum += info.loss, psnr_sum += info.psnr, ++window;
     if (o.after_step) o.after_step(t, info);
-    if (o.progress_every > 0 && (t.iteration % o.progress_every == 0 || t.iteration == t.config.iterations)) {
-      const double secs = std::chrono::duration<double>(clock::now() - start).count();
+    const bool last = timed ? elapsed_before + seconds() >= t.config.time_budget_seconds : t.iteration == t.config.iterations;
+    if (o.progress_every > 0 && (t.iteration % o.progress_every == 0 || last)) {
+      const double secs = seconds();
       const double its = double(t.iteration - first) / std::max(secs, 1e-9);
-      const double eta = double(t.config.iterations - t.iteration) / std::max(its, 1e-9);
       char line[256];
-      std::snprintf(line, sizeof line, "iteration %d/%d  loss %.5f  psnr %.2f dB  gaussians %zu  %.2f it/s  eta %.0f s",
-                    t.iteration, t.config.iterations, loss_sum / window, psnr_sum / window, t.params.size(), its, eta);
+      if (timed) {
+        const double left = std::max(0.0, t.config.time_budget_seconds - elapsed_before - secs);
+        std::snprintf(line, sizeof line, "iteration %d (%.0f%%)  loss %.5f  psnr %.2f dB  gaussians %zu  %.2f it/s  %.0f s left",
+                      t.iteration, 100.0 * std::min(1.0, (elapsed_before + secs) / t.config.time_budget_seconds),
+                      loss_sum / window, psnr_sum / window, t.params.size(), its, left);
+      } else {
+        const double eta = double(t.config.iterations - t.iteration) / std::max(its, 1e-9);
+        std::snprintf(line, sizeof line, "iteration %d/%d  loss %.5f  psnr %.2f dB  gaussians %zu  %.2f it/s  %.0f s left",
+                      t.iteration, t.config.iterations, loss_sum / window, psnr_sum / window, t.params.size(), its, eta);
+      }
       log::info(line);
       loss_sum = psnr_sum = 0, window = 0;
     }
@@ -202,6 +269,7 @@ Status train(Trainer& t, const std::vector<TrainView>& views, const TrainLoopOpt
       if (!s) return s;
     }
   }
+  if (timed) t.elapsed_seconds = elapsed_before + seconds();
   return ok_status();
 }
 

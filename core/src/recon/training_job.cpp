@@ -49,7 +49,8 @@ void TrainingJob::publish(const TrainingProgress& p, std::optional<SplatScene> s
 void TrainingJob::run(ReconstructOptions options, int snapshot_every) {
   using Stage = TrainingProgress::Stage;
   TrainingProgress p;
-  p.iterations = options.config.iterations;
+  p.iterations = is_timed(options.config) ? 0 : options.config.iterations;
+  p.time_budget_seconds = options.config.time_budget_seconds;
   publish(p);
   auto prepared = prepare_reconstruction(options);
   if (!prepared) {
@@ -68,9 +69,12 @@ void TrainingJob::run(ReconstructOptions options, int snapshot_every) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     p.iteration = tr.iteration, p.gaussians = tr.params.size(), p.psnr = info.psnr;
     p.iterations_per_second = tr.iteration / std::max(secs, 1e-9);
-    p.eta_seconds = (tr.config.iterations - tr.iteration) / std::max(p.iterations_per_second, 1e-9);
+    p.fraction = run_fraction(tr);
+    p.eta_seconds = is_timed(tr.config) ? std::max(0.0, tr.config.time_budget_seconds - secs)
+                                        : (tr.config.iterations - tr.iteration) / std::max(p.iterations_per_second, 1e-9);
+    p.remaining_seconds = p.eta_seconds;
     // The last iteration's scene is published once, below, as the saved result.
-    const bool snapshot = snapshot_every > 0 && tr.iteration % snapshot_every == 0 && tr.iteration < tr.config.iterations;
+    const bool snapshot = snapshot_every > 0 && tr.iteration % snapshot_every == 0 && !run_finished(tr);
     publish(p, snapshot ? std::optional<SplatScene>(exported_scene(tr)) : std::nullopt);
   };
   const Status trained = train(t, prepared->train, lo);

@@ -2,6 +2,8 @@
 // equals an uninterrupted run, density control changes counts as designed, evaluation JSON.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -100,6 +102,52 @@ TEST(ReconTrain, TinyFitRaisesPsnr) {
   const double after = r::evaluate(r::exported_scene(t), views, t.config.background, -1, false).mean_psnr;
   EXPECT_GT(after, before + 6.0) << "before " << before << " dB, after " << after << " dB";
   EXPECT_NE(t.params.size(), size_t(150)) << "density control never changed the count";
+}
+
+// A timed run: the schedule follows the clock, every phase happens, the run ends on time.
+TEST(ReconTrain, TimeBudgetEndsOnTimeAfterEveryPhase) {
+  const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  r::TrainConfig c = tiny_config(0);
+  c.time_budget_seconds = 1.5;
+  c.densify_until = -1;          // on the clock: densification stops at half the budget
+  c.opacity_reset_interval = 20;  // resets every 10% of the run, at least 20 iterations apart
+  r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), views, c);
+  const double before = r::evaluate(t.params, views, c.background, 0, false).mean_psnr;
+  int coarse = 0, fine = 0, densified = 0, resets = 0, max_sh = 0;
+  double last_densify = -1, first_fine = 2, last_coarse = -1, last_lr_check = 0;
+  r::TrainLoopOptions o;
+  o.progress_every = 0;
+  o.after_step = [&](const r::Trainer& tr, const r::StepInfo& info) {
+    const double f = r::run_fraction(tr);
+    if (info.coarse) ++coarse, last_coarse = f;
+    else ++fine, first_fine = std::min(first_fine, f);
+    if (info.densified) ++densified, last_densify = f;
+    resets += info.opacity_reset;
+    max_sh = std::max(max_sh, info.sh_degree);
+    last_lr_check = f;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_TRUE(r::train(t, views, o).ok());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(wall, 1.5);
+  EXPECT_LT(wall, 1.5 + 0.5) << "ran past its budget";
+  EXPECT_GE(t.elapsed_seconds, 1.5);
+  EXPECT_TRUE(r::run_finished(t));
+  EXPECT_GT(coarse, 0);
+  EXPECT_GT(fine, 0);
+  EXPECT_LE(last_coarse, 0.3 + 1e-9) << "coarse-to-fine ends at 30% of the budget";
+  EXPECT_GE(first_fine, 0.3 - 0.05);
+  EXPECT_GT(densified, 0);
+  EXPECT_LT(last_densify, 0.5) << "densification stops at half the budget";
+  EXPECT_GE(resets, 1);
+  EXPECT_LE(resets, 5);  // every 10% of the run while densifying: at f = 0.1 .. 0.4
+  EXPECT_EQ(max_sh, 1);
+  EXPECT_GT(last_lr_check, 0.9);
+  EXPECT_GT(r::evaluate(r::exported_scene(t), views, c.background, -1, false).mean_psnr, before + 4.0);
+  std::printf("timed run: %d iterations in %.3f s (budget 1.5 s): %d coarse, %d densifications, %d opacity resets\n",
+              t.iteration, wall, coarse, densified, resets);
 }
 
 TEST(ReconTrain, L1SsimLossAlsoFits) {

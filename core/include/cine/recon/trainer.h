@@ -59,6 +59,14 @@ struct TrainConfig {
   int coarse_factor = 2;
   float coarse_fraction = 0.3f;
   uint64_t seed = 1;
+  // A wall-clock budget: > 0 runs the schedule on the clock instead of on `iterations` (which is then
+  // ignored): at the fraction f = elapsed / budget of the run, the coarse phase lasts while
+  // f < coarse_fraction, SH degree is ⌊30 f⌋, densification runs every densify_interval iterations
+  // from iteration 500 or f = 5% (whichever comes first; densify_from when set) while f < 50%,
+  // opacity resets come every 10% of the run but at least opacity_reset_interval (default 1000)
+  // iterations apart, the position rate decays over f, and the run ends when the budget is spent.
+  // Explicit densify_until / sh_interval stay in iterations. Not bit-reproducible (it follows the clock).
+  double time_budget_seconds = 0;
 };
 
 // "name=value" lines of every option that shapes the training trajectory (checkpoints store them so
@@ -86,6 +94,12 @@ struct Trainer {
   std::vector<uint32_t> order;      // current epoch's view permutation
   size_t order_pos = 0;
   float extent = 1.f;
+  // Timed runs (config.time_budget_seconds > 0): training time so far (set by train before each step)
+  // and the last opacity reset. Not in checkpoints: a timed run does not resume.
+  double elapsed_seconds = 0;
+  int last_reset_step = 0;
+  double last_reset_fraction = 0;
+  int opacity_resets = 0;
   // Scratch (not state).
   std::vector<TrainView> coarse_views;  // the views at 1/coarse_factor resolution, made on first use
   ForwardState forward;
@@ -102,11 +116,19 @@ struct StepInfo {
   double loss = 0;   // total loss of this step
   double psnr = 0;   // of this step's render against its view
   DensifyReport densify;
+  bool densified = false, opacity_reset = false, coarse = false;  // what the schedule did this step
+  int sh_degree = 0;
 };
 // One iteration: view, forward, loss, backward, Adam, density control.
 StepInfo train_step(Trainer& trainer, const std::vector<TrainView>& views);
 
 int active_sh_degree(const Trainer& trainer);
+
+// How far the run is, in [0, 1]: iterations done / iterations, or (timed) elapsed / budget.
+double run_fraction(const Trainer& trainer);
+bool is_timed(const TrainConfig& config);
+// Whether the run has reached its end (its iterations, or its time budget).
+bool run_finished(const Trainer& trainer);
 
 // The scene to save: quaternions normalised, SH at the active degree's storage.
 SplatScene exported_scene(const Trainer& trainer);
@@ -119,7 +141,8 @@ struct TrainLoopOptions {
   // Called after every iteration (for benchmarks); may be empty.
   std::function<void(const Trainer&, const StepInfo&)> after_step;
 };
-// Runs until config.iterations or stop; writes progress lines with cine::log::info.
+// Runs until config.iterations (or the time budget) or stop; writes progress lines with
+// cine::log::info, with the time left.
 Status train(Trainer& trainer, const std::vector<TrainView>& views, const TrainLoopOptions& options);
 
 }  // namespace cine::recon

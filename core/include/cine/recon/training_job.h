@@ -23,6 +23,9 @@ struct TrainingProgress {
   size_t gaussians = 0;
   double psnr = 0;                 // of the last training view
   double iterations_per_second = 0, eta_seconds = 0;
+  double fraction = 0;             // of the run done, in [0, 1] (iterations, or the clock of a timed run)
+  double time_budget_seconds = 0;  // > 0 for a timed run (config.time_budget_seconds)
+  double remaining_seconds = -1;   // the time left: the budget's, or estimated from the speed; -1 = not yet known
   double held_out_psnr = -1;       // after training, when views were held out
   Vec3f background = Vec3f::Ones();  // what the images were composited on (known once training starts)
   std::string message;             // the dataset summary, then the outcome or the error
