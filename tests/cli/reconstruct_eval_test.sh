@@ -15,8 +15,8 @@ common=(--downscale 16 --holdout 8 --init-points 2000 --progress-every 100)
 out="$("$cli" reconstruct "$lego" --out "$tmp/a.ply" --iterations 300 "${common[@]}" 2>"$tmp/a.log")"; rc=$?
 check "reconstruct exits 0" "[[ $rc -eq 0 ]]"
 check "reconstruct writes a PLY the CLI reads" '"$cli" info "$tmp/a.ply" | grep -q "gaussians:"'
-check "progress lines carry iteration, loss, PSNR, count, speed and ETA" \
-  'grep -qE "iteration 300/300 +loss [0-9.]+ +psnr [0-9.]+ dB +gaussians [0-9]+ +[0-9.]+ it/s +eta [0-9]+ s" "$tmp/a.log"'
+check "progress lines carry iteration, loss, PSNR, count, speed and the time left" \
+  'grep -qE "iteration 300/300 +loss [0-9.]+ +psnr [0-9.]+ dB +gaussians [0-9]+ +[0-9.]+ it/s +[0-9]+ s left" "$tmp/a.log"'
 check "held-out scores printed" 'grep -qE "held-out views: [0-9]+ +PSNR [0-9.]+ dB" <<<"$out"'
 check "evaluation JSON written" '[[ -f "$tmp/a.ply.eval.json" ]]'
 psnr_train=$(json_number "$tmp/a.ply.eval.json" mean_psnr)
@@ -49,6 +49,13 @@ kill -INT "$pid"; wait "$pid"; rc=$?
 check "SIGINT exits 130 (found $rc)" "[[ $rc -eq 130 ]]"
 check "SIGINT saves a usable PLY" '"$cli" info "$tmp/int.ply" | grep -q "gaussians:"'
 check "SIGINT saves a checkpoint" '[[ -s "$tmp/int.ply.ckpt" ]] && grep -q "interrupted at iteration" "$tmp/int.log"'
+
+# A wall-clock budget: the run ends on time, its last progress line at 100% with nothing left.
+"$cli" reconstruct "$lego" --out "$tmp/t.ply" --time 3s "${common[@]}" >"$tmp/t.out" 2>"$tmp/t.log"; rc=$?
+check "reconstruct --time 3s exits 0, its last progress line at 100% with 0 s left" \
+  '[[ $rc -eq 0 ]] && tail -n 5 "$tmp/t.log" | grep -qE "iteration [0-9]+ \(100%\) .* 0 s left" && grep -q "held-out views" "$tmp/t.out"'
+err="$("$cli" reconstruct "$lego" --out "$tmp/x.ply" --time soon 2>&1)"; rc=$?
+check "bad --time exits 1 naming the option" '[[ $rc -eq 1 ]] && grep -q -- "--time: expected a positive duration" <<<"$err"'
 
 err="$("$cli" reconstruct "$tmp/no-such-dataset" --out "$tmp/x.ply" 2>&1)"; rc=$?
 check "missing dataset exits 1 naming it" '[[ $rc -eq 1 ]] && grep -q "no-such-dataset" <<<"$err" && [[ ! -e "$tmp/x.ply" ]]'
