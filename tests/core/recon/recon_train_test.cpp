@@ -150,6 +150,55 @@ TEST(ReconTrain, TimeBudgetEndsOnTimeAfterEveryPhase) {
               t.iteration, wall, coarse, densified, resets);
 }
 
+// Masked pixels take no loss: a view whose right half is garbage trains as well as a clean one
+// when that half has weight 0, and a step on a view with weight 0 everywhere moves nothing.
+TEST(ReconTrain, MaskedPixelsTakeNoLoss) {
+  const auto clean = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  auto garbage = clean, masked = clean;
+  for (size_t v = 0; v < clean.size(); ++v) {
+    masked[v].weight = cine::Image(32, 32, 1, 1.f);
+    for (int y = 0; y < 32; ++y)
+      for (int x = 16; x < 32; ++x) {
+        for (int c = 0; c < 3; ++c) garbage[v].image.at(x, y, c) = masked[v].image.at(x, y, c) = c == 0 ? 1.f : 0.f;
+        masked[v].weight.at(x, y, 0) = 0.f;
+      }
+  }
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  auto fit = [&](const std::vector<r::TrainView>& views) {
+    r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), views, tiny_config(120));
+    r::TrainLoopOptions o;
+    o.progress_every = 0;
+    EXPECT_TRUE(r::train(t, views, o).ok());
+    // Scored on the left half of the clean views, which every run saw as it is.
+    auto left = clean;
+    for (auto& v : left) {
+      v.image = cine::Image(16, 32, 3);
+      v.camera.width = 16;
+    }
+    for (size_t k = 0; k < left.size(); ++k)
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 16; ++x)
+          for (int c = 0; c < 3; ++c) left[k].image.at(x, y, c) = clean[k].image.at(x, y, c);
+    return r::evaluate(r::exported_scene(t), left, t.config.background, -1, false).mean_psnr;
+  };
+  const double on_clean = fit(clean), on_masked = fit(masked), on_garbage = fit(garbage);
+  EXPECT_GT(on_masked, on_clean - 2.0) << "clean " << on_clean << " dB, masked " << on_masked << " dB";
+  EXPECT_GT(on_masked, on_garbage + 2.0) << "garbage " << on_garbage << " dB, masked " << on_masked << " dB";
+  std::printf("left half: clean %.2f dB, right half garbage and masked %.2f dB, unmasked %.2f dB\n", on_clean, on_masked,
+              on_garbage);
+
+  auto unseen = clean;
+  for (auto& v : unseen) v.weight = cine::Image(32, 32, 1, 0.f);
+  r::TrainConfig c = tiny_config(10);
+  c.densify_from = 1000;
+  r::Trainer t = r::make_trainer(cine::test::random_scene(20, 4, 0.5f, 0.12f, 1), unseen, c);
+  const SplatScene before = t.params;
+  r::train_step(t, unseen);
+  EXPECT_TRUE(same_bits(before.positions, t.params.positions));
+  EXPECT_TRUE(same_bits(before.sh, t.params.sh));
+}
+
 TEST(ReconTrain, L1SsimLossAlsoFits) {
   const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
   cine::Aabb box;
