@@ -113,11 +113,21 @@ Result<ViewImage> load_view(const Dataset& dataset, const DatasetView& view) {
       if (!out.weight.empty()) out.weight.at(x, y, 0) = (alpha_weights ? a : 1.f) * (mask_weights ? m : 1.f);
     }
   if (view.undistortion) {
+    // Colour and weight resampled together (one pass through the lens model), as RGBW.
     const Undistortion& u = *view.undistortion;
+    Image rgbw(im.width, im.height, 4);
+    for (size_t p = 0; p < size_t(im.width) * im.height; ++p) {
+      for (int c = 0; c < 3; ++c) rgbw.pixels[4 * p + size_t(c)] = out.image.pixels[3 * p + size_t(c)];
+      rgbw.pixels[4 * p + 3] = out.weight.pixels[p];
+    }
     Image valid;
-    out.image = undistort_image(out.image, u.source, u.pinhole, &valid);
-    out.weight = undistort_image(out.weight, u.source, u.pinhole);
-    for (size_t i = 0; i < valid.pixels.size(); ++i) out.weight.pixels[i] *= valid.pixels[i];
+    rgbw = undistort_image(rgbw, u.source, u.pinhole, &valid);
+    out.image = Image(rgbw.width, rgbw.height, 3);
+    out.weight = Image(rgbw.width, rgbw.height, 1);
+    for (size_t p = 0; p < size_t(rgbw.width) * rgbw.height; ++p) {
+      for (int c = 0; c < 3; ++c) out.image.pixels[3 * p + size_t(c)] = rgbw.pixels[4 * p + size_t(c)];
+      out.weight.pixels[p] = rgbw.pixels[4 * p + 3] * valid.pixels[p];
+    }
   }
   out.image = downscale(out.image, dataset.downscale);
   if (!out.weight.empty()) out.weight = downscale(out.weight, dataset.downscale);

@@ -36,6 +36,18 @@ Eigen::Matrix2d jacobian(const LensDistortion& lens, const Eigen::Vector2d& x) {
   return J;
 }
 
+// Whether the radial-tangential model still grows outwards at radius² r2: d(r s(r))/dr > 0, i.e.
+// s + 2 r² ds/d(r²) > 0 (the tangential terms are small beside it). Beyond that radius it folds back
+// and a pixel there is not what the lens imaged.
+bool radially_increasing(const LensDistortion& l, double r2) {
+  const double num = 1 + r2 * (l.k[0] + r2 * (l.k[1] + r2 * (l.k[2] + r2 * l.k[3])));
+  const double den = 1 + r2 * (l.d[0] + r2 * (l.d[1] + r2 * l.d[2]));
+  const double dnum = l.k[0] + r2 * (2 * l.k[1] + r2 * (3 * l.k[2] + r2 * 4 * l.k[3]));
+  const double dden = l.d[0] + r2 * (2 * l.d[1] + r2 * 3 * l.d[2]);
+  const double s = num / den, ds = (dnum * den - num * dden) / (den * den);
+  return den > 0 && s + 2 * r2 * ds > 0;
+}
+
 std::optional<Eigen::Vector2d> undistort_fisheye(const LensDistortion& lens, const Eigen::Vector2d& xd) {
   const double theta_d = xd.norm();
   if (theta_d < 1e-15) return xd;
@@ -173,7 +185,7 @@ Image undistort_image(const Image& image, const DistortedCamera& camera, const I
         const double sx = in.fx * xd.x() + in.cx - 0.5, sy = in.fy * xd.y() + in.cy - 0.5;
         constexpr double slack = 1e-3;
         if (!(sx >= -slack && sx <= W - 1 + slack && sy >= -slack && sy <= H - 1 + slack)) continue;
-        if (check_fold && !(jacobian(camera.lens, x).determinant() > 0)) continue;
+        if (check_fold && !radially_increasing(camera.lens, x.squaredNorm())) continue;
         const double cxp = std::clamp(sx, 0.0, double(W - 1)), cyp = std::clamp(sy, 0.0, double(H - 1));
         const int x0 = std::min(int(cxp), W - 2 < 0 ? 0 : W - 2), y0 = std::min(int(cyp), H - 2 < 0 ? 0 : H - 2);
         const int x1 = std::min(x0 + 1, W - 1), y1 = std::min(y0 + 1, H - 1);
