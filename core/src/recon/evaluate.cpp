@@ -24,9 +24,27 @@ Evaluation evaluate(const SplatScene& scene, const std::vector<TrainView>& views
     if (on_render) on_render(v, img);
     ViewScore s;
     s.name = v.name;
-    s.psnr = psnr(img, v.image);
+    if (v.weight.empty()) {
+      s.psnr = psnr(img, v.image);
+      s.ssim = with_ssim ? ssim(img, v.image) : 0.0;
+    } else {
+      // Masked views are scored where they count: PSNR of the weighted error, SSIM against the
+      // target blended towards the render where the weight is below 1 (as training sees it).
+      Image target = v.image;
+      double se = 0, w_sum = 0;
+      for (size_t p = 0; p < v.weight.pixels.size(); ++p) {
+        const double w = v.weight.pixels[p];
+        for (size_t c = 0; c < 3; ++c) {
+          const double d = double(img.pixels[3 * p + c]) - v.image.pixels[3 * p + c];
+          se += w * d * d;
+          target.pixels[3 * p + c] = float(w * v.image.pixels[3 * p + c] + (1 - w) * img.pixels[3 * p + c]);
+        }
+        w_sum += 3 * w;
+      }
+      s.psnr = w_sum > 0 && se > 0 ? -10.0 * std::log10(se / w_sum) : 100.0;
+      s.ssim = with_ssim ? ssim(img, target) : 0.0;
+    }
     if (!std::isfinite(s.psnr)) s.psnr = 100.0;
-    s.ssim = with_ssim ? ssim(img, v.image) : 0.0;
     e.mean_psnr += s.psnr, e.mean_ssim += s.ssim;
     e.views.push_back(s);
   }

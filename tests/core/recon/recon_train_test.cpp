@@ -185,6 +185,23 @@ TEST(ReconTrain, MaskedPixelsTakeNoLoss) {
   const double on_clean = fit(clean), on_masked = fit(masked), on_garbage = fit(garbage);
   EXPECT_GT(on_masked, on_clean - 2.0) << "clean " << on_clean << " dB, masked " << on_masked << " dB";
   EXPECT_GT(on_masked, on_garbage + 2.0) << "garbage " << on_garbage << " dB, masked " << on_masked << " dB";
+  // Scoring a masked view counts only its unmasked pixels: a render that is right there but wrong
+  // under the mask scores as if the mask were the whole image.
+  auto scored = clean;
+  for (auto& v : scored) {
+    v.weight = cine::Image(32, 32, 1, 1.f);
+    for (int y = 0; y < 32; ++y)
+      for (int x = 16; x < 32; ++x) v.weight.at(x, y, 0) = 0.f;
+  }
+  const SplatScene truth = cine::test::random_scene(40, 3, 0.5f, 0.12f, 1);
+  EXPECT_GT(r::evaluate(truth, scored, Vec3f(1, 1, 1)).mean_psnr, 90.0);
+  auto wrong = scored;
+  for (auto& v : wrong)
+    for (int y = 0; y < 32; ++y)
+      for (int x = 16; x < 32; ++x) v.image.at(x, y, 1) = 0.f;
+  EXPECT_GT(r::evaluate(truth, wrong, Vec3f(1, 1, 1)).mean_psnr, 90.0) << "a masked error counted";
+  for (auto& v : wrong) v.weight.at(3, 3, 0) = 1.f, v.image.at(3, 3, 1) += 0.5f;
+  EXPECT_LT(r::evaluate(truth, wrong, Vec3f(1, 1, 1)).mean_psnr, 40.0) << "an unmasked error did not count";
   std::printf("left half: clean %.2f dB, right half garbage and masked %.2f dB, unmasked %.2f dB\n", on_clean, on_masked,
               on_garbage);
 

@@ -25,6 +25,8 @@ struct Evaluation {
 
 // Renders `scene` (at its stored SH degree, or sh_degree if >= 0) from each view's camera on the
 // background and scores it against the view's image; `on_render` (if set) sees each clamped render.
+// A view with weights (masks, undistortion) is scored by its weighted squared error (PSNR) and
+// against its image blended towards the render where the weight is below 1 (SSIM).
 using RenderCallback = std::function<void(const TrainView& view, const Image& render)>;
 Evaluation evaluate(const SplatScene& scene, const std::vector<TrainView>& views, const Vec3f& background,
                     int sh_degree = -1, bool with_ssim = true, const RenderCallback& on_render = {});
