@@ -78,6 +78,8 @@ void TrainingJob::run(ReconstructOptions options, int snapshot_every) {
     publish(p, snapshot ? std::optional<SplatScene>(exported_scene(tr)) : std::nullopt);
   };
   const Status trained = train(t, prepared->train, lo);
+  p.fraction = run_fraction(t);
+  if (run_finished(t)) p.remaining_seconds = p.eta_seconds = 0;
   p.stage = Stage::saving;
   publish(p);
   SplatScene result = exported_scene(t);

@@ -48,12 +48,45 @@ TEST(ReconTrainingJob, RunsToTheEndPublishingScenesAndSaves) {
   const r::TrainingProgress p = wait(job, snapshots);
   ASSERT_EQ(p.stage, Stage::done) << p.message;
   EXPECT_EQ(p.iteration, 120);
+  EXPECT_DOUBLE_EQ(p.fraction, 1.0);
+  EXPECT_NEAR(p.remaining_seconds, 0.0, 1e-6);
   EXPECT_GE(snapshots, 1);
   EXPECT_GT(p.held_out_psnr, 12.0);
   EXPECT_NE(p.message.find("done.ply"), std::string::npos) << p.message;
   auto saved = cine::read_splat_ply(out);
   ASSERT_TRUE(saved.ok()) << saved.message();
   EXPECT_EQ(saved->size(), p.gaussians);
+}
+
+TEST(ReconTrainingJob, TimedRunReportsTheTimeLeftAndEndsOnTime) {
+  CINE_REQUIRE_SHARED(lego, "nerf_synthetic/lego");
+  const auto out = cine::test::scratch_dir("training_job_timed") / "timed.ply";
+  r::ReconstructOptions o = lego_options(lego, 0);
+  o.config.time_budget_seconds = 1.0;
+  r::TrainingJob job(o, out, 40);
+  // While training, the time left falls from the budget towards 0 as the fraction rises.
+  double first_left = -1, last_left = -1, last_fraction = 0;
+  for (auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+       std::chrono::steady_clock::now() < deadline;) {
+    const r::TrainingProgress p = job.progress();
+    if (p.finished()) break;
+    if (p.stage == Stage::training && p.iteration > 0) {
+      if (first_left < 0) first_left = p.remaining_seconds;
+      EXPECT_GE(p.fraction, last_fraction);
+      last_left = p.remaining_seconds, last_fraction = p.fraction;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  int snapshots = 0;
+  const r::TrainingProgress p = wait(job, snapshots);
+  ASSERT_EQ(p.stage, Stage::done) << p.message;
+  EXPECT_DOUBLE_EQ(p.time_budget_seconds, 1.0);
+  EXPECT_EQ(p.iterations, 0);  // no iteration count: the clock ends the run
+  EXPECT_GT(p.iteration, 0);
+  EXPECT_DOUBLE_EQ(p.fraction, 1.0);
+  EXPECT_LE(first_left, 1.0);
+  EXPECT_GT(first_left, last_left);
+  EXPECT_GE(last_left, 0.0);
 }
 
 TEST(ReconTrainingJob, CancelStopsAndKeepsTheSceneSoFar) {
