@@ -33,6 +33,13 @@ Result<Reconstruction> prepare_reconstruction(const ReconstructOptions& o) {
                 r.train.front().camera.height, r.trainer.params.size(), r.from_sparse_points ? "sparse points" : "random",
                 r.trainer.extent);
   r.summary = line;
+  // What loading did to the images (the editor shows this line while it trains).
+  size_t undistorted = 0, masked = 0;
+  for (const DatasetView& v : ds->views) undistorted += v.undistortion.has_value(), masked += !v.mask_path.empty();
+  if (undistorted > 0) r.summary += "; " + std::to_string(undistorted) + " images undistorted into pinhole cameras";
+  if (masked > 0) r.summary += std::string("; ") + std::to_string(masked) + " masked (" +
+                               (ds->masks == MaskUse::ignore ? "no loss" : "trained to the background") + ")";
+  if (ds->missing_images > 0) r.summary += "; " + std::to_string(ds->missing_images) + " missing images skipped";
   return r;
 }
 
