@@ -2,6 +2,8 @@
 // equals an uninterrupted run, density control changes counts as designed, evaluation JSON.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -100,6 +102,118 @@ TEST(ReconTrain, TinyFitRaisesPsnr) {
   const double after = r::evaluate(r::exported_scene(t), views, t.config.background, -1, false).mean_psnr;
   EXPECT_GT(after, before + 6.0) << "before " << before << " dB, after " << after << " dB";
   EXPECT_NE(t.params.size(), size_t(150)) << "density control never changed the count";
+}
+
+// A timed run: the schedule follows the clock, every phase happens, the run ends on time.
+TEST(ReconTrain, TimeBudgetEndsOnTimeAfterEveryPhase) {
+  const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  r::TrainConfig c = tiny_config(0);
+  c.time_budget_seconds = 1.5;
+  c.densify_until = -1;          // on the clock: densification stops at half the budget
+  c.opacity_reset_interval = 20;  // resets every 10% of the run, at least 20 iterations apart
+  r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), views, c);
+  const double before = r::evaluate(t.params, views, c.background, 0, false).mean_psnr;
+  int coarse = 0, fine = 0, densified = 0, resets = 0, max_sh = 0;
+  double last_densify = -1, first_fine = 2, last_coarse = -1, last_lr_check = 0;
+  r::TrainLoopOptions o;
+  o.progress_every = 0;
+  o.after_step = [&](const r::Trainer& tr, const r::StepInfo& info) {
+    const double f = r::run_fraction(tr);
+    if (info.coarse) ++coarse, last_coarse = f;
+    else ++fine, first_fine = std::min(first_fine, f);
+    if (info.densified) ++densified, last_densify = f;
+    resets += info.opacity_reset;
+    max_sh = std::max(max_sh, info.sh_degree);
+    last_lr_check = f;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_TRUE(r::train(t, views, o).ok());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(wall, 1.5);
+  EXPECT_LT(wall, 1.5 + 0.5) << "ran past its budget";
+  EXPECT_GE(t.elapsed_seconds, 1.5);
+  EXPECT_TRUE(r::run_finished(t));
+  EXPECT_GT(coarse, 0);
+  EXPECT_GT(fine, 0);
+  EXPECT_LE(last_coarse, 0.3 + 1e-9) << "coarse-to-fine ends at 30% of the budget";
+  EXPECT_GE(first_fine, 0.3 - 0.05);
+  EXPECT_GT(densified, 0);
+  EXPECT_LT(last_densify, 0.5) << "densification stops at half the budget";
+  EXPECT_GE(resets, 1);
+  EXPECT_LE(resets, 5);  // every 10% of the run while densifying: at f = 0.1 .. 0.4
+  EXPECT_EQ(max_sh, 1);
+  EXPECT_GT(last_lr_check, 0.9);
+  EXPECT_GT(r::evaluate(r::exported_scene(t), views, c.background, -1, false).mean_psnr, before + 4.0);
+  std::printf("timed run: %d iterations in %.3f s (budget 1.5 s): %d coarse, %d densifications, %d opacity resets\n",
+              t.iteration, wall, coarse, densified, resets);
+}
+
+// Masked pixels take no loss: a view whose right half is garbage trains as well as a clean one
+// when that half has weight 0, and a step on a view with weight 0 everywhere moves nothing.
+TEST(ReconTrain, MaskedPixelsTakeNoLoss) {
+  const auto clean = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  auto garbage = clean, masked = clean;
+  for (size_t v = 0; v < clean.size(); ++v) {
+    masked[v].weight = cine::Image(32, 32, 1, 1.f);
+    for (int y = 0; y < 32; ++y)
+      for (int x = 16; x < 32; ++x) {
+        for (int c = 0; c < 3; ++c) garbage[v].image.at(x, y, c) = masked[v].image.at(x, y, c) = c == 0 ? 1.f : 0.f;
+        masked[v].weight.at(x, y, 0) = 0.f;
+      }
+  }
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  auto fit = [&](const std::vector<r::TrainView>& views) {
+    r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), views, tiny_config(120));
+    r::TrainLoopOptions o;
+    o.progress_every = 0;
+    EXPECT_TRUE(r::train(t, views, o).ok());
+    // Scored on the left half of the clean views, which every run saw as it is.
+    auto left = clean;
+    for (auto& v : left) {
+      v.image = cine::Image(16, 32, 3);
+      v.camera.width = 16;
+    }
+    for (size_t k = 0; k < left.size(); ++k)
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 16; ++x)
+          for (int c = 0; c < 3; ++c) left[k].image.at(x, y, c) = clean[k].image.at(x, y, c);
+    return r::evaluate(r::exported_scene(t), left, t.config.background, -1, false).mean_psnr;
+  };
+  const double on_clean = fit(clean), on_masked = fit(masked), on_garbage = fit(garbage);
+  EXPECT_GT(on_masked, on_clean - 2.0) << "clean " << on_clean << " dB, masked " << on_masked << " dB";
+  EXPECT_GT(on_masked, on_garbage + 2.0) << "garbage " << on_garbage << " dB, masked " << on_masked << " dB";
+  // Scoring a masked view counts only its unmasked pixels: a render that is right there but wrong
+  // under the mask scores as if the mask were the whole image.
+  auto scored = clean;
+  for (auto& v : scored) {
+    v.weight = cine::Image(32, 32, 1, 1.f);
+    for (int y = 0; y < 32; ++y)
+      for (int x = 16; x < 32; ++x) v.weight.at(x, y, 0) = 0.f;
+  }
+  const SplatScene truth = cine::test::random_scene(40, 3, 0.5f, 0.12f, 1);
+  EXPECT_GT(r::evaluate(truth, scored, Vec3f(1, 1, 1)).mean_psnr, 90.0);
+  auto wrong = scored;
+  for (auto& v : wrong)
+    for (int y = 0; y < 32; ++y)
+      for (int x = 16; x < 32; ++x) v.image.at(x, y, 1) = 0.f;
+  EXPECT_GT(r::evaluate(truth, wrong, Vec3f(1, 1, 1)).mean_psnr, 90.0) << "a masked error counted";
+  for (auto& v : wrong) v.weight.at(3, 3, 0) = 1.f, v.image.at(3, 3, 1) += 0.5f;
+  EXPECT_LT(r::evaluate(truth, wrong, Vec3f(1, 1, 1)).mean_psnr, 40.0) << "an unmasked error did not count";
+  std::printf("left half: clean %.2f dB, right half garbage and masked %.2f dB, unmasked %.2f dB\n", on_clean, on_masked,
+              on_garbage);
+
+  auto unseen = clean;
+  for (auto& v : unseen) v.weight = cine::Image(32, 32, 1, 0.f);
+  r::TrainConfig c = tiny_config(10);
+  c.densify_from = 1000;
+  r::Trainer t = r::make_trainer(cine::test::random_scene(20, 4, 0.5f, 0.12f, 1), unseen, c);
+  const SplatScene before = t.params;
+  r::train_step(t, unseen);
+  EXPECT_TRUE(same_bits(before.positions, t.params.positions));
+  EXPECT_TRUE(same_bits(before.sh, t.params.sh));
 }
 
 TEST(ReconTrain, L1SsimLossAlsoFits) {
