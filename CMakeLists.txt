@@ -13,6 +13,34 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CINE_WERROR "Treat warnings in cinesplat's own code as errors (CI turns this on)" OFF)
 option(CINE_BUILD_TESTS "Build the tests and benchmarks" ON)
+option(CINE_BUILD_BENCH "Build the benchmarks in tests/bench (the sanitizer builds leave them out)" ON)
+option(CINE_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang; scripts/fuzz.sh)" OFF)
+# Sanitizers for every target, third-party code included: "address,undefined" or "thread"
+# (scripts/sanitize.sh). Such a build keeps assert() and libstdc++'s own checks on, so an
+# invariant that breaks fails the test instead of going on silently.
+set(CINE_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
+if(CINE_BUILD_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "CINE_BUILD_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+if(CINE_SANITIZE)
+  add_compile_options(-fsanitize=${CINE_SANITIZE} -fno-omit-frame-pointer -g1 -UNDEBUG)
+  add_link_options(-fsanitize=${CINE_SANITIZE})
+  if(CINE_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+  if(CINE_SANITIZE MATCHES "address")
+    add_compile_definitions(_GLIBCXX_ASSERTIONS)  # bounds-checked operator[] and friends
+  endif()
+endif()
+
+if(CINE_BUILD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage feedback for libFuzzer
+endif()
+option(CINE_COVERAGE "Source-based coverage (clang): scripts/fuzz.sh --coverage measures the readers' coverage" OFF)
+if(CINE_COVERAGE)
+  add_compile_options(-fprofile-instr-generate -fcoverage-mapping)
+  add_link_options(-fprofile-instr-generate)
+endif()
 
 # Warnings for our own targets only; third-party code (glad, imgui backends) is compiled without them.
 function(cine_warnings target)

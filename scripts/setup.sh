@@ -19,11 +19,21 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# The build folder, extra configure arguments and the targets to build can be changed through the
+# environment (scripts/sanitize.sh and scripts/fuzz.sh use build-asan, build-tsan and build-fuzz):
+#   CINE_BUILD_DIR=build-asan CINE_CMAKE_ARGS="-DCINE_SANITIZE=address,undefined" CINE_TARGETS="a b"
 build_dir="${CINE_BUILD_DIR:-build}"
 werror=OFF
 [[ "${CI:-}" == "true" ]] && werror=ON
-if [[ ! -f "$build_dir/build.ninja" ]] || [[ "$(cat "$build_dir/.werror" 2>/dev/null)" != "$werror" ]]; then
-  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINE_WERROR="$werror"
-  echo "$werror" > "$build_dir/.werror"
+read -r -a extra_args <<< "${CINE_CMAKE_ARGS:-}"
+stamp="werror=$werror ${CINE_CMAKE_ARGS:-}"
+if [[ ! -f "$build_dir/build.ninja" ]] || [[ "$(cat "$build_dir/.configured" 2>/dev/null)" != "$stamp" ]]; then
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINE_WERROR="$werror" "${extra_args[@]}"
+  echo "$stamp" > "$build_dir/.configured"
 fi
-cmake --build "$build_dir" --parallel "$(nproc)"
+read -r -a targets <<< "${CINE_TARGETS:-}"
+if ((${#targets[@]})); then
+  cmake --build "$build_dir" --parallel "$(nproc)" --target "${targets[@]}"
+else
+  cmake --build "$build_dir" --parallel "$(nproc)"
+fi

@@ -26,12 +26,17 @@ function(cine_test_suite name label glob_dir)
 endfunction()
 
 cine_test_suite(cine_core_tests core core cine_core)
+# The fuzzers' reader calls, so tests/core/io/fuzz_regression_test.cpp replays seeds and old crashes.
+target_sources(cine_core_tests PRIVATE fuzz/fuzz_targets.cpp fuzz/fuzz_input.cpp)
 cine_test_suite(cine_gpu_tests gl gpu cine_gpu)
 cine_test_suite(cine_ui_tests ui ui cine_ui)
 cine_test_suite(cine_cli_tests cli cli cine_gpu)
 add_dependencies(cine_cli_tests cinesplat-cli)
 
-file(GLOB CINE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+set(CINE_BENCH_SOURCES "")
+if(CINE_BUILD_BENCH)
+  file(GLOB CINE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+endif()
 foreach(src IN LISTS CINE_BENCH_SOURCES)
   get_filename_component(stem ${src} NAME_WE)
   add_executable(${stem} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
@@ -57,3 +62,8 @@ add_test(NAME interop_splat_transform
          COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_splat_transform.sh $<TARGET_FILE:cinesplat-cli>
                  ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-tmp/splat_transform)
 set_tests_properties(interop_splat_transform PROPERTIES LABELS "interop" SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# libFuzzer targets, one per reader of outside data (scripts/fuzz.sh builds and runs them).
+if(CINE_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

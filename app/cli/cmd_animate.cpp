@@ -5,6 +5,7 @@
 
 #include "arg_parse.h"
 #include "cine/default_view.h"
+#include "cine/project/output_path.h"
 #include "cine/gpu/video_encoder.h"
 #include "command.h"
 #include "interrupt.h"
@@ -30,7 +31,13 @@ void run_animate(const AnimateArgs& args) {
     if (!size) return report_error(size.message());
     std::tie(w, h) = *size;
   }
-  const std::string out = args.out.empty() ? cine::project_relative(run->project_path, p.export_settings.path).string() : args.out;
+  // --out is the user's own choice; the project's export path must stay inside the project's folder.
+  std::string out = args.out;
+  if (out.empty()) {
+    auto from_project = cine::project_output_path(run->project_path, p.export_settings.path);
+    if (!from_project) return report_error(from_project.message());
+    out = from_project->string();
+  }
   auto format = cine::gpu::video_format_for_path(out);
   if (!format) return report_error(format.message());
   const cine::Camera camera =

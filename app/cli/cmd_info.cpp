@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cine/io/splat_io.h"
+#include "cine/escape.h"
 #include "cine/splat_stats.h"
 #include "command.h"
 
@@ -55,8 +56,8 @@ void run_info(const std::string& file, bool as_json) {
   line("colour DC r:", st.color_dc[0]);
   line("colour DC g:", st.color_dc[1]);
   line("colour DC b:", st.color_dc[2]);
-  std::printf("  %-20s %s\n", "ignored properties:", join(info.ignored_properties).c_str());
-  if (!info.skipped_elements.empty()) std::printf("  %-20s %s\n", "skipped elements:", join(info.skipped_elements).c_str());
+  std::printf("  %-20s %s\n", "ignored properties:", cine::escaped(join(info.ignored_properties)).c_str());
+  if (!info.skipped_elements.empty()) std::printf("  %-20s %s\n", "skipped elements:", cine::escaped(join(info.skipped_elements)).c_str());
 }
 
 const bool registered = cine::cli::register_command([](CLI::App& app) {

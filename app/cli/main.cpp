@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "cine/escape.h"
 #include "cine/log.h"
 #include "command.h"
 
@@ -20,7 +21,7 @@ bool register_command(CommandSetup setup) {
 }
 void set_exit_code(int code) { g_exit_code = code; }
 void report_error(const std::string& message) {
-  std::fprintf(stderr, "cinesplat-cli: error: %s\n", message.c_str());
+  std::fprintf(stderr, "cinesplat-cli: error: %s\n", cine::escaped(message).c_str());  // may quote a file
   g_exit_code = 1;
 }
 

@@ -1,10 +1,53 @@
 #include "cine/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <mutex>
+#include <set>
+#include <string>
 #include <system_error>
 
 namespace cine {
+namespace {
+
+constexpr std::string_view kTempMarker = ".tmp-";
+
+// The pid in "<name>.tmp-<pid>", or 0 when the name is not one of our temporaries.
+pid_t temporary_owner(const std::string& name) {
+  const size_t at = name.rfind(kTempMarker);
+  if (at == std::string::npos || at == 0 || at + kTempMarker.size() == name.size()) return 0;
+  pid_t pid = 0;
+  for (size_t i = at + kTempMarker.size(); i < name.size(); ++i) {
+    if (name[i] < '0' || name[i] > '9' || pid > 100000000) return 0;
+    pid = pid * 10 + (name[i] - '0');
+  }
+  return pid;
+}
+
+// A process killed mid-write (SIGKILL, a crash) leaves its temporary behind. Readers never open
+// temporaries, so they are harmless, and the first write into a folder by a later process removes
+// those whose process is gone. Once per folder per process: a folder of PNG frames is scanned once.
+void remove_stale_temporaries(const std::filesystem::path& target) {
+  static std::mutex mutex;
+  static std::set<std::filesystem::path> scanned;
+  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : ".";
+  {
+    std::lock_guard lock(mutex);
+    if (!scanned.insert(dir).second) return;
+  }
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const pid_t pid = temporary_owner(it->path().filename().string());
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask): keep
+    std::error_code ignored;
+    std::filesystem::remove(it->path(), ignored);
+  }
+}
+
+}  // namespace
 
 std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
   std::filesystem::path tmp = path;
@@ -14,6 +57,7 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
 
 Status write_file_atomic(const std::filesystem::path& path,
                          const std::function<Status(std::ostream&)>& write) {
+  remove_stale_temporaries(path);
   const std::filesystem::path tmp = temporary_path_for(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -24,12 +25,37 @@ Result<Image> take_decoded(Sample* data, const std::string& path, int w, int h, 
   return img;
 }
 
+// How many decoded bytes an image file can hold at most: deflate (PNG) expands at most ~1032:1,
+// JPEG needs a couple of bits per 8x8 block even with 4:2:0 subsampling (< 600:1), and stb's other
+// formats' run-length codes expand less. A header promising more is corrupt or hostile.
+constexpr uint64_t kMaxExpansion = 1100;
+constexpr uint64_t kSmallFileAllowance = uint64_t(1) << 20;  // tiny files with plain headers
+constexpr uint64_t kMaxPixels = uint64_t(1) << 28;           // 16k x 16k; the float image is 4 B/sample
+
+// Refuses, from the header alone and before stb allocates, an image that cannot be what it claims.
+Status check_image_header(const std::string& path) {
+  int w = 0, h = 0, c = 0;
+  if (!stbi_info(path.c_str(), &w, &h, &c)) return fail(path, ": cannot decode image: ", stbi_failure_reason());
+  std::error_code ec;
+  const uint64_t file_bytes = std::filesystem::file_size(path, ec);
+  if (ec) return fail(path, ": cannot read the file size: ", ec.message());
+  const uint64_t pixels = uint64_t(w) * uint64_t(h);
+  const uint64_t decoded = pixels * uint64_t(c) * (stbi_is_16_bit(path.c_str()) ? 2 : 1);
+  const uint64_t can_hold = file_bytes * kMaxExpansion + kSmallFileAllowance;
+  if (w <= 0 || h <= 0 || c <= 0 || pixels > kMaxPixels || decoded > can_hold)
+    return fail(path, ": image header says ", w, " x ", h, " pixels x ", c, " channels (", decoded,
+                " bytes decoded), more than a ", file_bytes, "-byte file can hold or than ", kMaxPixels,
+                " pixels; the file is corrupt");
+  return ok_status();
+}
+
 }  // namespace
 
 Result<Image> read_image(const std::filesystem::path& path) {
   int w = 0, h = 0, c = 0;
   const std::string p = path.string();
   if (!std::filesystem::exists(path)) return fail(p, ": image file does not exist");
+  if (Status s = check_image_header(p); !s) return s.error();
   if (stbi_is_16_bit(p.c_str())) {
     stbi_us* data = stbi_load_16(p.c_str(), &w, &h, &c, 0);
     return take_decoded(data, p, w, h, c, 65535.f);

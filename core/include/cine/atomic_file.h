@@ -16,7 +16,9 @@ Status write_file_atomic(const std::filesystem::path& path,
                          const std::function<Status(std::ostream&)>& write);
 Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
 
-// The temporary name used for path (same folder, so the final rename is atomic).
+// The temporary name used for path (same folder, so the final rename is atomic): path + ".tmp-<pid>".
+// Temporaries left by a process that was killed mid-write are never read, and the first write
+// into their folder by a later process removes them.
 std::filesystem::path temporary_path_for(const std::filesystem::path& path);
 
 }  // namespace cine

@@ -45,10 +45,8 @@ bool normalise_quaternion(float* q) {
   return true;
 }
 
-Result<SplatScene> read_3dgs(const std::string& file, const ply::Header& h, ply::DataReader& reader,
-                             PlyReadInfo* info) {
-  const int vi = h.find("vertex");
-  const ply::Element& vertex = h.elements[size_t(vi)];
+// Stage 1: the vertex element has the 3DGS properties, all scalar; returns the SH degree.
+Result<int> check_3dgs_schema(const std::string& file, const ply::Element& vertex) {
   for (const auto& p : vertex.properties)
     if (p.is_list)
       return fail(file, ": header line ", p.header_line, ": vertex property '", p.name,
@@ -61,25 +59,32 @@ Result<SplatScene> read_3dgs(const std::string& file, const ply::Header& h, ply:
     return fail(file, ": vertex properties missing: ", join(missing), "; not a 3DGS PLY");
   auto rest = count_f_rest(file, vertex);
   if (!rest) return rest.error();
-  int degree = -1;
   for (int d = 0; d <= 3; ++d)
-    if (3 * (sh_coeff_count(d) - 1) == *rest) degree = d;
-  if (degree < 0) return fail(file, ": ", *rest, " f_rest properties do not match an SH degree 0..3 (0, 9, 24 or 45)");
+    if (3 * (sh_coeff_count(d) - 1) == *rest) return d;
+  return fail(file, ": ", *rest, " f_rest properties do not match an SH degree 0..3 (0, 9, 24 or 45)");
+}
 
-  const size_t n = size_t(vertex.count);  // bounded by the file size in parse_header
-  const int K = sh_coeff_count(degree);
-  SplatScene scene;
-  scene.resize(n, degree);
-
-  // Where each property goes: base pointer and stride (in floats) per vertex.
-  struct Target { size_t property; float* base; size_t stride; };
+// Where a vertex property goes in the scene: base pointer and stride (in floats) per vertex.
+struct Target {
+  size_t property;
+  float* base;
+  size_t stride;
+};
+struct PropertyMap {
   std::vector<Target> targets;
-  std::vector<bool> used(vertex.properties.size(), false);
+  std::vector<bool> used;  // per vertex property: read into the scene
+};
+
+// Stage 2: maps each 3DGS property of the vertex element onto the (already sized) scene's arrays.
+PropertyMap map_3dgs_properties(const ply::Element& vertex, SplatScene& scene) {
+  const int K = scene.sh_per_channel();
+  PropertyMap m;
+  m.used.assign(vertex.properties.size(), false);
   auto map_to = [&](const std::string& name, float* base, size_t stride) {
     const int p = vertex.find(name);
     if (p < 0) return;
-    targets.push_back({size_t(p), base, stride});
-    used[size_t(p)] = true;
+    m.targets.push_back({size_t(p), base, stride});
+    m.used[size_t(p)] = true;
   };
   for (int a = 0; a < 3; ++a) {
     map_to(std::string(1, char('x' + a)), scene.positions.data() + a, 3);
@@ -88,29 +93,34 @@ Result<SplatScene> read_3dgs(const std::string& file, const ply::Header& h, ply:
   }
   for (int a = 0; a < 4; ++a) map_to("rot_" + std::to_string(a), scene.rotations.data() + a, 4);
   map_to("opacity", scene.opacity_logits.data(), 1);
-  for (int r = 0; r < *rest; ++r) {
+  for (int r = 0; r < 3 * (K - 1); ++r) {
     const int c = r / (K - 1), k = 1 + r % (K - 1);
     map_to("f_rest_" + std::to_string(r), scene.sh.data() + c * K + k, size_t(3 * K));
   }
-  PlyReadInfo read_info;
-  read_info.format = ply::encoding_name(h.encoding);
-  read_info.layout = "3dgs";
+  return m;
+}
+
+// Stage 3: what the read keeps and what it leaves (for `info` and the log).
+PlyReadInfo describe_3dgs_read(const ply::Header& h, int vi, const PropertyMap& map) {
+  const ply::Element& vertex = h.elements[size_t(vi)];
+  PlyReadInfo info;
+  info.format = ply::encoding_name(h.encoding);
+  info.layout = "3dgs";
   for (size_t p = 0; p < vertex.properties.size(); ++p) {
     const std::string& name = vertex.properties[p].name;
-    if (name == "nx" || name == "ny" || name == "nz") read_info.has_normals = true;
-    else if (!used[p]) read_info.ignored_properties.push_back(name);
-  }
-
-  // Elements before the vertices are skipped; those after are never reached.
-  for (int e = 0; e < vi; ++e) {
-    Status s = reader.skip_element(h.elements[size_t(e)]);
-    if (!s) return s.error();
+    if (name == "nx" || name == "ny" || name == "nz") info.has_normals = true;
+    else if (!map.used[p]) info.ignored_properties.push_back(name);
   }
   for (size_t e = 0; e < h.elements.size(); ++e)
     if (int(e) != vi)
-      read_info.skipped_elements.push_back(h.elements[e].name + " (" + std::to_string(h.elements[e].count) + " rows)");
+      info.skipped_elements.push_back(h.elements[e].name + " (" + std::to_string(h.elements[e].count) + " rows)");
+  return info;
+}
 
-  // A non-finite value is an error naming the vertex and the property.
+// Stage 4: the vertex rows, ASCII or binary, into the scene. A non-finite value or a zero
+// quaternion is an error naming the vertex (and the property).
+Status read_3dgs_rows(const std::string& file, ply::Encoding encoding, const ply::Element& vertex,
+                      const std::vector<Target>& targets, ply::DataReader& reader, SplatScene& scene) {
   auto not_finite = [&](const Target& t, uint64_t row, float v) -> Status {
     return fail(file, ": vertex ", row, ": property '", vertex.properties[t.property].name, "' is ",
                 std::isnan(v) ? "NaN" : (v > 0 ? "infinite (+inf" : "infinite (-inf"), std::isnan(v) ? "" : ")");
@@ -120,9 +130,8 @@ Result<SplatScene> read_3dgs(const std::string& file, const ply::Header& h, ply:
       return fail(file, ": vertex ", row, ": rotation quaternion (rot_0..rot_3) is zero");
     return ok_status();
   };
-  Status s = ok_status();
-  if (h.encoding == ply::Encoding::ascii) {
-    s = reader.read_element(vertex, [&](uint64_t row, const double* values) -> Status {
+  if (encoding == ply::Encoding::ascii) {
+    return reader.read_element(vertex, [&](uint64_t row, const double* values) -> Status {
       for (const Target& t : targets) {
         const float v = float(values[t.property]);
         if (!std::isfinite(v)) return not_finite(t, row, v);
@@ -130,38 +139,53 @@ Result<SplatScene> read_3dgs(const std::string& file, const ply::Header& h, ply:
       }
       return finish_row(row);
     });
-  } else {
-    // Binary: decode straight from the records (native-order float32 is a plain copy).
-    const bool swap = reader.swaps_bytes();
-    s = reader.read_raw(vertex, [&](const char* records, size_t count, uint64_t first_row) -> Status {
-      for (size_t j = 0; j < count; ++j) {
-        const char* rec = records + j * vertex.record_size;
-        const uint64_t row = first_row + j;
-        for (const Target& t : targets) {
-          const ply::Property& p = vertex.properties[t.property];
-          float v;
-          if (p.type == ply::Type::f32 && !swap) std::memcpy(&v, rec + p.offset, 4);
-          else v = float(ply::decode(p.type, rec + p.offset, swap));
-          if (!std::isfinite(v)) return not_finite(t, row, v);
-          t.base[row * t.stride] = v;
-        }
-        if (!normalise_quaternion(&scene.rotations[4 * row])) return finish_row(row);
+  }
+  // Binary: decode straight from the records (native-order float32 is a plain copy).
+  const bool swap = reader.swaps_bytes();
+  return reader.read_raw(vertex, [&](const char* records, size_t count, uint64_t first_row) -> Status {
+    for (size_t j = 0; j < count; ++j) {
+      const char* rec = records + j * vertex.record_size;
+      const uint64_t row = first_row + j;
+      for (const Target& t : targets) {
+        const ply::Property& p = vertex.properties[t.property];
+        float v;
+        if (p.type == ply::Type::f32 && !swap) std::memcpy(&v, rec + p.offset, 4);
+        else v = float(ply::decode(p.type, rec + p.offset, swap));
+        if (!std::isfinite(v)) return not_finite(t, row, v);
+        t.base[row * t.stride] = v;
       }
-      return ok_status();
-    });
-  }
-  if (!s) return s.error();
+      if (!normalise_quaternion(&scene.rotations[4 * row])) return finish_row(row);
+    }
+    return ok_status();
+  });
+}
 
-  if (!read_info.ignored_properties.empty() || !read_info.skipped_elements.empty()) {
-    std::string msg = file + ":";
-    if (!read_info.ignored_properties.empty())
-      msg += " dropped " + std::to_string(read_info.ignored_properties.size()) + " non-3DGS vertex properties (" +
-             join(read_info.ignored_properties) + ")";
-    if (!read_info.skipped_elements.empty())
-      msg += std::string(read_info.ignored_properties.empty() ? "" : ";") + " skipped elements " +
-             join(read_info.skipped_elements);
-    log::info(msg);
-  }
+void log_dropped(const std::string& file, const PlyReadInfo& info) {
+  if (info.ignored_properties.empty() && info.skipped_elements.empty()) return;
+  std::string msg = file + ":";
+  if (!info.ignored_properties.empty())
+    msg += " dropped " + std::to_string(info.ignored_properties.size()) + " non-3DGS vertex properties (" +
+           join(info.ignored_properties) + ")";
+  if (!info.skipped_elements.empty())
+    msg += std::string(info.ignored_properties.empty() ? "" : ";") + " skipped elements " + join(info.skipped_elements);
+  log::info(msg);
+}
+
+Result<SplatScene> read_3dgs(const std::string& file, const ply::Header& h, ply::DataReader& reader,
+                             PlyReadInfo* info) {
+  const int vi = h.find("vertex");
+  const ply::Element& vertex = h.elements[size_t(vi)];
+  auto degree = check_3dgs_schema(file, vertex);
+  if (!degree) return degree.error();
+  SplatScene scene;
+  scene.resize(size_t(vertex.count), *degree);  // the count is bounded by the file size in parse_header
+  const PropertyMap map = map_3dgs_properties(vertex, scene);
+  PlyReadInfo read_info = describe_3dgs_read(h, vi, map);
+  // Elements before the vertices are skipped; those after are never reached.
+  for (int e = 0; e < vi; ++e)
+    if (Status s = reader.skip_element(h.elements[size_t(e)]); !s) return s.error();
+  if (Status s = read_3dgs_rows(file, h.encoding, vertex, map.targets, reader, scene); !s) return s.error();
+  log_dropped(file, read_info);
   if (info) *info = std::move(read_info);
   return scene;
 }

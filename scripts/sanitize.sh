@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Builds and runs the tests under sanitizers, each kind in its own build folder:
+#   scripts/sanitize.sh asan   # every test with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)
+#   scripts/sanitize.sh tsan   # the threaded tests (core: parallel_for, TrainingJob, ...) with ThreadSanitizer (build-tsan)
+# Extra arguments go to ctest (e.g. -R Ply). Any report fails the test it happens in. The only
+# suppressions are for code outside cinesplat (Mesa/llvmpipe, LLVM); see scripts/sanitizers/*.supp.
+# These builds keep assert() on (-UNDEBUG) and, for asan, libstdc++'s bounds checks.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+kind="${1:?usage: scripts/sanitize.sh asan|tsan [ctest arguments]}"
+shift
+supp="$root/scripts/sanitizers"
+# -O1: the instrumented build compiles in about half the time of -O3 and still runs the suite fast.
+common="-DCINE_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMAKE_C_FLAGS_RELEASE=-O1"
+case "$kind" in
+  asan)
+    export CINE_BUILD_DIR=build-asan
+    export CINE_CMAKE_ARGS="-DCINE_SANITIZE=address,undefined $common"
+    export CINE_TARGETS=""
+    ctest_filter=()
+    ;;
+  tsan)
+    export CINE_BUILD_DIR=build-tsan
+    export CINE_CMAKE_ARGS="-DCINE_SANITIZE=thread $common"
+    export CINE_TARGETS="cine_core_tests"
+    ctest_filter=(-L core)
+    ;;
+  *) echo "sanitize: unknown kind '$kind' (expected asan or tsan)" >&2; exit 2 ;;
+esac
+export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:abort_on_error=0"
+export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
+scripts/setup.sh
+cd "$CINE_BUILD_DIR"
+rm -rf test-tmp
+ctest --output-on-failure --parallel "$(nproc)" --timeout 1200 "${ctest_filter[@]}" "$@"

@@ -1,0 +1,88 @@
+#include "fuzz_targets.h"
+
+#include <string_view>
+
+#include "cine/dataset/colmap.h"
+#include "cine/dataset/dataset.h"
+#include "cine/image.h"
+#include "cine/io/dot_splat.h"
+#include "cine/io/ply.h"
+#include "cine/project/project.h"
+#include "fuzz_input.h"
+
+namespace cine::fuzz {
+namespace {
+
+std::string_view bytes(const uint8_t* data, size_t size) { return {reinterpret_cast<const char*>(data), size}; }
+
+// Writes a COLMAP model's three files from one input and reads the model.
+int colmap(const uint8_t* data, size_t size, const std::string& ext) {
+  const auto parts = split(data, size, 3);
+  write_file("cameras" + ext, parts[0]);
+  write_file("images" + ext, parts[1]);
+  write_file("points3D" + ext, parts[2]);
+  auto model = read_colmap_model(scratch());
+  if (model)
+    for (const ColmapImage& im : model->images)
+      if (im.points2d.size() != im.point3d_ids.size()) __builtin_trap();
+  return 0;
+}
+
+}  // namespace
+
+int ply(const uint8_t* data, size_t size) {
+  PlyReadInfo info;
+  auto scene = read_splat_ply(write_file("in.ply", bytes(data, size)), &info);
+  if (scene && !scene->consistent()) __builtin_trap();  // a scene that is read must be whole
+  return 0;
+}
+
+int splat(const uint8_t* data, size_t size) {
+  auto scene = read_dot_splat(write_file("in.splat", bytes(data, size)));
+  if (scene && !scene->consistent()) __builtin_trap();
+  return 0;
+}
+
+int colmap_bin(const uint8_t* data, size_t size) {
+  // The text files of an earlier run would be read if cameras.bin were absent; it never is here.
+  return colmap(data, size, ".bin");
+}
+
+int colmap_txt(const uint8_t* data, size_t size) {
+  std::error_code ec;
+  std::filesystem::remove(scratch() / "cameras.bin", ec);  // else the binary model is read
+  return colmap(data, size, ".txt");
+}
+
+int transforms(const uint8_t* data, size_t size) {
+  // The images it names are absent (or are other scratch files), so frames end as missing images
+  // after their poses are read.
+  const auto path = write_file("transforms.json", bytes(data, size));
+  (void)load_dataset(path);
+  (void)transforms_frame_camera(path, 0);
+  return 0;
+}
+
+int project(const uint8_t* data, size_t size) {
+  auto p = read_project(write_file("in.cine.json", bytes(data, size)));
+  if (!p) return 0;
+  const auto again = scratch() / "again.cine.json";  // what we write we must read back
+  if (!write_project(again, *p)) __builtin_trap();
+  if (!read_project(again)) __builtin_trap();
+  return 0;
+}
+
+int image(const uint8_t* data, size_t size) {
+  auto im = read_image(write_file("in.img", bytes(data, size)));
+  if (im && im->pixels.size() != size_t(im->width) * size_t(im->height) * size_t(im->channels)) __builtin_trap();
+  return 0;
+}
+
+const std::vector<NamedTarget>& targets() {
+  static const std::vector<NamedTarget> all = {
+      {"ply", ply},         {"splat", splat},     {"colmap_bin", colmap_bin}, {"colmap_txt", colmap_txt},
+      {"transforms", transforms}, {"project", project}, {"image", image}};
+  return all;
+}
+
+}  // namespace cine::fuzz

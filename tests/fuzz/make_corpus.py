@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""Regenerates the fuzzers' seed corpora in tests/fuzz/corpus/<target>/ (small files, committed):
+hand-made files covering each format's variants, and the heads of the real files in ../shared/data
+(cut to a few rows and their headers fixed) when it is there. Run from anywhere:
+    python3 tests/fuzz/make_corpus.py"""
+import json
+import os
+import shutil
+import struct
+import zlib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data")
+SEP = b"\n~~CINEFUZZ~~\n"  # fuzz_input.h: kSeparator
+PROPS = ["x", "y", "z", "f_dc_0", "f_dc_1", "f_dc_2", "opacity", "scale_0", "scale_1", "scale_2",
+         "rot_0", "rot_1", "rot_2", "rot_3"]
+
+
+def write(target, name, data):
+    d = os.path.join(HERE, "corpus", target)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(data if isinstance(data, bytes) else data.encode())
+
+
+def row(i, rest=0):
+    return [0.1 * i, 0.2, -0.3, 0.5, 0.1, -0.2] + [0.01 * k for k in range(rest)] + \
+           [1.5, -3.0, -2.5, -2.0, 0.9, 0.1, 0.2, 0.3]
+
+
+def ply(fmt, n, rest=0, extra_props="", extra_elements=""):
+    props = PROPS[:6] + [f"f_rest_{k}" for k in range(rest)] + PROPS[6:]
+    head = f"ply\nformat {fmt} 1.0\ncomment seed\n{extra_elements}element vertex {n}\n"
+    head += "".join(f"property float {p}\n" for p in props) + extra_props + "end_header\n"
+    rows = [row(i, rest) for i in range(n)]
+    if fmt == "ascii":
+        body = "".join(" ".join(repr(v) for v in r) + "\n" for r in rows).encode()
+    else:
+        e = "<" if fmt == "binary_little_endian" else ">"
+        body = b"".join(struct.pack(e + f"{len(r)}f", *r) for r in rows)
+    return head.encode() + body
+
+
+def ply_seeds():
+    for fmt in ("ascii", "binary_little_endian", "binary_big_endian"):
+        write("ply", f"{fmt}_sh0.ply", ply(fmt, 3))
+        write("ply", f"{fmt}_sh1.ply", ply(fmt, 2, rest=9))
+    write("ply", "sh3.ply", ply("binary_little_endian", 1, rest=45))
+    # A face element (a list) before the vertices, and vertex properties that are not 3DGS ones.
+    head = "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nelement vertex 2\n"
+    head += "".join(f"property float {p}\n" for p in PROPS) + "property float nx\nproperty uchar red\nend_header\n"
+    body = "3 0 1 2\n" + "".join(" ".join(repr(v) for v in row(i)) + " 0.0 7\n" for i in range(2))
+    write("ply", "normals_and_face.ply", head + body)
+    write("ply", "doubles_ints.ply",
+          b"ply\nformat binary_little_endian 1.0\nelement vertex 1\n" +
+          b"".join(f"property {'double' if i < 3 else 'float'} {p}\n".encode() for i, p in enumerate(PROPS)) +
+          b"property short extra\nend_header\n" + struct.pack("<3d11fh", *row(0), 7))
+    # Compressed (PlayCanvas/SuperSplat): one chunk, 3 splats, with and without an sh element.
+    chunk_props = ["min_x", "min_y", "min_z", "max_x", "max_y", "max_z", "min_scale_x", "min_scale_y",
+                   "min_scale_z", "max_scale_x", "max_scale_y", "max_scale_z", "min_r", "min_g", "min_b",
+                   "max_r", "max_g", "max_b"]
+    for sh in (False, True):
+        head = "ply\nformat binary_little_endian 1.0\nelement chunk 1\n"
+        head += "".join(f"property float {p}\n" for p in chunk_props)
+        head += "element vertex 3\n" + "".join(f"property uint packed_{p}\n" for p in ("position", "rotation", "scale", "color"))
+        if sh:
+            head += "element sh 3\n" + "".join(f"property uchar f_rest_{k}\n" for k in range(9))
+        head += "end_header\n"
+        body = struct.pack("<18f", -1, -1, -1, 1, 1, 1, -5, -5, -5, -1, -1, -1, 0, 0, 0, 1, 1, 1)
+        for i in range(3):
+            body += struct.pack("<4I", 0x12345678 * (i + 1) & 0xFFFFFFFF, 0x40000000 | (0x2AA << 10) | i,
+                                0x55555555, 0xFF8040C0 - i)
+        if sh:
+            body += bytes(range(27))
+        write("ply", f"compressed{'_sh1' if sh else ''}.ply", head.encode() + body)
+    real = os.path.join(SHARED, "ply", "guitar.compressed.ply")
+    if os.path.exists(real):  # its header, one chunk and the first 300 splats (two chunks' worth)
+        d = open(real, "rb").read()
+        end = d.index(b"end_header\n") + 11
+        head = d[:end].decode().replace("element chunk 355", "element chunk 2").replace("element vertex 90854", "element vertex 300")
+        body = d[end:end + 2 * 72] + d[end + 355 * 72:end + 355 * 72 + 300 * 16]
+        write("ply", "guitar_head.compressed.ply", head.encode() + body)
+    real = os.path.join(SHARED, "ply", "train-1000.ply")
+    if os.path.exists(real):
+        d = open(real, "rb").read()
+        end = d.index(b"end_header\n") + 11
+        head = d[:end].decode()
+        n = int(head.split("element vertex ")[1].split("\n")[0])
+        rec = (len(d) - end) // n
+        write("ply", "train_head.ply", head.replace(f"element vertex {n}", "element vertex 2").encode() + d[end:end + 2 * rec])
+
+
+def splat_seeds():
+    def rec(i):
+        return struct.pack("<6f", 0.1 * i, 0.2, 0.3, 0.05, 0.06, 0.07) + bytes([200, 100, 50, 255, 255, 128, 128, 128])
+    write("splat", "three.splat", rec(0) + rec(1) + rec(2))
+    write("splat", "one.splat", rec(5))
+    write("splat", "empty.splat", b"")
+
+
+def colmap_bin_seeds():
+    cams = struct.pack("<Q", 2)
+    cams += struct.pack("<IiQQ", 1, 1, 64, 48) + struct.pack("<4d", 50, 52, 32, 24)   # PINHOLE
+    cams += struct.pack("<IiQQ", 2, 0, 32, 32) + struct.pack("<3d", 30, 16, 16)       # SIMPLE_PINHOLE
+    ims = struct.pack("<Q", 2)
+    for i in (1, 2):
+        ims += struct.pack("<I4d3dI", i, 1, 0, 0, 0, 0.1 * i, 0, 2, i) + f"img{i}.png".encode() + b"\0"
+        ims += struct.pack("<Q", 2) + struct.pack("<ddq", 10, 12, 1) + struct.pack("<ddq", 20, 22, -1)
+    pts = struct.pack("<Q", 1) + struct.pack("<Q3d3Bd", 1, 0.1, 0.2, 1.5, 200, 100, 50, 0.7)
+    pts += struct.pack("<Q", 2) + struct.pack("<II", 1, 0) + struct.pack("<II", 2, 0)
+    write("colmap_bin", "two_views", cams + SEP + ims + SEP + pts)
+    sparse = os.path.join(SHARED, "colmap", "house23", "sparse", "0")
+    if os.path.isdir(sparse):  # the real cameras.bin, with the heads of images.bin / points3D.bin
+        c = open(os.path.join(sparse, "cameras.bin"), "rb").read()
+        write("colmap_bin", "house23_cameras", c + SEP + struct.pack("<Q", 0) + SEP + struct.pack("<Q", 0))
+
+
+def colmap_txt_seeds():
+    cams = "# Camera list\n1 PINHOLE 64 48 50 52 32 24\n2 SIMPLE_PINHOLE 32 32 30 16 16\n3 SIMPLE_RADIAL 32 32 30 16 16 0\n"
+    ims = "# Image list\n1 1 0 0 0 0.1 0 2 1 img1.png\n10 12 1 20 22 -1\n2 0.7071 0 0.7071 0 0 0 2 2 img2.png\n\n"
+    pts = "# 3D points\n1 0.1 0.2 1.5 200 100 50 0.7 1 0 2 0\n"
+    write("colmap_txt", "two_views", (cams + SEP.decode() + ims + SEP.decode() + pts).encode())
+
+
+def transforms_seeds():
+    m = [[1, 0, 0, 0.1], [0, 1, 0, 0.2], [0, 0, 1, 4], [0, 0, 0, 1]]
+    write("transforms", "nerf_synthetic.json", json.dumps(
+        {"camera_angle_x": 0.69, "frames": [{"file_path": "./train/r_0", "rotation": 0.01, "transform_matrix": m},
+                                            {"file_path": "./train/r_1", "transform_matrix": m}]}, indent=1))
+    write("transforms", "instant_ngp.json", json.dumps(
+        {"fl_x": 100, "fl_y": 101, "cx": 32, "cy": 24, "w": 64, "h": 48, "aabb_scale": 4,
+         "frames": [{"file_path": "images/a.png", "transform_matrix": m, "w": 64, "h": 48}]}, indent=1))
+    write("transforms", "angle_y.json", json.dumps(
+        {"camera_angle_x": 0.7, "camera_angle_y": 0.5, "frames": [{"file_path": "in.img", "transform_matrix": m}]}))
+    real = os.path.join(SHARED, "nerf_synthetic", "lego", "transforms_train.json")
+    if os.path.exists(real):
+        j = json.load(open(real))
+        j["frames"] = j["frames"][:2]
+        write("transforms", "lego_head.json", json.dumps(j, indent=1))
+
+
+def project_seeds():
+    src = os.path.join(ROOT, "assets", "plant.cine.json")
+    write("project", "plant.cine.json", open(src, "rb").read())
+    write("project", "minimal.cine.json", '{"format": "cinesplat-project", "version": 1, "scene": "s.ply"}\n')
+    p = json.load(open(src))
+    p["fields"] += [{"type": "spiral"}, {"type": "oscillation"}, {"type": "noise"}]
+    p["posing"] = {"mode": "skinned", "sigma_voxels": 0.25}
+    p["camera"] = {"mode": "manual", "eye": [1, 2, 3], "target": [0, 0, 0], "up": [0, 0, 1], "fov_y_deg": 30}
+    write("project", "variants.cine.json", json.dumps(p, indent=1))
+
+
+def png(w, h, channels, bits, rows):
+    colour = {1: 0, 2: 4, 3: 2, 4: 6}[channels]
+    raw = b"".join(b"\0" + r for r in rows)
+    def chunk(t, d):
+        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xFFFFFFFF)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, bits, colour, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def image_seeds():
+    for c in (1, 2, 3, 4):
+        write("image", f"rgba{c}_8bit.png", png(3, 2, c, 8, [bytes((17 * k) % 256 for k in range(3 * c))] * 2))
+    write("image", "rgb_16bit.png", png(2, 2, 3, 16, [bytes(range(12))] * 2))
+    golden = os.path.join(ROOT, "tests", "data", "golden")
+    for name in sorted(os.listdir(golden)) if os.path.isdir(golden) else []:
+        p = os.path.join(golden, name)
+        if name.endswith(".png") and os.path.getsize(p) < 8192:
+            write("image", "golden_" + name, open(p, "rb").read())
+    imgs = os.path.join(SHARED, "colmap", "house23", "images")
+    if os.path.isdir(imgs):  # a real JPEG's headers (decoding stops early, the markers are real)
+        first = sorted(os.listdir(imgs))[0]
+        write("image", "house23_head.jpg", open(os.path.join(imgs, first), "rb").read()[:4096])
+
+
+def main():
+    shutil.rmtree(os.path.join(HERE, "corpus"), ignore_errors=True)
+    ply_seeds()
+    splat_seeds()
+    colmap_bin_seeds()
+    colmap_txt_seeds()
+    transforms_seeds()
+    project_seeds()
+    image_seeds()
+
+
+if __name__ == "__main__":
+    main()
