@@ -31,12 +31,6 @@ const char* loop_mode_name(LoopMode m) {
   return "?";
 }
 
-Status check_loop_params(const LoopParams& p) {
-  if (p.frames < 2 || p.frames > 100000) return fail("loop frames: expected an integer in [2, 100000], found ", p.frames);
-  if (!(p.fps > 0 && p.fps <= 1000)) return fail("loop fps: expected a number in (0, 1000], found ", p.fps);
-  return ok_status();
-}
-
 std::vector<ClusterPose> poses_of_state(const PhysicsModel& m, const SimState& s) {
   const size_t K = m.cluster_count();
   std::vector<ClusterPose> out(K);
@@ -64,7 +58,8 @@ std::vector<ClusterPose> blend_poses(const PhysicsModel& m, const SimState& f, c
   return out;
 }
 
-Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& loop, const Progress& progress) {
+Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& loop, const Progress& progress,
+                                     const std::atomic<bool>* cancel) {
   if (auto st = check_loop_params(loop); !st) return st.error();
   const int T = loop.frames;
   LoopTrajectory out;
@@ -85,8 +80,8 @@ Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& lo
   RunResult fwd, bwd;
   parallel_for(size_t(runs), 1, [&](size_t b, size_t e) {
     for (size_t r = b; r < e; ++r) {
-      if (r == 0) fwd = run_frames(m, rest, sim_frames, {}, prog);
-      else bwd = run_frames(m, rest, T, reversed);
+      if (r == 0) fwd = run_frames(m, rest, sim_frames, {}, prog, cancel);
+      else bwd = run_frames(m, rest, T, reversed, {}, cancel);
     }
   });
   if (!fwd.ok) return fail("forward run: ", fwd.message);
