@@ -7,6 +7,7 @@
 
 #include "cine/app/arg_parse.h"
 #include "cine/gpu/export_loop.h"
+#include "cine/project/output_path.h"
 #include "cinemagraph_run.h"
 #include "command.h"
 #include "interrupt.h"
@@ -65,9 +66,13 @@ void run_animate(const AnimateArgs& args) {
   if (!choice) return report_error(choice.message());
   auto run = cine::cli::run_project_verbose(args.project, args.frames);
   if (!run) return report_error(run.message());
-#include "cine/app/arg_parse.h"
-#include "cine/gpu/export_loop.h"
-#include "cinemagraph_run.h"
+  cine::gpu::ExportRequest request = cine::gpu::export_request(*run);
+  // --out is the user's own choice; the project's export path must stay inside the project's folder.
+  if (args.out.empty()) {
+    auto from_project = cine::project_output_path(run->project_path, run->project.export_settings.path);
+    if (!from_project) return report_error(from_project.message());
+  }
+  if (auto st = apply_overrides(args, request); !st) return report_error(st.message());
 
   const cine::cli::SigintScope sigint;
   cine::cli::ProgressLine progress("render + encode");
