@@ -51,14 +51,27 @@ struct UnionFind {
   }
 };
 
-// Splits every cluster into its 26-connected pieces on a grid of width h, then merges pieces
-// smaller than min_size into the adjacent piece they touch most (same anchor flag).
-std::vector<int> enforce_connectivity(const SplatScene& scene, const std::vector<int>& label,
-                                      const std::vector<uint8_t>& flag, double h, int min_size) {
+// The Gaussians sorted by (label, cell of the connectivity grid, index), and the runs of one
+// (label, cell) in that order, grouped by label.
+struct LabelCells {
+  struct Item { int label; uint64_t key; uint32_t index; };
+  struct Cell { int label; uint64_t key; uint32_t begin, end; };  // items [begin, end)
+  std::vector<Item> items;
+  std::vector<Cell> cells;
+  std::vector<uint32_t> label_cells_start;  // cells of the g-th label present: [start[g], start[g + 1])
+};
+
+// Key of the cell (dx, dy, dz) away: pack_key is linear in each coordinate.
+uint64_t neighbour_key(uint64_t key, int dx, int dy, int dz) {
+  return key + (uint64_t(int64_t(dx)) << 42) + (uint64_t(int64_t(dy)) << 21) + uint64_t(int64_t(dz));
+}
+
+LabelCells label_cells(const SplatScene& scene, const std::vector<int>& label, double h) {
   const size_t n = scene.size();
   const Eigen::Vector3f lo = scene.bounds().min;
-  struct Item { int label; uint64_t key; uint32_t index; };
-  std::vector<Item> items(n);
+  LabelCells lc;
+  auto& items = lc.items;
+  items.resize(n);
   parallel_for(n, 16384, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
       const float* p = &scene.positions[3 * i];
@@ -68,33 +81,33 @@ std::vector<int> enforce_connectivity(const SplatScene& scene, const std::vector
                   uint32_t(i)};
     }
   });
-  std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+  std::sort(items.begin(), items.end(), [](const LabelCells::Item& a, const LabelCells::Item& b) {
     return a.label != b.label ? a.label < b.label : a.key != b.key ? a.key < b.key : a.index < b.index;
   });
-  // Unique (label, key) cells.
-  struct Cell { int label; uint64_t key; uint32_t begin, end; };
-  std::vector<Cell> cells;
   for (uint32_t i = 0; i < n;) {
     uint32_t j = i;
     while (j < n && items[j].label == items[i].label && items[j].key == items[i].key) ++j;
-    cells.push_back({items[i].label, items[i].key, i, j});
+    lc.cells.push_back({items[i].label, items[i].key, i, j});
     i = j;
   }
-  // Cell ranges per label.
-  std::vector<uint32_t> label_cells_start;
-  for (uint32_t c = 0; c < cells.size(); ++c)
-    if (c == 0 || cells[c].label != cells[c - 1].label) label_cells_start.push_back(c);
-  label_cells_start.push_back(uint32_t(cells.size()));
-  const size_t groups = label_cells_start.size() - 1;
+  for (uint32_t c = 0; c < lc.cells.size(); ++c)
+    if (c == 0 || lc.cells[c].label != lc.cells[c - 1].label) lc.label_cells_start.push_back(c);
+  lc.label_cells_start.push_back(uint32_t(lc.cells.size()));
+  return lc;
+}
 
-  // Connected components of cells within each label (cells of one label sorted by key).
+// The 26-connected components of each label's cells: the piece of every cell, pieces numbered in
+// cell order. Labels are independent (each unites within its own cell range), so they run in parallel.
+std::vector<int> connected_pieces(const LabelCells& lc, int& pieces) {
+  const auto& cells = lc.cells;
+  const size_t groups = lc.label_cells_start.size() - 1;
   UnionFind uf(cells.size());
   parallel_for(groups, 16, [&](size_t gb, size_t ge) {
     for (size_t g = gb; g < ge; ++g) {
-      const uint32_t cb = label_cells_start[g], ce = label_cells_start[g + 1];
+      const uint32_t cb = lc.label_cells_start[g], ce = lc.label_cells_start[g + 1];
       auto find_cell = [&](uint64_t key) -> int {
         auto it = std::lower_bound(cells.begin() + cb, cells.begin() + ce, key,
-                                   [](const Cell& c, uint64_t k) { return c.key < k; });
+                                   [](const LabelCells::Cell& c, uint64_t k) { return c.key < k; });
         return (it != cells.begin() + ce && it->key == key) ? int(it - cells.begin()) : -1;
       };
       for (uint32_t c = cb; c < ce; ++c) {
@@ -102,9 +115,7 @@ std::vector<int> enforce_connectivity(const SplatScene& scene, const std::vector
           for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
               if (dx == 0 && dy == 0 && dz == 0) continue;
-              // key offset: pack_key is linear in each coordinate
-              const uint64_t k = cells[c].key + (uint64_t(int64_t(dx)) << 42) + (uint64_t(int64_t(dy)) << 21) + uint64_t(int64_t(dz));
-              const int other = find_cell(k);
+              const int other = find_cell(neighbour_key(cells[c].key, dx, dy, dz));
               // unite within the group only (indices lie in [cb, ce)): roots stay in the group
               if (other >= 0) {
                 int a = int(c), b = other;
@@ -116,22 +127,30 @@ std::vector<int> enforce_connectivity(const SplatScene& scene, const std::vector
       }
     }
   });
-  // Pieces: one per component root, numbered in cell order.
   std::vector<int> piece_of_cell(cells.size());
   std::vector<int> piece_id(cells.size(), -1);
-  int pieces = 0;
+  pieces = 0;
   for (size_t c = 0; c < cells.size(); ++c) {
     const int r = uf.find(int(c));
     if (piece_id[r] < 0) piece_id[r] = pieces++;
     piece_of_cell[c] = piece_id[r];
   }
+  return piece_of_cell;
+}
+
+// Merges every piece smaller than min_size (smallest first) into the adjacent piece of the same
+// anchor flag that it touches with the most cells (ties: the lower root); isolated pieces stay.
+// Returns the merge forest over pieces: find(p) is the piece p ends up in.
+UnionFind merge_small_pieces(const LabelCells& lc, const std::vector<int>& piece_of_cell, int pieces,
+                             const std::vector<uint8_t>& flag, int min_size) {
+  const auto& cells = lc.cells;
   std::vector<int64_t> piece_size(pieces, 0);
   std::vector<uint8_t> piece_flag(pieces, 0);
   std::vector<std::vector<uint32_t>> piece_cells(pieces);
   for (size_t c = 0; c < cells.size(); ++c) {
     const int p = piece_of_cell[c];
     piece_size[p] += cells[c].end - cells[c].begin;
-    piece_flag[p] = flag[items[cells[c].begin].index];
+    piece_flag[p] = flag[lc.items[cells[c].begin].index];
     piece_cells[p].push_back(uint32_t(c));
   }
   // Global table key -> pieces, for adjacency between different labels.
@@ -156,7 +175,7 @@ std::vector<int> enforce_connectivity(const SplatScene& scene, const std::vector
         for (int dz = -1; dz <= 1; ++dz)
           for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
-              const uint64_t k = cells[c].key + (uint64_t(int64_t(dx)) << 42) + (uint64_t(int64_t(dy)) << 21) + uint64_t(int64_t(dz));
+              const uint64_t k = neighbour_key(cells[c].key, dx, dy, dz);
               auto range = std::equal_range(table.begin(), table.end(), std::make_pair(k, std::numeric_limits<int>::min()),
                                             [](const auto& a, const auto& b) { return a.first < b.first; });
               for (auto it = range.first; it != range.second; ++it) {
@@ -179,17 +198,28 @@ std::vector<int> enforce_connectivity(const SplatScene& scene, const std::vector
     root_members[old_root].clear();
     piece_flag[new_root] = piece_flag[old_root];
   }
-  // Compact labels in piece order.
+  return merged;
+}
+
+// Splits every cluster into its 26-connected pieces on a grid of width h, then merges pieces
+// smaller than min_size into the adjacent piece they touch most (same anchor flag). Labels are
+// compacted in piece order.
+std::vector<int> enforce_connectivity(const SplatScene& scene, const std::vector<int>& label,
+                                      const std::vector<uint8_t>& flag, double h, int min_size) {
+  const LabelCells lc = label_cells(scene, label, h);
+  int pieces = 0;
+  const std::vector<int> piece_of_cell = connected_pieces(lc, pieces);
+  UnionFind merged = merge_small_pieces(lc, piece_of_cell, pieces, flag, min_size);
   std::vector<int> compact(pieces, -1);
   int count = 0;
   for (int p = 0; p < pieces; ++p) {
     const int r = merged.find(p);
     if (compact[r] < 0) compact[r] = count++;
   }
-  std::vector<int> out(n);
-  for (size_t c = 0; c < cells.size(); ++c) {
+  std::vector<int> out(scene.size());
+  for (size_t c = 0; c < lc.cells.size(); ++c) {
     const int l = compact[merged.find(piece_of_cell[c])];
-    for (uint32_t j = cells[c].begin; j < cells[c].end; ++j) out[items[j].index] = l;
+    for (uint32_t j = lc.cells[c].begin; j < lc.cells[c].end; ++j) out[lc.items[j].index] = l;
   }
   return out;
 }
@@ -223,13 +253,12 @@ Clustering singleton_clustering(size_t n) {
   return c;
 }
 
-Result<Clustering> cluster_gaussians(const SplatScene& scene, const ClusterParams& params,
-                                     const std::vector<uint8_t>* anchored) {
+namespace {
+
+// The seed grid over the scene's bounds: cell params.voxel_size, or bounds diagonal / 20 when it
+// is 0. Fails when the grid would hold more than max(1e6, 4 n) cells.
+Result<Grid> seed_grid(const SplatScene& scene, const ClusterParams& params) {
   const size_t n = scene.size();
-  if (auto st = check_cluster_params(params); !st) return st.error();
-  if (anchored && anchored->size() != n) return fail("anchor mask: expected ", n, " entries, found ", anchored->size());
-  Clustering out;
-  if (n == 0) { build_members(out); return out; }
   const Aabb box = scene.bounds();
   const Eigen::Vector3d size = box.size().cast<double>();
   double s = params.voxel_size;
@@ -247,22 +276,23 @@ Result<Clustering> cluster_gaussians(const SplatScene& scene, const ClusterParam
   grid.nx = int(std::floor(size.x() / s)) + 1;
   grid.ny = int(std::floor(size.y() / s)) + 1;
   grid.nz = int(std::floor(size.z() / s)) + 1;
-  out.voxel_size = s;
-  out.connect_cell_size = params.connect_cell * s;
+  return grid;
+}
 
-  std::vector<uint8_t> flag(n, 0);
-  if (anchored) for (size_t i = 0; i < n; ++i) flag[i] = (*anchored)[i] ? 1 : 0;
-  std::vector<float> color(3 * n);
-  std::vector<uint32_t> cell_of(n);
-  parallel_for(n, 16384, [&](size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) {
-      const Eigen::Vector3f c = base_color(scene, i);
-      for (int a = 0; a < 3; ++a) color[3 * i + a] = c[a];
-      cell_of[i] = uint32_t(grid.index(grid.coord(&scene.positions[3 * i])));
-    }
-  });
+// Cluster centres (position, colour, anchor flag) of the assignment rounds; dead ones lost every member.
+struct Centres {
+  std::vector<float> pos, col;  // (k x 3)
+  std::vector<uint8_t> flag;    // (k)
+  std::vector<uint8_t> alive;   // (k)
+  int count() const { return int(flag.size()); }
+};
 
-  // Seeds: per (voxel, anchor flag), the Gaussian nearest the voxel centre (ties: lowest index).
+// One centre per (voxel, anchor flag) that holds a Gaussian: the Gaussian nearest the voxel centre
+// (ties: lowest index). Writes each Gaussian's initial label (the seed of its voxel and flag).
+Centres seed_centres(const SplatScene& scene, const Grid& grid, const std::vector<uint8_t>& flag,
+                     const std::vector<float>& color, const std::vector<uint32_t>& cell_of, std::vector<int>& label) {
+  const size_t n = scene.size();
+  const double s = grid.cell;
   const size_t slots = 2 * grid.cells();
   std::vector<float> best_d(slots, std::numeric_limits<float>::infinity());
   std::vector<int> best_i(slots, -1);
@@ -277,90 +307,133 @@ Result<Clustering> cluster_gaussians(const SplatScene& scene, const ClusterParam
     if (d < best_d[slot]) best_d[slot] = d, best_i[slot] = int(i);
   }
   std::vector<int> seed_of_slot(slots, -1);
-  std::vector<float> centre_pos, centre_col;
-  std::vector<uint8_t> centre_flag;
+  Centres centres;
   int k = 0;
   for (size_t slot = 0; slot < slots; ++slot) {
     if (best_i[slot] < 0) continue;
     const size_t i = size_t(best_i[slot]);
-    for (int a = 0; a < 3; ++a) centre_pos.push_back(scene.positions[3 * i + a]), centre_col.push_back(color[3 * i + a]);
-    centre_flag.push_back(flag[i]);
+    for (int a = 0; a < 3; ++a) centres.pos.push_back(scene.positions[3 * i + a]), centres.col.push_back(color[3 * i + a]);
+    centres.flag.push_back(flag[i]);
     seed_of_slot[slot] = k++;
   }
-  std::vector<int> label(n);
+  centres.alive.assign(k, 1);
+  label.resize(n);
   for (size_t i = 0; i < n; ++i) label[i] = seed_of_slot[2 * size_t(cell_of[i]) + flag[i]];
-  best_d = {};
-  best_i = {};
+  return centres;
+}
 
-  const double inv_s2 = 1.0 / (s * s), w2 = params.color_weight * params.color_weight;
-  std::vector<uint8_t> alive(k, 1);
-  std::vector<uint32_t> grid_start(grid.cells() + 1), grid_ids;
-  for (int it = 0; it < params.iterations; ++it) {
-    // Centre grid (CSR by cell), ids ascending within a cell.
-    std::fill(grid_start.begin(), grid_start.end(), 0);
-    std::vector<uint32_t> centre_cell(k);
-    for (int c = 0; c < k; ++c) {
-      if (!alive[c]) continue;
-      centre_cell[c] = uint32_t(grid.index(grid.coord(&centre_pos[3 * c])));
-      ++grid_start[centre_cell[c] + 1];
-    }
-    for (size_t c = 0; c < grid.cells(); ++c) grid_start[c + 1] += grid_start[c];
-    grid_ids.resize(grid_start.back());
-    {
-      std::vector<uint32_t> fill(grid_start.begin(), grid_start.end() - 1);
-      for (int c = 0; c < k; ++c)
-        if (alive[c]) grid_ids[fill[centre_cell[c]]++] = uint32_t(c);
-    }
-    // Assignment: each Gaussian looks at the centres in its 27 neighbouring voxels.
-    parallel_for(n, 4096, [&](size_t b, size_t e) {
-      for (size_t i = b; i < e; ++i) {
-        const float* p = &scene.positions[3 * i];
-        const float* col = &color[3 * i];
-        const Eigen::Vector3i c = grid.coord(p);
-        double best = std::numeric_limits<double>::infinity();
-        int best_c = label[i];
-        for (int dz = -1; dz <= 1; ++dz) {
-          const int z = c.z() + dz;
-          if (z < 0 || z >= grid.nz) continue;
-          for (int dy = -1; dy <= 1; ++dy) {
-            const int y = c.y() + dy;
-            if (y < 0 || y >= grid.ny) continue;
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int x = c.x() + dx;
-              if (x < 0 || x >= grid.nx) continue;
-              const size_t cell = (size_t(z) * grid.ny + y) * grid.nx + x;
-              for (uint32_t j = grid_start[cell]; j < grid_start[cell + 1]; ++j) {
-                const uint32_t cc = grid_ids[j];
-                if (centre_flag[cc] != flag[i]) continue;
-                const float* q = &centre_pos[3 * cc];
-                const float* qc = &centre_col[3 * cc];
-                double ds = 0, dc = 0;
-                for (int a = 0; a < 3; ++a) {
-                  ds += double(p[a] - q[a]) * double(p[a] - q[a]);
-                  dc += double(col[a] - qc[a]) * double(col[a] - qc[a]);
-                }
-                const double d = ds * inv_s2 + w2 * dc;
-                if (d < best || (d == best && int(cc) < best_c)) best = d, best_c = int(cc);
+// Assignment: each Gaussian moves to the live centre of its own anchor flag, among those in its 27
+// neighbouring voxels, with the least D^2 = |dp|^2 / s^2 + color_weight^2 |dc|^2 (ties: lowest id;
+// none in reach: it keeps its label).
+void assign_to_centres(const SplatScene& scene, const Grid& grid, const std::vector<float>& color,
+                       const std::vector<uint8_t>& flag, const Centres& centres, double color_weight,
+                       std::vector<int>& label) {
+  const size_t n = scene.size();
+  const int k = centres.count();
+  const double s = grid.cell;
+  const double inv_s2 = 1.0 / (s * s), w2 = color_weight * color_weight;
+  // Centre grid (CSR by cell), ids ascending within a cell.
+  std::vector<uint32_t> grid_start(grid.cells() + 1, 0), grid_ids;
+  std::vector<uint32_t> centre_cell(k);
+  for (int c = 0; c < k; ++c) {
+    if (!centres.alive[c]) continue;
+    centre_cell[c] = uint32_t(grid.index(grid.coord(&centres.pos[3 * c])));
+    ++grid_start[centre_cell[c] + 1];
+  }
+  for (size_t c = 0; c < grid.cells(); ++c) grid_start[c + 1] += grid_start[c];
+  grid_ids.resize(grid_start.back());
+  {
+    std::vector<uint32_t> fill(grid_start.begin(), grid_start.end() - 1);
+    for (int c = 0; c < k; ++c)
+      if (centres.alive[c]) grid_ids[fill[centre_cell[c]]++] = uint32_t(c);
+  }
+  parallel_for(n, 4096, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const float* p = &scene.positions[3 * i];
+      const float* col = &color[3 * i];
+      const Eigen::Vector3i c = grid.coord(p);
+      double best = std::numeric_limits<double>::infinity();
+      int best_c = label[i];
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z = c.z() + dz;
+        if (z < 0 || z >= grid.nz) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y = c.y() + dy;
+          if (y < 0 || y >= grid.ny) continue;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = c.x() + dx;
+            if (x < 0 || x >= grid.nx) continue;
+            const size_t cell = (size_t(z) * grid.ny + y) * grid.nx + x;
+            for (uint32_t j = grid_start[cell]; j < grid_start[cell + 1]; ++j) {
+              const uint32_t cc = grid_ids[j];
+              if (centres.flag[cc] != flag[i]) continue;
+              const float* q = &centres.pos[3 * cc];
+              const float* qc = &centres.col[3 * cc];
+              double ds = 0, dc = 0;
+              for (int a = 0; a < 3; ++a) {
+                ds += double(p[a] - q[a]) * double(p[a] - q[a]);
+                dc += double(col[a] - qc[a]) * double(col[a] - qc[a]);
               }
+              const double d = ds * inv_s2 + w2 * dc;
+              if (d < best || (d == best && int(cc) < best_c)) best = d, best_c = int(cc);
             }
           }
         }
-        label[i] = best_c;
       }
-    });
-    // Centre update: means of members (sequential, deterministic); empty clusters die.
-    std::vector<double> sum(6 * size_t(k), 0.0);
-    std::vector<int> cnt(k, 0);
-    for (size_t i = 0; i < n; ++i) {
-      const int l = label[i];
-      ++cnt[l];
-      for (int a = 0; a < 3; ++a) sum[6 * l + a] += scene.positions[3 * i + a], sum[6 * l + 3 + a] += color[3 * i + a];
+      label[i] = best_c;
     }
-    for (int c = 0; c < k; ++c) {
-      if (cnt[c] == 0) { alive[c] = 0; continue; }
-      for (int a = 0; a < 3; ++a)
-        centre_pos[3 * c + a] = float(sum[6 * c + a] / cnt[c]), centre_col[3 * c + a] = float(sum[6 * c + 3 + a] / cnt[c]);
+  });
+}
+
+// Centre update: each centre moves to the mean position and colour of its members (summed in
+// index order: deterministic); a centre without members dies.
+void update_centres(const SplatScene& scene, const std::vector<float>& color, const std::vector<int>& label,
+                    Centres& centres) {
+  const int k = centres.count();
+  std::vector<double> sum(6 * size_t(k), 0.0);
+  std::vector<int> cnt(k, 0);
+  for (size_t i = 0; i < scene.size(); ++i) {
+    const int l = label[i];
+    ++cnt[l];
+    for (int a = 0; a < 3; ++a) sum[6 * l + a] += scene.positions[3 * i + a], sum[6 * l + 3 + a] += color[3 * i + a];
+  }
+  for (int c = 0; c < k; ++c) {
+    if (cnt[c] == 0) { centres.alive[c] = 0; continue; }
+    for (int a = 0; a < 3; ++a)
+      centres.pos[3 * c + a] = float(sum[6 * c + a] / cnt[c]), centres.col[3 * c + a] = float(sum[6 * c + 3 + a] / cnt[c]);
+  }
+}
+
+}  // namespace
+
+Result<Clustering> cluster_gaussians(const SplatScene& scene, const ClusterParams& params,
+                                     const std::vector<uint8_t>* anchored) {
+  const size_t n = scene.size();
+  if (auto st = check_cluster_params(params); !st) return st.error();
+  if (anchored && anchored->size() != n) return fail("anchor mask: expected ", n, " entries, found ", anchored->size());
+  Clustering out;
+  if (n == 0) { build_members(out); return out; }
+  auto grid = seed_grid(scene, params);
+  if (!grid) return grid.error();
+  out.voxel_size = grid->cell;
+  out.connect_cell_size = params.connect_cell * grid->cell;
+
+  std::vector<uint8_t> flag(n, 0);
+  if (anchored) for (size_t i = 0; i < n; ++i) flag[i] = (*anchored)[i] ? 1 : 0;
+  std::vector<float> color(3 * n);
+  std::vector<uint32_t> cell_of(n);
+  parallel_for(n, 16384, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const Eigen::Vector3f c = base_color(scene, i);
+      for (int a = 0; a < 3; ++a) color[3 * i + a] = c[a];
+      cell_of[i] = uint32_t(grid->index(grid->coord(&scene.positions[3 * i])));
     }
+  });
+  std::vector<int> label;
+  Centres centres = seed_centres(scene, *grid, flag, color, cell_of, label);
+  for (int it = 0; it < params.iterations; ++it) {
+    assign_to_centres(scene, *grid, color, flag, centres, params.color_weight, label);
+    update_centres(scene, color, label, centres);
   }
   out.label = enforce_connectivity(scene, label, flag, out.connect_cell_size, params.min_cluster_size);
   out.cluster_count = 0;
