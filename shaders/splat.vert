@@ -28,11 +28,12 @@ void main() {
   vec2 corner = vec2(float(vertex & 1), float((vertex >> 1) & 1));
   vec2 lo, hi;  // window coordinates; pixel (x, y) is sampled at window (x + 0.5, y + 0.5)
   if (footprint_tiles != 0) {
-    vec2 grid = floor((image_size + 15.0) / 16.0);
-    vec2 rmin = min(grid, max(vec2(0.0), vec2(ivec2((mean - radius) / 16.0))));
-    vec2 rmax = min(grid, max(vec2(0.0), vec2(ivec2((mean + radius + 15.0) / 16.0))));
-    lo = rmin * 16.0;
-    hi = min(rmax * 16.0, image_size);
+    const float tile = float(CINE_TILE_SIZE);
+    vec2 grid = floor((image_size + (tile - 1.0)) / tile);
+    vec2 rmin = min(grid, max(vec2(0.0), vec2(ivec2((mean - radius) / tile))));
+    vec2 rmax = min(grid, max(vec2(0.0), vec2(ivec2((mean + radius + (tile - 1.0)) / tile))));
+    lo = rmin * tile;
+    hi = min(rmax * tile, image_size);
   } else {
     lo = mean - radius + 0.5;
     hi = mean + radius + 0.5;

@@ -37,7 +37,6 @@ uniform vec3 camera_center;   // world
 uniform vec4 intrinsics;      // fx fy cx cy, pixels
 uniform vec2 tan_fov;         // 0.5 W / fx, 0.5 H / fy
 uniform vec2 image_size;
-uniform float near_z;
 uniform int sh_degree;
 uniform int sh_per_channel;   // K = (D+1)^2
 
@@ -94,7 +93,7 @@ void main() {
   if (i >= count) return;
   vec3 p = vec3(positions[3u * i], positions[3u * i + 1u], positions[3u * i + 2u]);
   vec3 v = view_rotation * p + view_translation;
-  if (!(v.z > near_z) || isnan(v.z)) { cull(i); return; }  // also drops NaN positions
+  if (!(v.z > CINE_NEAR_CULL) || isnan(v.z)) { cull(i); return; }  // also drops NaN positions
 
   vec3 s = exp(vec3(log_scales[3u * i], log_scales[3u * i + 1u], log_scales[3u * i + 2u]));
   mat3 R = quat_to_matrix(rotations[i]);
@@ -103,7 +102,7 @@ void main() {
 
   // EWA: Jacobian of the perspective projection at the (clamped) centre.
   float fx = intrinsics.x, fy = intrinsics.y;
-  vec2 lim = 1.3 * tan_fov;
+  vec2 lim = CINE_FRUSTUM_CLAMP_FACTOR * tan_fov;
   float tx = clamp(v.x / v.z, -lim.x, lim.x) * v.z;
   float ty = clamp(v.y / v.z, -lim.y, lim.y) * v.z;
   // J is 2x3; as a mat3 with a zero third row. GLSL constructors are column-major.
@@ -112,7 +111,7 @@ void main() {
                 -fx * tx / (v.z * v.z), -fy * ty / (v.z * v.z), 0.0);
   mat3 T = J * view_rotation;
   mat3 cov = T * sigma * transpose(T);
-  float a = cov[0][0] + 0.3, b = cov[1][0], c = cov[1][1] + 0.3;
+  float a = cov[0][0] + CINE_COV2D_DILATION, b = cov[1][0], c = cov[1][1] + CINE_COV2D_DILATION;
   float det = a * c - b * b;
   // Non-finite values are culled, as the CPU reference does (no undefined behaviour on bad input).
   if (det == 0.0 || isnan(det) || isinf(det)) { cull(i); return; }
@@ -120,17 +119,18 @@ void main() {
   vec3 conic = vec3(c * det_inv, -b * det_inv, a * det_inv);
   if (any(isnan(conic)) || any(isinf(conic))) { cull(i); return; }
   float mid = 0.5 * (a + c);
-  float lambda1 = mid + sqrt(max(0.1, mid * mid - det));
-  float lambda2 = mid - sqrt(max(0.1, mid * mid - det));
-  float radius = ceil(3.0 * sqrt(max(lambda1, lambda2)));
+  float lambda1 = mid + sqrt(max(CINE_EIGENVALUE_FLOOR, mid * mid - det));
+  float lambda2 = mid - sqrt(max(CINE_EIGENVALUE_FLOOR, mid * mid - det));
+  float radius = ceil(CINE_RADIUS_SIGMAS * sqrt(max(lambda1, lambda2)));
   // Pixel-index coordinates: pixel (px, py) is sampled at (px, py); Camera's cx, cy are in
   // continuous coordinates where pixel centres are at +0.5 (as the CPU reference, raster_cpu.h).
   vec2 mean = vec2(fx * (v.x / v.z), fy * (v.y / v.z)) + (intrinsics.zw - 0.5);
   if (any(isnan(mean)) || any(isinf(mean)) || isnan(radius) || isinf(radius)) { cull(i); return; }
   // Offscreen (no 16x16 tile touched, as the reference counts them): culled.
-  ivec2 grid = ivec2((image_size + 15.0) / 16.0);
-  ivec2 rmin = min(grid, max(ivec2(0), ivec2((mean - radius) / 16.0)));
-  ivec2 rmax = min(grid, max(ivec2(0), ivec2((mean + radius + 15.0) / 16.0)));
+  const float tile = float(CINE_TILE_SIZE);
+  ivec2 grid = ivec2((image_size + (tile - 1.0)) / tile);
+  ivec2 rmin = min(grid, max(ivec2(0), ivec2((mean - radius) / tile)));
+  ivec2 rmax = min(grid, max(ivec2(0), ivec2((mean + radius + (tile - 1.0)) / tile)));
   if ((rmax.x - rmin.x) * (rmax.y - rmin.y) == 0) { cull(i); return; }
 
   vec3 color = sh_to_color(i, normalize(p - camera_center));
@@ -139,7 +139,7 @@ void main() {
   projected[i].mean_radius_depth = vec4(mean, radius, v.z);
   projected[i].conic_opacity = vec4(conic, opacity);
   projected[i].color = vec4(color, 1.0);
-  keys[i] = floatBitsToUint(v.z);  // v.z > near_z > 0: the bits order like the values
+  keys[i] = floatBitsToUint(v.z);  // v.z > CINE_NEAR_CULL > 0: the bits order like the values
   values[i] = i;
   atomicAdd(cmd.instanced_instance_count, 1u);
   atomicAdd(cmd.expanded_vertex_count, 6u);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cine/gpu/shaders.h"
+#include "cine/render/splat_constants.h"
 
 namespace cine::gpu {
 namespace {
@@ -20,7 +21,8 @@ std::string with_defines(const char* text, const std::string& defines) {
 Result<GLuint> compile(GLenum type, std::string_view name, const std::string& defines) {
   const char* text = shader_source(name);
   if (!text) return fail("shader ", std::string(name), " is not embedded (is it in shaders/?)");
-  const std::string src = with_defines(text, defines);
+  // Every shader sees the 3DGS constants as CINE_* defines (one copy, cine/render/splat_constants.h).
+  const std::string src = with_defines(text, splat_constants_glsl() + defines);
   const GLuint sh = glCreateShader(type);
   const char* p = src.c_str();
   glShaderSource(sh, 1, &p, nullptr);

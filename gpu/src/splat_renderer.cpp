@@ -18,7 +18,6 @@ enum Binding : GLuint {
   kKeys = 6, kValues = 7, kDrawCommand = 8, kShG = 9, kShB = 10,
 };
 constexpr int kProjectedBytes = 48;     // struct Projected in the shaders
-constexpr float kNearZ = 0.2f;
 
 struct Buffer {
   GLuint name = 0;
@@ -120,7 +119,6 @@ struct SplatRenderer::Impl {
     glUniform2f(glGetUniformLocation(project, "tan_fov"), 0.5f * float(cam.width) / cam.fx,
                 0.5f * float(cam.height) / cam.fy);
     glUniform2f(glGetUniformLocation(project, "image_size"), float(cam.width), float(cam.height));
-    glUniform1f(glGetUniformLocation(project, "near_z"), kNearZ);
     glUniform1i(glGetUniformLocation(project, "sh_degree"), sh_degree);
     glUniform1i(glGetUniformLocation(project, "sh_per_channel"), sh_coeff_count(sh_degree));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPositions, positions.name);

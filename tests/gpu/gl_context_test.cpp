@@ -5,9 +5,11 @@
 #include <glad/gl.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <numeric>
 
 #include "cine/gpu/gl_program.h"
+#include "cine/render/splat_constants.h"
 
 namespace {
 
@@ -49,6 +51,30 @@ TEST(GlContext, ComputeShaderRuns) {
   glDeleteBuffers(2, buf);
   glDeleteProgram(*prog);
   EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
+}
+
+// The shaders compute with the very bits of the C++ constants (no literal copies in GLSL).
+TEST(GlContext, ShadersSeeTheSplatConstantsBitForBit) {
+  auto ctx = cine::gpu::create_headless_gl_context();
+  ASSERT_TRUE(ctx.ok()) << ctx.message();
+  auto prog = cine::gpu::compile_compute_program("selftest_constants.comp");
+  ASSERT_TRUE(prog.ok()) << prog.message();
+  GLuint buf = 0;
+  glCreateBuffers(1, &buf);
+  glNamedBufferStorage(buf, 9 * 4, nullptr, GL_MAP_READ_BIT);
+  glUseProgram(*prog);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, buf);
+  glDispatchCompute(1, 1, 1);
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  std::vector<GLuint> out(9);
+  glGetNamedBufferSubData(buf, 0, 9 * 4, out.data());
+  EXPECT_EQ(out[0], GLuint(cine::kTileSize));
+  const float expected[] = {cine::kNearCull,       cine::kCov2dDilation, cine::kFrustumClampFactor,
+                            cine::kEigenvalueFloor, cine::kRadiusSigmas,  cine::kMaxAlpha,
+                            cine::kMinAlpha,        cine::kTransmittanceStop};
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(out[i + 1], std::bit_cast<GLuint>(expected[i])) << "constant " << i;
+  glDeleteBuffers(1, &buf);
+  glDeleteProgram(*prog);
 }
 
 TEST(GlContext, ShaderErrorsNameTheFile) {

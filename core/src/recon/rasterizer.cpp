@@ -7,15 +7,11 @@
 
 #include "cine/parallel.h"
 #include "cine/recon/sh_gradients.h"
+#include "cine/render/splat_constants.h"
 
 namespace cine::recon {
 namespace {
 
-constexpr float kNearZ = 0.2f;
-constexpr float kMinAlpha = 1.f / 255.f;
-constexpr float kMaxAlpha = 0.99f;
-constexpr float kMinT = 1e-4f;
-constexpr float kDilation = 0.3f;
 constexpr int kTilePixels = kTileSize * kTileSize;
 constexpr int kEntryGrad = 9;  // dmx dmy dA dB dC dopacity dr dg db
 
@@ -42,7 +38,7 @@ struct Projection {
 
 Projection projection(const float t[3], const Camera& cam, const Mat3f& W) {
   const float tan_x = 0.5f * float(cam.width) / cam.fx, tan_y = 0.5f * float(cam.height) / cam.fy;
-  const float lim_x = 1.3f * tan_x, lim_y = 1.3f * tan_y;
+  const float lim_x = kFrustumClampFactor * tan_x, lim_y = kFrustumClampFactor * tan_y;
   Projection p;
   const float txtz = t[0] / t[2], tytz = t[1] / t[2];
   p.u = std::min(lim_x, std::max(-lim_x, txtz));
@@ -178,7 +174,7 @@ void render_forward(const SplatScene& scene, const Camera& camera, const RasterS
       const float* p = &scene.positions[3 * i];
       float* t = &st.cam[3 * i];
       for (int r = 0; r < 3; ++r) t[r] = W(r, 0) * p[0] + W(r, 1) * p[1] + W(r, 2) * p[2] + camera.t[r];
-      if (t[2] <= kNearZ) continue;
+      if (t[2] <= kNearCull) continue;
       // 3D covariance Σ = N Nᵀ, N = R·diag(s).
       const Rot R = quat_rotation(&scene.rotations[4 * i], nullptr);
       float N[3][3];
@@ -191,17 +187,17 @@ void render_forward(const SplatScene& scene, const Camera& camera, const RasterS
       float MS[2][3];
       for (int a = 0; a < 2; ++a)
         for (int b = 0; b < 3; ++b) MS[a][b] = pr.M[a][0] * S[0][b] + pr.M[a][1] * S[1][b] + pr.M[a][2] * S[2][b];
-      const float ca = MS[0][0] * pr.M[0][0] + MS[0][1] * pr.M[0][1] + MS[0][2] * pr.M[0][2] + kDilation;
+      const float ca = MS[0][0] * pr.M[0][0] + MS[0][1] * pr.M[0][1] + MS[0][2] * pr.M[0][2] + kCov2dDilation;
       const float cb = MS[0][0] * pr.M[1][0] + MS[0][1] * pr.M[1][1] + MS[0][2] * pr.M[1][2];
-      const float cc = MS[1][0] * pr.M[1][0] + MS[1][1] * pr.M[1][1] + MS[1][2] * pr.M[1][2] + kDilation;
+      const float cc = MS[1][0] * pr.M[1][0] + MS[1][1] * pr.M[1][1] + MS[1][2] * pr.M[1][2] + kCov2dDilation;
       const float det = ca * cc - cb * cb;
       if (det == 0.f) continue;
       const float det_inv = 1.f / det;
       const float A = cc * det_inv, B = -cb * det_inv, C = ca * det_inv;
       const float mid = 0.5f * (ca + cc);
-      const float disc = std::sqrt(std::max(0.1f, mid * mid - det));
+      const float disc = std::sqrt(std::max(kEigenvalueFloor, mid * mid - det));
       const float lambda1 = mid + disc, lambda2 = mid - disc;
-      const int radius = int(std::ceil(3.f * std::sqrt(std::max(lambda1, lambda2))));
+      const int radius = int(std::ceil(kRadiusSigmas * std::sqrt(std::max(lambda1, lambda2))));
       const float mx = camera.fx * t[0] / t[2] + camera.cx - 0.5f;
       const float my = camera.fy * t[1] / t[2] + camera.cy - 0.5f;
       int32_t* rc = &st.rect[4 * i];
@@ -330,7 +326,7 @@ void render_forward(const SplatScene& scene, const Camera& camera, const RasterS
             const f8 t = load8(T + p), d = load8(done + p);
             const i8 live = (xs <= float(x1)) & (d == 0.f) & (power <= 0.f) & (alpha >= kMinAlpha);
             const f8 test_T = t * (1.f - alpha);
-            const i8 stop = live & (test_T < kMinT);
+            const i8 stop = live & (test_T < kTransmittanceStop);
             const i8 blend = live & ~stop;
             const f8 w = select8(blend, alpha * t, splat8(0.f));
             store8(Cr + p, load8(Cr + p) + e.r * w);

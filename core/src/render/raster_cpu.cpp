@@ -65,9 +65,9 @@ ProjectedSplat project_splat(const SplatScene& scene, size_t i, const Camera& ca
 
   // Extent from the larger eigenvalue; the reference floors the discriminant at 0.1.
   const float mid = 0.5f * (cxx + cyy);
-  const float lambda1 = mid + std::sqrt(std::max(0.1f, mid * mid - det));
-  const float lambda2 = mid - std::sqrt(std::max(0.1f, mid * mid - det));
-  const float radius = std::ceil(3.f * std::sqrt(std::max(lambda1, lambda2)));
+  const float lambda1 = mid + std::sqrt(std::max(kEigenvalueFloor, mid * mid - det));
+  const float lambda2 = mid - std::sqrt(std::max(kEigenvalueFloor, mid * mid - det));
+  const float radius = std::ceil(kRadiusSigmas * std::sqrt(std::max(lambda1, lambda2)));
 
   const float u = camera.fx * (vx / vz) + (camera.cx - 0.5f);
   const float v = camera.fy * (vy / vz) + (camera.cy - 0.5f);

@@ -21,18 +21,11 @@
 
 #include "cine/camera.h"
 #include "cine/image.h"
+#include "cine/render/splat_constants.h"
 #include "cine/scene.h"
 
 namespace cine {
 
-// The reference's constants.
-inline constexpr int kTileSize = 16;                    // BLOCK_X = BLOCK_Y
-inline constexpr float kNearCull = 0.2f;                // view z <= this is culled
-inline constexpr float kCov2dDilation = 0.3f;           // added to the 2D covariance diagonal
-inline constexpr float kFrustumClampFactor = 1.3f;      // |x/z| clamped to 1.3 tan(fov_x / 2) for J
-inline constexpr float kMaxAlpha = 0.99f;
-inline constexpr float kMinAlpha = 1.0f / 255.0f;
-inline constexpr float kTransmittanceStop = 0.0001f;    // stop a pixel when T (1 - alpha) < this
 
 // One Gaussian after stage 1. Plain floats (no Eigen) so the layout is easy to mirror on the GPU.
 struct ProjectedSplat {
