@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "cine/assert.h"
 #include "cine/atomic_file.h"
 
 namespace cine {
@@ -78,7 +79,7 @@ Image downscale(const Image& image, int factor) {
 }
 
 double psnr(const Image& a, const Image& b) {
-  assert(a.width == b.width && a.height == b.height && a.channels == b.channels);
+  CINE_ASSERT(a.width == b.width && a.height == b.height && a.channels == b.channels);
   double se = 0;
   for (size_t i = 0; i < a.pixels.size(); ++i) {
     const double d = double(a.pixels[i]) - double(b.pixels[i]);

@@ -2,8 +2,8 @@
 
 #include <glad/gl.h>
 
-#include <cassert>
 
+#include "cine/assert.h"
 #include "cine/gpu/gl_program.h"
 
 namespace cine::gpu {
@@ -51,7 +51,7 @@ void RadixSort::reserve(uint32_t count) {
 }
 
 void RadixSort::sort(unsigned keys, unsigned values, uint32_t count, int key_bits) {
-  assert(key_bits >= 4 && key_bits <= 32 && key_bits % 4 == 0);
+  CINE_ASSERT(key_bits >= 4 && key_bits <= 32 && key_bits % 4 == 0);
   if (count < 2) return;
   reserve(count);
   // An even number of passes, so the result lands back in the caller's buffers.
@@ -87,7 +87,7 @@ void RadixSort::sort(unsigned keys, unsigned values, uint32_t count, int key_bit
 }
 
 void RadixSort::sort_host(std::vector<uint32_t>& keys, std::vector<uint32_t>& values) {
-  assert(keys.size() == values.size());
+  CINE_ASSERT(keys.size() == values.size());
   const uint32_t n = uint32_t(keys.size());
   if (n == 0) return;
   GLuint k = make_buffer(size_t(n) * 4), v = make_buffer(size_t(n) * 4);

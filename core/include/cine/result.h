@@ -1,12 +1,13 @@
 #pragma once
 // Errors in user input are values, not exceptions or asserts: a Result<T> holds either a T or an
 // Error whose message names the file, the line / byte offset / JSON path, and what was expected.
-// Programmer errors (broken invariants) assert instead.
-#include <cassert>
+// Programmer errors (broken invariants) CINE_ASSERT instead (cine/assert.h), on in every build.
 #include <optional>
 #include <string>
 #include <utility>
 #include <variant>
+
+#include "cine/assert.h"
 
 namespace cine {
 
@@ -23,15 +24,15 @@ class [[nodiscard]] Result {
   bool ok() const { return v_.index() == 0; }
   explicit operator bool() const { return ok(); }
 
-  T& value() & { assert(ok()); return std::get<0>(v_); }
-  const T& value() const& { assert(ok()); return std::get<0>(v_); }
-  T&& value() && { assert(ok()); return std::get<0>(std::move(v_)); }
+  T& value() & { CINE_ASSERT(ok()); return std::get<0>(v_); }
+  const T& value() const& { CINE_ASSERT(ok()); return std::get<0>(v_); }
+  T&& value() && { CINE_ASSERT(ok()); return std::get<0>(std::move(v_)); }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
 
-  const Error& error() const { assert(!ok()); return std::get<1>(v_); }
+  const Error& error() const { CINE_ASSERT(!ok()); return std::get<1>(v_); }
   const std::string& message() const { return error().message; }
 
  private:

@@ -1,8 +1,8 @@
 #include "cine/recon/losses.h"
 
-#include <cassert>
 #include <cmath>
 
+#include "cine/assert.h"
 #include "cine/parallel.h"
 
 namespace cine::recon {
@@ -120,7 +120,7 @@ double ssim_channel(const Image& a, const Image& b, int c, SsimWorkspace& ws, fl
 }  // namespace
 
 double l2_loss(const Image& r, const Image& t, std::vector<float>& grad, float weight) {
-  assert(r.pixels.size() == t.pixels.size());
+  CINE_ASSERT(r.pixels.size() == t.pixels.size());
   const size_t n = r.pixels.size();
   grad.resize(n);
   const float k = 2.f * weight / float(n);
