@@ -57,3 +57,9 @@ add_test(NAME interop_splat_transform
          COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_splat_transform.sh $<TARGET_FILE:cinesplat-cli>
                  ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-tmp/splat_transform)
 set_tests_properties(interop_splat_transform PROPERTIES LABELS "interop" SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# Include layering (docs/architecture.md): core never includes GL/ImGui/gpu/ui/app, gpu never ui/app,
+# ui never app. The self-test plants one violation per rule in a scratch tree and expects each caught.
+add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layering.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME layering_self_test COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layering.sh --self-test)
+set_tests_properties(layering layering_self_test PROPERTIES LABELS "core")
