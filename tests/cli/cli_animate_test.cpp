@@ -1,10 +1,13 @@
 // cinesplat-cli animate end to end (the built binary, real EGL, real physics, real encoder): the
-// default plant project exported as a PNG sequence holds exactly N frames, the sway is visible,
-// and the GPU frames match the CPU reference frames of the same posed scene.
+// demo plant project exported as a PNG sequence holds exactly N frames, the sway is visible,
+// and the GPU frames match the CPU reference frames of the same posed scene. The project is run
+// in blend mode, which starts at rest: a 6-frame (0.6 s) periodic loop, the default, hardly moves
+// (its gusts snap to one cycle in 0.6 s, 1.7 Hz, faster than the overdamped plant follows).
 #include <gtest/gtest.h>
 
 #include "cine/gpu/child_process.h"
 #include "cine/image.h"
+#include "cine/project/project.h"
 #include "test_support.h"
 
 namespace {
@@ -12,10 +15,22 @@ namespace fs = std::filesystem;
 
 fs::path cli_binary() { return fs::path(CINE_TEST_TMP_DIR).parent_path() / "app" / "cinesplat-cli"; }
 
+// The demo project with the eq. 16 blend loop, written beside the scratch folder.
+fs::path blend_project(const std::string& name) {
+  const fs::path shipped = cine::test::source_path("assets/plant.cine.json");
+  auto p = cine::read_project(shipped);
+  EXPECT_TRUE(p.ok()) << p.message();
+  if (!p.ok()) return shipped;
+  p->scene = fs::absolute(cine::project_relative(shipped, p->scene)).string();
+  p->loop.mode = cine::LoopMode::blend;
+  const fs::path path = cine::test::scratch_dir(name) / "plant_blend.cine.json";
+  EXPECT_TRUE(cine::write_project(path, *p).ok());
+  return path;
+}
+
 fs::path animate(const std::string& name, bool cpu) {
   const fs::path out = cine::test::scratch_dir(name) / "frames";
-  std::vector<std::string> args = {cli_binary().string(), "-q", "animate",
-                                   cine::test::source_path("assets/plant.cine.json").string(),
+  std::vector<std::string> args = {cli_binary().string(), "-q", "animate", blend_project(name).string(),
                                    "--size", "96x96", "--frames", "6", "--out", out.string()};
   if (cpu) args.push_back("--cpu");
   auto run = cine::gpu::run_and_capture(args);
