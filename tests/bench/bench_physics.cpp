@@ -166,9 +166,9 @@ void bench_loop_modes(int runs, nlohmann::json& out) {
     if (!loop) return (void)std::printf("loop modes: %s\n", loop.message().c_str());
     const cine::LoopSeam s = cine::measure_loop_seam(*model, *loop);
     if (mode == cine::LoopMode::blend) blend_wall = median(wall), blend_cpu = median(cpu);
-    std::printf("loop %-8s plant project, %d frames, %zu clusters: step across the wrap %.2fx its median, velocity change "
+    std::printf("loop %-8s plant project, %d frames, %zu clusters: median RMS frame step %.3g scene units; step across the wrap %.2fx its median, velocity change "
                 "%.2fx (largest anywhere %.2fx at frame %d); median %.4f s wall (%.2fx blend), %.4f s CPU (%.2fx blend)%s%s\n",
-                cine::loop_mode_name(mode), lp.frames, model->cluster_count(), s.step_ratio, s.accel_ratio,
+                cine::loop_mode_name(mode), lp.frames, model->cluster_count(), s.median_step, s.step_ratio, s.accel_ratio,
                 s.worst_accel_ratio, s.worst_accel_frame, median(wall), median(wall) / blend_wall, median(cpu),
                 median(cpu) / blend_cpu,
                 mode == cine::LoopMode::periodic ? (", " + std::to_string(loop->cycles) + " cycles, residual " +
@@ -176,7 +176,7 @@ void bench_loop_modes(int runs, nlohmann::json& out) {
                 mode == cine::LoopMode::periodic && s.step_ratio <= 1.2 && s.accel_ratio <= 1.2 && median(cpu) <= 4 * blend_cpu
                     ? " [target <= 1.2x, <= 4x blend: met]" : "");
     out["loop_modes"][cine::loop_mode_name(mode)] = {
-        {"step_ratio", s.step_ratio}, {"accel_ratio", s.accel_ratio}, {"worst_accel_ratio", s.worst_accel_ratio},
+        {"median_step", s.median_step}, {"step_ratio", s.step_ratio}, {"accel_ratio", s.accel_ratio}, {"worst_accel_ratio", s.worst_accel_ratio},
         {"median_s", median(wall)}, {"cpu_s", median(cpu)}, {"cycles", loop->cycles}, {"residual", loop->residual}};
   }
 }
