@@ -236,7 +236,12 @@ int main(int argc, char** argv) {
         cine::ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, bg, actions);
     const bool in_view = io.MousePos.x >= rect.x && io.MousePos.x < rect.x + rect.w && io.MousePos.y >= rect.y &&
                          io.MousePos.y < rect.y + rect.h;
-    if (!io.WantCaptureMouse && !on_handle && in_view) {
+    const cine::ui::DepthAt depth_at = [&](const Eigen::Vector2f& w) {
+      const Eigen::Vector2f px = (w - vp.origin) / vp.scale;  // continuous render coordinates
+      return frame_view->depth_at(int(std::floor(px.x())), int(std::floor(px.y())));
+    };
+    const bool painting = cine::ui::paint_arrows(state, ui.arrow_tool && !on_handle, ui.stroke, vp, depth_at, in_view, bg, actions);
+    if (!io.WantCaptureMouse && !on_handle && !painting && in_view) {
       cine::ui::OrbitInput input;
       const bool pan = ImGui::IsMouseDown(ImGuiMouseButton_Middle) || (io.KeyShift && ImGui::IsMouseDown(ImGuiMouseButton_Left));
       if (pan) input.pan_dx = io.MouseDelta.x, input.pan_dy = io.MouseDelta.y, input.view_height = rect.h;
@@ -247,7 +252,7 @@ int main(int argc, char** argv) {
       camera_moving = false;
     }
     // A drag ends when the mouse lets go of every widget and handle: the next edit is a new step.
-    if (!ImGui::IsAnyItemActive() && !ui.drag.active && state.open_gesture != 0) actions.push_back(cine::ui::end_gesture());
+    if (!ImGui::IsAnyItemActive() && !ui.drag.active && !ui.stroke.active && state.open_gesture != 0) actions.push_back(cine::ui::end_gesture());
 
     if (script) {
       cine::ui::ScriptDriver::Frame f;

@@ -1,5 +1,6 @@
-// The editor end to end under Xvfb: a scripted session on the demo plant project (open, add a
-// spiral and drag its region handle, drag a slider-equivalent key, undo twice, save, quit), then
+// The editor end to end under Xvfb: a scripted session on the demo plant project (open, paint
+// three arrows on the leaves and one off the scene, add a spiral and drag its region handle, set
+// a key, undo twice, save, quit), then
 // the saved project re-opened. Checks the saved projects and the screenshots (not blank, the side
 // panels and the viewport where they belong, the field arrows drawn). Skips without xvfb-run.
 #include <gtest/gtest.h>
@@ -62,8 +63,14 @@ TEST(EditorSession, ScriptedSessionSavesWhatWasDoneAndUndone) {
   std::ofstream(dir / "session.txt") << "wait-preview\n"
                                         "frame 12\n"
                                         "screenshot " << d << "/open.png\n"
+                                        "tool arrows\n"
+                                        "drag 640 250 700 230\n"
+                                        "drag 600 300 560 260\n"
+                                        "drag 680 320 720 330\n"
+                                        "drag 400 100 450 100\n"  // off the scene: refused
+                                        "tool none\n"
                                         "add-field spiral\n"
-                                        "drag-handle field 1 region_center 60 -40\n"
+                                        "drag-handle field 2 region_center 60 -40\n"
                                         "set /physics/C_k 0.03\n"
                                         "wait-preview\n"
                                         "screenshot " << d << "/spiral.png\n"
@@ -81,17 +88,23 @@ TEST(EditorSession, ScriptedSessionSavesWhatWasDoneAndUndone) {
   ASSERT_TRUE(im);
   auto orange = [](float r, float g, float b) { return r > 0.9f && g > 0.6f && g < 0.85f && b < 0.3f; };
   EXPECT_GT(fraction(*im, 345, 30, 935, 670, orange), 0.0005);
+  // The painted arrows are drawn where they were painted (their tails at the presses).
+  auto green = [](float r, float g, float b) { return r < 0.3f && g > 0.85f && b < 0.4f && b > 0.25f; };
+  for (auto [x, y] : {std::pair{640, 250}, {600, 300}, {680, 320}})
+    EXPECT_GT(fraction(*im, x - 5, y - 5, x + 6, y + 6, green), 0.05) << "no arrow tail at " << x << "," << y;
 
   auto edited = cine::read_project(dir / "edited.cine.json");
   ASSERT_TRUE(edited) << edited.message();
-  ASSERT_EQ(edited->model.fields.size(), 2u);
-  EXPECT_EQ(edited->model.fields[1].type, cine::FieldType::spiral);
+  ASSERT_EQ(edited->model.fields.size(), 3u);  // the wind, the painted arrows, the spiral
+  EXPECT_EQ(edited->model.fields[1].type, cine::FieldType::painted);
+  EXPECT_EQ(edited->model.fields[1].arrows.size(), 3u);  // the stroke off the scene added nothing
+  EXPECT_EQ(edited->model.fields[2].type, cine::FieldType::spiral);
   EXPECT_EQ(edited->model.physics.C_k, 0.03);
   auto undone = cine::read_project(dir / "undone.cine.json");
   ASSERT_TRUE(undone) << undone.message();
-  ASSERT_EQ(undone->model.fields.size(), 2u);  // two undos: the key and the drag, not the spiral
+  ASSERT_EQ(undone->model.fields.size(), 3u);  // two undos: the key and the drag, not the spiral
   EXPECT_EQ(undone->model.physics.C_k, 0.01);
-  EXPECT_GT((edited->model.fields[1].region.center - undone->model.fields[1].region.center).norm(), 1e-3)
+  EXPECT_GT((edited->model.fields[2].region.center - undone->model.fields[2].region.center).norm(), 1e-3)
       << "the region handle drag moved the centre, and undo moved it back";
   EXPECT_EQ(undone->scene, "plant.ply");
 

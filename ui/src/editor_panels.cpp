@@ -384,6 +384,7 @@ std::vector<Action> fields_panel(const EditorState& s, UiState& ui) {
   if (ImGui::Button("+ oscillatory")) out.push_back(add_field(FieldType::oscillatory, bounds));
   ImGui::SameLine();
   if (ImGui::Button("+ noise")) out.push_back(add_field(FieldType::noise, bounds));
+  ImGui::Checkbox("Paint arrows (drag on the scene)", &ui.arrow_tool);
   for (size_t i = 0; i < fields.size(); ++i) {
     ImGui::PushID(int(i));
     bool visible = !ui.hidden_fields[i];

@@ -22,7 +22,7 @@ const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"set", {2, 2}},         {"click", {2, 2}},      {"drag", {4, 5}},        {"drag-handle", {5, 5}},
     {"key", {1, 1}},         {"undo", {0, 0}},       {"redo", {0, 0}},        {"wait", {1, 1}},
     {"wait-preview", {0, 1}}, {"frame", {1, 1}},     {"play", {0, 0}},        {"pause", {0, 0}},
-    {"screenshot", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
+    {"screenshot", {1, 1}},  {"tool", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
 };
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
@@ -217,6 +217,9 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       ui.playing = false;
       ui.frame = std::stoi(a[0]);
       ui.play_time = -1;  // the editor re-derives the time from the frame
+    } else if (c.verb == "tool") {
+      if (a[0] != "arrows" && a[0] != "none") return fail(c, "expected arrows or none"), out;
+      ui.arrow_tool = a[0] == "arrows";
     } else if (c.verb == "play") {
       ui.playing = true;
     } else if (c.verb == "pause") {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cine/ui/arrow_paint.h"
 #include "cine/ui/editor_state.h"
 #include "cine/ui/field_handles.h"
 #include "cine/ui/file_picker.h"
@@ -29,6 +30,8 @@ struct UiState {
   std::vector<uint8_t> hidden_fields;  // per field index: its handles are hidden
   uint64_t next_gesture = uint64_t(1) << 40;  // ids of handle drags (ImGui item ids are below)
   HandleDrag drag;                // the handle being dragged in the viewport
+  bool arrow_tool = false;        // left drags on the scene paint force arrows
+  ArrowStroke stroke;             // the arrow being painted
 };
 
 // What the timeline and the parameter panels show of the preview.

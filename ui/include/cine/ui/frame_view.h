@@ -6,6 +6,7 @@
 // Needs a current GL context.
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "cine/camera.h"
@@ -29,6 +30,9 @@ class FrameView {
   bool show_kept(int frame);
   // Keeps the last rendered picture as frame f of the current view.
   void keep(int frame);
+  // View depth of the surface at render pixel (px, py) of the picture shown (where its opacity
+  // reaches 1/2), or nullopt off the scene or outside the picture: what picking uses.
+  std::optional<float> depth_at(int px, int py) const;
   unsigned texture() const { return texture_; }
   int width() const { return width_; }
   int height() const { return height_; }
@@ -37,9 +41,11 @@ class FrameView {
  private:
   RenderWorkspace workspace_;
   std::vector<uint8_t> rgba_;
+  std::vector<float> depth_;  // (H x W) normalised view depth, negative where the opacity is below 1/2
   void upload();
   uint64_t view_ = 0;
   std::vector<std::vector<uint8_t>> kept_;  // (frames) RGBA8 of width_ x height_, empty: not kept
+  std::vector<std::vector<float>> kept_depth_;
   unsigned texture_ = 0;
   int width_ = 0, height_ = 0, tex_w_ = 0, tex_h_ = 0;
   double last_ms_ = 0;
