@@ -23,6 +23,7 @@ void LoopPreview::submit(std::shared_ptr<const SplatScene> scene, const Project&
     pending_ = Request{std::move(scene), project, project_path, change, std::chrono::steady_clock::now()};
     status_.busy = true;
     cancel_ = true;  // the run in flight (if any) stops at its next frame
+    ready_.reset();  // a finished but untaken loop is of an older document: superseded too
   }
   wake_.notify_all();
 }
