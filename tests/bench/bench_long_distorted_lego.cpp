@@ -1,6 +1,7 @@
 // Training from distorted photos: a copy of NeRF-synthetic lego seen through a radial-tangential
 // lens (k1 -0.15, k2 0.03, p1 0.001, p2 -0.0008) is written as transforms_train.json with those
-// coefficients and images made by the inverse model; the loader undistorts it and the trainer runs
+// coefficients and 800x800 images made by the inverse model; the loader undistorts them (at full
+// resolution, then downscales) and the trainer runs
 // exactly as on the original (same seed, same frames, same held-out split). Both scenes are scored
 // on the ORIGINAL held-out views; the check passes when the copy is within 0.5 dB of the original.
 // Long: skipped by scripts/bench.sh unless asked for by name; without the shared data it says so and
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cine/atomic_file.h"
 #include "cine/dataset/dataset.h"
@@ -26,18 +28,28 @@ namespace {
 namespace fs = std::filesystem;
 namespace r = cine::recon;
 
-// The photo the lens takes of a pinhole image (same intrinsics): each pixel centre undistorted and
-// the pinhole image sampled there (bilinear); outside it, the white background.
-cine::Image distorted_photo(const cine::Image& pinhole, const cine::DistortedCamera& cam) {
+// Where each pixel centre of the lens's photo looks in the pinhole image of the same intrinsics
+// (pixel-index coordinates; NaN where the inverse has no solution): one Newton solve per pixel, made
+// once for every frame (they share the lens).
+std::vector<Eigen::Vector2d> photo_map(const cine::DistortedCamera& cam) {
   const cine::Intrinsics& in = cam.intrinsics;
-  cine::Image out(in.width, in.height, 3, 1.f);
+  std::vector<Eigen::Vector2d> map(size_t(in.width) * in.height, Eigen::Vector2d::Constant(NAN));
   for (int py = 0; py < in.height; ++py)
-    for (int px = 0; px < in.width; ++px) {
-      const auto x = cine::undistort(cam.lens, {(px + 0.5 - in.cx) / in.fx, (py + 0.5 - in.cy) / in.fy});
-      if (!x) continue;
-      const double sx = in.fx * x->x() + in.cx - 0.5, sy = in.fy * x->y() + in.cy - 0.5;
-      if (sx < 0 || sy < 0 || sx > in.width - 1 || sy > in.height - 1) continue;
-      const int x0 = std::min(int(sx), in.width - 2), y0 = std::min(int(sy), in.height - 2);
+    for (int px = 0; px < in.width; ++px)
+      if (const auto x = cine::undistort(cam.lens, {(px + 0.5 - in.cx) / in.fx, (py + 0.5 - in.cy) / in.fy}))
+        map[size_t(py) * in.width + px] = {in.fx * x->x() + in.cx - 0.5, in.fy * x->y() + in.cy - 0.5};
+  return map;
+}
+
+// The photo the lens takes of a pinhole image: bilinear samples at the map; outside, white.
+cine::Image distorted_photo(const cine::Image& pinhole, const std::vector<Eigen::Vector2d>& map) {
+  const int W = pinhole.width, H = pinhole.height;
+  cine::Image out(W, H, 3, 1.f);
+  for (int py = 0; py < H; ++py)
+    for (int px = 0; px < W; ++px) {
+      const double sx = map[size_t(py) * W + px].x(), sy = map[size_t(py) * W + px].y();
+      if (!(sx >= 0 && sy >= 0 && sx <= W - 1 && sy <= H - 1)) continue;
+      const int x0 = std::min(int(sx), W - 2), y0 = std::min(int(sy), H - 2);
       const float fx = float(sx - x0), fy = float(sy - y0);
       for (int c = 0; c < 3; ++c)
         out.at(px, py, c) = (pinhole.at(x0, y0, c) * (1 - fx) + pinhole.at(x0 + 1, y0, c) * fx) * (1 - fy) +
@@ -68,26 +80,30 @@ int main(int argc, char** argv) {
   auto original = cine::load_dataset(lego, dopt);
   if (!original) return std::fprintf(stderr, "%s\n", original.message().c_str()), 1;
 
-  // The distorted copy, at the training size.
+  // The distorted copy, at full resolution (as a camera would take it); it trains downscaled as the
+  // original does, undistorted before downscaling.
+  auto full = cine::load_dataset(lego);
+  if (!full) return std::fprintf(stderr, "%s\n", full.message().c_str()), 1;
   const fs::path copy = cine::test::scratch_dir("distorted_lego");
   fs::create_directories(copy / "train");
   std::ifstream in(lego / "transforms_train.json");
   const nlohmann::json src = nlohmann::json::parse(in);
-  const cine::Camera& c0 = original->views[0].camera;
+  const cine::Camera& c0 = full->views[0].camera;
   cine::DistortedCamera lens{{c0.width, c0.height, c0.fx, c0.fy, c0.cx, c0.cy}, {}};
   lens.lens.kind = cine::LensDistortion::Kind::radial_tangential;
   lens.lens.k = {-0.15, 0.03, 0, 0}, lens.lens.p1 = 0.001, lens.lens.p2 = -0.0008;
   nlohmann::json out = {{"fl_x", c0.fx}, {"fl_y", c0.fy}, {"cx", c0.cx}, {"cy", c0.cy}, {"w", c0.width},
                         {"h", c0.height}, {"k1", lens.lens.k[0]}, {"k2", lens.lens.k[1]}, {"p1", lens.lens.p1},
                         {"p2", lens.lens.p2}, {"frames", nlohmann::json::array()}};
+  const std::vector<Eigen::Vector2d> map = photo_map(lens);
   size_t v = 0;
   for (const auto& frame : src["frames"]) {
-    if (v >= original->views.size()) break;
+    if (v >= full->views.size()) break;
     const std::string stem = fs::path(frame["file_path"].get<std::string>()).filename().string();
-    if (stem != original->views[v].name) continue;  // frames without an image are not in the dataset
-    auto image = cine::load_view_image(*original, original->views[v]);
+    if (stem != full->views[v].name) continue;  // frames without an image are not in the dataset
+    auto image = cine::load_view_image(*full, full->views[v]);
     if (!image) return std::fprintf(stderr, "%s\n", image.message().c_str()), 1;
-    if (auto s = cine::write_png(copy / "train" / (stem + ".png"), distorted_photo(*image, lens)); !s)
+    if (auto s = cine::write_png(copy / "train" / (stem + ".png"), distorted_photo(*image, map)); !s)
       return std::fprintf(stderr, "%s\n", s.message().c_str()), 1;
     out["frames"].push_back({{"file_path", "train/" + stem + ".png"}, {"transform_matrix", frame["transform_matrix"]}});
     ++v;
@@ -109,7 +125,7 @@ int main(int argc, char** argv) {
     return std::move(*prepared);
   };
   r::Reconstruction a = train(lego, downscale);
-  r::Reconstruction b = train(copy, 1);
+  r::Reconstruction b = train(copy, downscale);
   // Both on the original held-out views (the same frames, the original pinhole cameras).
   const r::Evaluation ea = r::evaluate(r::exported_scene(a.trainer), a.test, a.trainer.config.background);
   const r::Evaluation eb = r::evaluate(r::exported_scene(b.trainer), a.test, a.trainer.config.background);
