@@ -65,11 +65,11 @@ def main():
           ' {"file_path": "images/0001.png", "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,4],[0,0,0,1]]},\n'
           ' {"file_path": "images/0002.png", "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,4],[0,0,0,1]]}]}\n')
 
-    # COLMAP: a text model whose camera is OPENCV (radial distortion).
-    write("colmap_radial/sparse/0/cameras.txt", "# CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]\n"
-          "1 PINHOLE 16 16 20 20 8 8\n7 OPENCV 16 16 20 20 8 8 0.1 0.01 0 0\n")
-    write("colmap_radial/sparse/0/images.txt", "1 1 0 0 0 0 0 4 7 a.png\n\n")
-    write("colmap_radial/sparse/0/points3D.txt", "1 0 0 0 255 0 0 0.5 1 0\n")
+    # COLMAP: a text model whose camera is FOV (a distortion model the loader does not undistort).
+    write("colmap_unsupported_model/sparse/0/cameras.txt", "# CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]\n"
+          "1 PINHOLE 16 16 20 20 8 8\n7 FOV 16 16 20 20 8 8 0.9\n")
+    write("colmap_unsupported_model/sparse/0/images.txt", "1 1 0 0 0 0 0 4 7 a.png\n\n")
+    write("colmap_unsupported_model/sparse/0/points3D.txt", "1 0 0 0 255 0 0 0.5 1 0\n")
     # COLMAP: binary model whose cameras.bin ends inside the first camera's parameters.
     cams = struct.pack("<Q", 1) + struct.pack("<iiQQ", 1, 1, 16, 16) + struct.pack("<4d", 20, 20, 8, 8)
     write("colmap_truncated/sparse/0/cameras.bin", cams[:40])
