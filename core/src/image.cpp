@@ -5,11 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <cstdint>
 #include <limits>
 #include <string>
 
 #include "cine/atomic_file.h"
+#include "cine/escape.h"
 
 namespace cine {
 
@@ -32,21 +35,59 @@ constexpr uint64_t kMaxExpansion = 1100;
 constexpr uint64_t kSmallFileAllowance = uint64_t(1) << 20;  // tiny files with plain headers
 constexpr uint64_t kMaxPixels = uint64_t(1) << 28;           // 16k x 16k; the float image is 4 B/sample
 
+// The decoded size a header claims must be one the file can hold.
+Status check_decoded_size(const std::string& path, uint64_t w, uint64_t h, uint64_t c, uint64_t bytes_per_sample,
+                          uint64_t file_bytes) {
+  const uint64_t pixels = w * h;  // each below 2^32: no overflow
+  const uint64_t decoded = pixels > kMaxPixels ? 0 : pixels * c * bytes_per_sample;
+  const uint64_t can_hold = file_bytes * kMaxExpansion + kSmallFileAllowance;
+  if (w == 0 || h == 0 || c == 0 || pixels > kMaxPixels || decoded > can_hold)
+    return fail(path, ": image header says ", w, " x ", h, " pixels x ", c, " channels, more than a ", file_bytes,
+                "-byte file can hold (at most ", can_hold, " decoded bytes) or than ", kMaxPixels, " pixels; the file is corrupt");
+  return ok_status();
+}
+
+// PNG: every chunk up to IEND must fit in the file. stb sizes its IDAT buffer from the chunk
+// lengths before reading the data, so a chunk claiming 600 MB in a 200-byte file made it allocate
+// 600 MB (found by tests/fuzz, fuzz_image). stb walks the chunks the same way, so what passes here
+// is what stb reads.
+Status check_png_chunks(const std::string& path, uint64_t file_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char sig[8] = {};
+  if (!in.read(reinterpret_cast<char*>(sig), 8) || std::memcmp(sig, "\x89PNG\r\n\x1a\n", 8) != 0) return ok_status();
+  uint64_t at = 8;
+  while (at + 8 <= file_bytes) {
+    unsigned char head[8];
+    in.seekg(std::streamoff(at));
+    if (!in.read(reinterpret_cast<char*>(head), 8)) break;
+    const uint64_t length = uint64_t(head[0]) << 24 | uint64_t(head[1]) << 16 | uint64_t(head[2]) << 8 | head[3];
+    const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+    if (at + 12 + length > file_bytes)
+      return fail(path, ": byte ", at, ": PNG chunk '", escaped(type), "' claims ", length, " bytes but the file ends ",
+                  file_bytes - at - 8, " bytes later (truncated or corrupt)");
+    if (type == "IHDR" && length >= 13) {  // width, height (big-endian), bit depth, colour type
+      unsigned char ihdr[10];
+      if (!in.read(reinterpret_cast<char*>(ihdr), 10)) break;
+      auto be32 = [&](int o) { return uint64_t(ihdr[o]) << 24 | uint64_t(ihdr[o + 1]) << 16 | uint64_t(ihdr[o + 2]) << 8 | ihdr[o + 3]; };
+      const uint64_t channels = ihdr[9] == 0 ? 1 : ihdr[9] == 2 ? 3 : ihdr[9] == 3 ? 3 : ihdr[9] == 4 ? 2 : 4;
+      if (Status s = check_decoded_size(path, be32(0), be32(4), channels, ihdr[8] == 16 ? 2 : 1, file_bytes); !s) return s;
+    }
+    if (type == "IEND") break;
+    at += 12 + length;
+  }
+  return ok_status();
+}
+
 // Refuses, from the header alone and before stb allocates, an image that cannot be what it claims.
 Status check_image_header(const std::string& path) {
-  int w = 0, h = 0, c = 0;
-  if (!stbi_info(path.c_str(), &w, &h, &c)) return fail(path, ": cannot decode image: ", stbi_failure_reason());
   std::error_code ec;
   const uint64_t file_bytes = std::filesystem::file_size(path, ec);
   if (ec) return fail(path, ": cannot read the file size: ", ec.message());
-  const uint64_t pixels = uint64_t(w) * uint64_t(h);
-  const uint64_t decoded = pixels * uint64_t(c) * (stbi_is_16_bit(path.c_str()) ? 2 : 1);
-  const uint64_t can_hold = file_bytes * kMaxExpansion + kSmallFileAllowance;
-  if (w <= 0 || h <= 0 || c <= 0 || pixels > kMaxPixels || decoded > can_hold)
-    return fail(path, ": image header says ", w, " x ", h, " pixels x ", c, " channels (", decoded,
-                " bytes decoded), more than a ", file_bytes, "-byte file can hold or than ", kMaxPixels,
-                " pixels; the file is corrupt");
-  return ok_status();
+  if (Status s = check_png_chunks(path, file_bytes); !s) return s;
+  int w = 0, h = 0, c = 0;
+  if (!stbi_info(path.c_str(), &w, &h, &c)) return fail(path, ": cannot decode image: ", stbi_failure_reason());
+  if (w <= 0 || h <= 0 || c <= 0) return fail(path, ": image header says ", w, " x ", h, " pixels x ", c, " channels");
+  return check_decoded_size(path, uint64_t(w), uint64_t(h), uint64_t(c), stbi_is_16_bit(path.c_str()) ? 2 : 1, file_bytes);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Nothing is lost when the process dies mid-write: a child process writes a file over and over,
-// alternating between two contents, and is SIGKILLed at a random moment, 20 times per writer.
+// alternating between two contents, and is SIGKILLed at a random moment, 20 times per writer (more
+// until 5 kills have landed inside a write).
 // Afterwards the file must be exactly one of the two complete contents, never truncated or mixed,
 // and the temporary the killed writer left must be removed by the next process that writes there.
 #include <gtest/gtest.h>
@@ -19,6 +20,7 @@
 #include "cine/io/dot_splat.h"
 #include "cine/io/ply.h"
 #include "cine/project/project.h"
+#include "cine/project/trajectory_file.h"
 #include "io/ply_fixture.h"
 #include "test_support.h"
 
@@ -62,11 +64,16 @@ void kill_during_writes(const std::string& name, const std::string& file_name, c
   ASSERT_NE(contents[0], contents[1]);
   std::mt19937 rng(20261216);
   int killed_mid_write = 0;
-  for (int round = 0; round < 20; ++round) {
+  // 20 rounds, and more (up to 200) until 5 kills have landed inside a write: a small file's write
+  // is a small part of the writer's loop.
+  int round = 0;
+  for (; round < 200 && (round < 20 || killed_mid_write < 5); ++round) {
     const fs::path dir = root / ("round" + std::to_string(round));
     fs::create_directories(dir);
     const fs::path path = dir / file_name;
-    ASSERT_TRUE(write(path, 0));  // the old file
+    // The old file, copied: this process must not write into the folder itself, or the children it
+    // forks would inherit "folder already cleaned" and the cleanup below would show nothing.
+    fs::copy_file(root / ("reference0-" + file_name), path);
     const pid_t pid = fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
@@ -88,7 +95,7 @@ void kill_during_writes(const std::string& name, const std::string& file_name, c
     EXPECT_EQ(slurp(path), contents[0]);
   }
   // The kills must really land inside writes, or the test shows nothing.
-  EXPECT_GE(killed_mid_write, 3) << name << ": only " << killed_mid_write << " of 20 kills interrupted a write";
+  EXPECT_GE(killed_mid_write, 5) << name << ": only " << killed_mid_write << " of " << round << " kills interrupted a write";
 }
 
 TEST(KillDuringWrite, PlyWriteLeavesTheOldOrTheNewFile) {
@@ -110,8 +117,18 @@ TEST(KillDuringWrite, ProjectSaveLeavesTheOldOrTheNewFile) {
   kill_during_writes("project", "plant.cine.json", [&](const fs::path& p, int v) { return cine::write_project(p, projects[v]); });
 }
 
+TEST(KillDuringWrite, TrajectoryWriteLeavesTheOldOrTheNewFile) {
+  const cine::TrajectoryHeader header{.gaussians = 50000, .frames = 4, .fps = 24.f, .dt = 0.1f};
+  kill_during_writes("trajectory", "loop.traj", [&](const fs::path& p, int v) {
+    return cine::write_trajectory(p, header, [&](uint32_t frame, std::vector<float>& pos, std::vector<float>& rot) {
+      for (size_t i = 0; i < pos.size(); ++i) pos[i] = float(i % 97) * 0.01f + float(frame) + float(v);
+      for (size_t i = 0; i < rot.size(); ++i) rot[i] = i % 4 == 0 ? 1.f : 0.f;
+    });
+  });
+}
+
 TEST(KillDuringWrite, GenericAtomicWriteLeavesTheOldOrTheNewFile) {
-  // The path every other writer (checkpoints, trajectories, evaluation JSON, PNG) goes through.
+  // The path every other writer (checkpoints, evaluation JSON, PNG frames) goes through.
   const std::string contents[2] = {std::string(4 << 20, 'a'), std::string(3 << 20, 'b')};
   kill_during_writes("atomic", "checkpoint.bin", [&](const fs::path& p, int v) { return cine::write_file_atomic(p, contents[v]); });
 }

@@ -1,12 +1,15 @@
 # libFuzzer targets (clang only; scripts/fuzz.sh configures build-fuzz with -DCINE_BUILD_FUZZ=ON).
 # One binary per reader, fuzz_<name>, built from fuzz_entry.cpp with that reader's function.
-set(CINE_FUZZ_TARGETS ply splat colmap_bin colmap_txt transforms project image)
-# The readers and what they use, not the whole of cine_core: the fuzz build then compiles a third of
-# the core (no renderer, physics or trainer), which keeps CI's fuzz step short. A reader that comes to
+set(CINE_FUZZ_TARGETS ply splat colmap_bin colmap_txt transforms project trajectory image)
+# The readers and what they use, not the whole of cine_core: the fuzz build then compiles half of
+# the core (no renderer, clustering or trainer), which keeps CI's fuzz step short (the project
+# reader needs the physics' parameter names and checks). A reader that comes to
 # need another file fails to link here; add the file.
 set(core ${CMAKE_SOURCE_DIR}/core/src)
 file(GLOB CINE_FUZZ_CORE_SOURCES CONFIGURE_DEPENDS ${core}/io/*.cpp ${core}/dataset/*.cpp)
-list(APPEND CINE_FUZZ_CORE_SOURCES ${core}/project/project.cpp ${core}/image.cpp ${core}/json_file.cpp
+list(APPEND CINE_FUZZ_CORE_SOURCES ${core}/project/project.cpp ${core}/project/project_keys.cpp
+     ${core}/project/param_table.cpp ${core}/project/trajectory_file.cpp ${core}/physics/fields.cpp
+     ${core}/physics/loop.cpp ${core}/physics/sim.cpp ${core}/parallel.cpp ${core}/image.cpp ${core}/json_file.cpp
      ${core}/log.cpp ${core}/escape.cpp ${core}/scene.cpp ${core}/sh.cpp ${core}/camera.cpp ${core}/atomic_file.cpp)
 add_library(cine_fuzz_core STATIC ${CINE_FUZZ_CORE_SOURCES})
 target_include_directories(cine_fuzz_core PUBLIC ${CMAKE_SOURCE_DIR}/core/include PRIVATE ${core})

@@ -8,6 +8,7 @@
 #include "cine/io/dot_splat.h"
 #include "cine/io/ply.h"
 #include "cine/project/project.h"
+#include "cine/project/trajectory_file.h"
 #include "fuzz_input.h"
 
 namespace cine::fuzz {
@@ -72,6 +73,16 @@ int project(const uint8_t* data, size_t size) {
   return 0;
 }
 
+int trajectory(const uint8_t* data, size_t size) {
+  auto t = read_trajectory(write_file("in.traj", bytes(data, size)));
+  if (!t) return 0;
+  if (t->positions.size() != t->header.frames || t->rotations.size() != t->header.frames) __builtin_trap();
+  for (uint32_t f = 0; f < t->header.frames; ++f)
+    if (t->positions[f].size() != 3 * t->header.gaussians || t->rotations[f].size() != 4 * t->header.gaussians)
+      __builtin_trap();
+  return 0;
+}
+
 int image(const uint8_t* data, size_t size) {
   auto im = read_image(write_file("in.img", bytes(data, size)));
   if (im && im->pixels.size() != size_t(im->width) * size_t(im->height) * size_t(im->channels)) __builtin_trap();
@@ -81,7 +92,7 @@ int image(const uint8_t* data, size_t size) {
 const std::vector<NamedTarget>& targets() {
   static const std::vector<NamedTarget> all = {
       {"ply", ply},         {"splat", splat},     {"colmap_bin", colmap_bin}, {"colmap_txt", colmap_txt},
-      {"transforms", transforms}, {"project", project}, {"image", image}};
+      {"transforms", transforms}, {"project", project}, {"trajectory", trajectory}, {"image", image}};
   return all;
 }
 

@@ -19,6 +19,7 @@ int colmap_bin(const uint8_t* data, size_t size);      // read_colmap_model: cam
 int colmap_txt(const uint8_t* data, size_t size);      // read_colmap_model: the .txt files
 int transforms(const uint8_t* data, size_t size);      // load_dataset + transforms_frame_camera
 int project(const uint8_t* data, size_t size);         // read_project, write_project, read again
+int trajectory(const uint8_t* data, size_t size);      // read_trajectory (CINETRAJ)
 int image(const uint8_t* data, size_t size);           // read_image (stb_image as we call it)
 
 struct NamedTarget {

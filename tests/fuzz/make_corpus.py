@@ -151,6 +151,18 @@ def project_seeds():
     write("project", "variants.cine.json", json.dumps(p, indent=1))
 
 
+def trajectory_seeds():
+    # tests/fuzz: the CINETRAJ layout of core/include/cine/project/trajectory_file.h.
+    for n, frames, flags in ((2, 3, 1), (1, 1, 1), (3, 2, 0), (0, 0, 1)):  # n0_f0: empty, valid
+        head = b"CINETRAJ" + struct.pack("<IIQIffI", 1, flags, n, frames, 24.0, 0.1, 0)
+        body = b""
+        for f in range(frames):
+            body += struct.pack(f"<{3 * n}f", *[0.1 * (f + k) for k in range(3 * n)])
+            if flags & 1:
+                body += struct.pack(f"<{4 * n}f", *([1.0, 0.0, 0.0, 0.0] * n))
+        write("trajectory", f"n{n}_f{frames}_flags{flags}.traj", head + body)
+
+
 def png(w, h, channels, bits, rows):
     colour = {1: 0, 2: 4, 3: 2, 4: 6}[channels]
     raw = b"".join(b"\0" + r for r in rows)
@@ -183,6 +195,7 @@ def main():
     colmap_txt_seeds()
     transforms_seeds()
     project_seeds()
+    trajectory_seeds()
     image_seeds()
 
 

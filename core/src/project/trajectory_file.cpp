@@ -81,6 +81,10 @@ Result<Trajectory> read_trajectory(const std::filesystem::path& path) {
   if (n > body / frame_bytes || (F > 0 && n * frame_bytes > body / F) || n * frame_bytes * F != body)
     return fail(name, ": the header's ", n, " Gaussians x ", F, " frames need ", "28 x n x F bytes after the header, the file has ",
                 body);
+  // With no Gaussians every frame is zero bytes, so the size check above cannot bound F: a 40-byte
+  // file could make us allocate F empty frames (found by tests/fuzz, fuzz_trajectory).
+  if (n == 0 && F > 0)
+    return fail(name, ": byte 16: the header declares 0 Gaussians in ", F, " frames; a trajectory moves at least one");
   t.positions.resize(F);
   t.rotations.resize(F);
   for (uint64_t f = 0; f < F; ++f) {

@@ -104,3 +104,18 @@ TEST(BoundedAllocation, ImageClaimingAMillionByAMillionPixelsIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// Found by fuzz_image (tests/data/fuzz/image/idat_claims_600mb.png): a valid 3 x 2 PNG header, then
+// an IDAT chunk whose length says 637,534,225 bytes in a 180-byte file; stb sized its buffer from
+// that length before reading. Now refused from the chunk list before stb runs.
+TEST(ImageFuzzRegression, PngChunkClaimingMoreThanTheFileIsRefused) {
+  const auto path = cine::test::source_path("tests/data/fuzz/image/idat_claims_600mb.png");
+  auto image = cine::read_image(path);
+  ASSERT_FALSE(image);
+  EXPECT_NE(image.message().find(path.string()), std::string::npos) << image.message();
+  EXPECT_NE(image.message().find("PNG chunk 'IDAT' claims 637534225 bytes"), std::string::npos) << image.message();
+}
+
+}  // namespace

@@ -25,9 +25,10 @@ r::ReconstructOptions lego_options(const std::filesystem::path& lego, int iterat
   return o;
 }
 
-// Polls until the job finishes (or a minute passes); counts the snapshots taken meanwhile.
+// Polls until the job finishes (or ten minutes pass: the sanitizer builds and a loaded machine are
+// many times slower; a hang is still caught); counts the snapshots taken meanwhile.
 r::TrainingProgress wait(r::TrainingJob& job, int& snapshots, int stop_at_iteration = -1) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(10);
   r::TrainingProgress p;
   while (std::chrono::steady_clock::now() < deadline) {
     p = job.progress();
