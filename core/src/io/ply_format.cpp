@@ -1,7 +1,6 @@
 #include "io/ply_format.h"
 
 #include <algorithm>
-#include <cassert>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -9,6 +8,8 @@
 #include <cstring>
 #include <map>
 #include <sstream>
+
+#include "cine/assert.h"
 
 namespace cine::ply {
 namespace {
@@ -258,7 +259,7 @@ bool DataReader::read_binary(Type t, double& value) {
 
 Status DataReader::read_raw(const Element& element,
                             const std::function<Status(const char* records, size_t count, uint64_t first_row)>& on_block) {
-  assert(encoding_ != Encoding::ascii && !element.has_list);
+  CINE_ASSERT(encoding_ != Encoding::ascii && !element.has_list);
   const size_t rs = element.record_size;
   if (rs == 0) return element.count ? on_block(buf_.data(), size_t(element.count), 0) : ok_status();
   const size_t per_block = std::max<size_t>(1, buf_.size() / rs);
@@ -412,3 +413,4 @@ Status DataReader::skip_element(const Element& element) {
 }
 
 }  // namespace cine::ply
+
