@@ -67,6 +67,43 @@ double value_noise(const Vec3d& p, double t, uint64_t seed, int channel, bool sm
   return smooth_time ? (1 - ut) * acc_t[0] + ut * acc_t[1] : acc_t[0];
 }
 
+// Standard normal lattice value: Box-Muller on a generator seeded by the lattice hash (cine/rng.h),
+// so the same (cell, seed, channel) gives the same bits everywhere. A different salt from lattice():
+// the Gaussian noise is not a transform of the uniform one's values.
+double lattice_normal(int64_t x, int64_t y, int64_t z, int64_t t, uint64_t seed, int channel) {
+  uint64_t h = mix64(seed ^ 0x27d4eb2f165667c5ull);
+  h = mix64(h ^ uint64_t(x));
+  h = mix64(h ^ uint64_t(y));
+  h = mix64(h ^ uint64_t(z));
+  h = mix64(h ^ uint64_t(t));
+  h = mix64(h ^ uint64_t(channel));
+  return Rng(h).normal();
+}
+
+// Gaussian noise: the same quintic-weighted interpolation of i.i.d. N(0, 1) lattice values as
+// value_noise, divided by sqrt(sum of squared weights), so the value at every point and time is
+// exactly N(0, 1) (a plain interpolation would have its variance drop to 1/64 at cell centres).
+// The weights are C2 and their squared sum is >= 1/64, so the field stays C2 in space and, if
+// `smooth_time`, in time. The time lattice wraps after `cells` cells when cells > 0.
+double gaussian_noise(const Vec3d& p, double t, uint64_t seed, int channel, bool smooth_time, int64_t cells) {
+  const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z()), ft = std::floor(t);
+  const int64_t ix = int64_t(fx), iy = int64_t(fy), iz = int64_t(fz), it = int64_t(ft);
+  const double ux = fade(p.x() - fx), uy = fade(p.y() - fy), uz = fade(p.z() - fz);
+  const double ut = smooth_time ? fade(t - ft) : 0.0;
+  double acc = 0, w2 = 0;
+  for (int dt = 0; dt < (smooth_time ? 2 : 1); ++dt) {
+    const double wt = smooth_time ? (dt ? ut : 1 - ut) : 1.0;
+    for (int dz = 0; dz < 2; ++dz)
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const double w = wt * (dx ? ux : 1 - ux) * (dy ? uy : 1 - uy) * (dz ? uz : 1 - uz);
+          acc += w * lattice_normal(ix + dx, iy + dy, iz + dz, wrap_cell(it + dt, cells), seed, channel);
+          w2 += w * w;
+        }
+  }
+  return acc / std::sqrt(w2);
+}
+
 // lattice(0, 0, 0, t, seed, channel) in two parts: the hash up to the time coordinate depends
 // only on the seed (computed once per field), the rest per call. The same bits as lattice().
 uint64_t lattice_prefix_xyz0(uint64_t seed) {
@@ -114,7 +151,12 @@ Vec3d raw_field(const CompiledField& cf, const Vec3d& p, double t, bool baked) {
         const uint64_t prefix = cf.derived ? cf.gust_hash : lattice_prefix_xyz0(s.seed);
         g = s.gust * value_noise_1d_prefixed(t * s.gust_frequency - along, prefix, period_cells(s.period, s.gust_frequency));
       }
-      return d * (1.0 + g);
+      double shear = 1.0;
+      if (s.shear != 0) {
+        const double h = p.dot(cf.derived ? cf.unit_up : safe_normalized(s.up));
+        shear = std::max(0.0, 1.0 + s.shear * (h - s.shear_height));
+      }
+      return d * (shear * (1.0 + g));
     }
     case FieldType::spiral: {
       const Vec3d a = safe_normalized(s.axis);
@@ -134,6 +176,10 @@ Vec3d raw_field(const CompiledField& cf, const Vec3d& p, double t, bool baked) {
       const Vec3d q = p / s.noise_scale;
       const double tt = t * s.frequency;
       const int64_t cells = period_cells(s.period, s.frequency);
+      if (s.distribution == NoiseDistribution::gaussian)
+        return Vec3d(gaussian_noise(q, tt, s.seed, 0, s.temporally_coherent, cells),
+                     gaussian_noise(q, tt, s.seed, 1, s.temporally_coherent, cells),
+                     gaussian_noise(q, tt, s.seed, 2, s.temporally_coherent, cells));
       return Vec3d(value_noise(q, tt, s.seed, 0, s.temporally_coherent, cells),
                    value_noise(q, tt, s.seed, 1, s.temporally_coherent, cells),
                    value_noise(q, tt, s.seed, 2, s.temporally_coherent, cells));
@@ -182,6 +228,9 @@ const char* field_type_name(FieldType t) {
   return "?";
 }
 const char* painted_fit_name(PaintedFit f) { return f == PaintedFit::mlp ? "mlp" : "rbf"; }
+const char* noise_distribution_name(NoiseDistribution d) {
+  return d == NoiseDistribution::uniform ? "uniform" : "gaussian";
+}
 
 double FieldRegion::weight(const Vec3d& p) const {
   if (global) return 1.0;
@@ -374,6 +423,9 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
         if (!finite3(s.direction) || s.direction.norm() == 0) return fail(at, "direction: expected a non-zero vector");
         if (!(s.gust >= 0)) return fail(at, "gust: expected a number >= 0, found ", s.gust);
         if (!(s.wavelength >= 0) || !(s.gust_wavelength >= 0)) return fail(at, "wavelength: expected a number >= 0");
+        if (!std::isfinite(s.shear) || !std::isfinite(s.shear_height))
+          return fail(at, "shear: expected finite shear and shear_height, found ", s.shear, " and ", s.shear_height);
+        if (s.shear != 0 && (!finite3(s.up) || s.up.norm() == 0)) return fail(at, "up: expected a non-zero vector");
         break;
       case FieldType::spiral:
         if (!finite3(s.axis) || s.axis.norm() == 0) return fail(at, "axis: expected a non-zero vector");
@@ -476,6 +528,7 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
     if (s.type == FieldType::wind) {
       cf.unit_direction = safe_normalized(s.direction);
       cf.gust_hash = lattice_prefix_xyz0(s.seed);
+      cf.unit_up = safe_normalized(s.up);
       cf.derived = true;
     }
     set.fields.push_back(std::move(cf));

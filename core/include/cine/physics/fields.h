@@ -17,6 +17,9 @@ using Vec3d = Eigen::Vector3d;
 
 enum class FieldType { wind, spiral, oscillatory, noise, painted };
 enum class PaintedFit { mlp, rbf };
+// The noise field's lattice values: uniform in [-1, 1] (value noise), or standard normal with the
+// interpolation renormalised so that every point and time is exactly N(0, 1) (paper §4.3).
+enum class NoiseDistribution { uniform, gaussian };
 
 // Weight 1 within `radius` of `center`, smoothly (smoothstep) down to 0 at radius + falloff.
 struct FieldRegion {
@@ -45,6 +48,12 @@ struct FieldSpec {
   double gust = 0.0;                 // relative gust amplitude, >= 0
   double gust_frequency = 0.5;       // Hz (simulation time)
   double gust_wavelength = 0.0;      // scene units; 0: gusts hit everywhere at once
+  // Vertical shear (paper §4.3): the wind above is multiplied by max(0, 1 + shear * (h - shear_height)),
+  // h = p . up / |up|: a linear profile, clamped so that the wind never reverses below the reference.
+  // Linear, so a cluster's sigma-point force sum stays exact for it (eq. 19's wind torque appears).
+  double shear = 0.0;                // relative change of strength per scene unit of height; 0: none
+  double shear_height = 0.0;         // scene units along `up`: the height at which the factor is 1
+  Vec3d up = Vec3d(0, 0, 1);         // the height axis (the demo scenes are z-up)
   // spiral around the line (center, axis): tangential, radial (+ outward) and axial parts.
   Vec3d axis = Vec3d(0, 0, 1);
   Vec3d center = Vec3d::Zero();
@@ -54,9 +63,11 @@ struct FieldSpec {
   double phase = 0.0;                // radians
   double wavelength = 0.0;           // scene units; 0: uniform phase
   // noise: zero-mean value noise per component, spatial cell `noise_scale`; temporally coherent
-  // (smooth in time) or a fresh independent value every 1/frequency seconds.
+  // (smooth in time) or a fresh independent value every 1/frequency seconds. Uniform: values in
+  // [-1, 1] (times strength); gaussian: N(0, strength^2) per component at every point and time.
   double noise_scale = 0.1;
   bool temporally_coherent = true;
+  NoiseDistribution distribution = NoiseDistribution::uniform;
   // painted: sparse arrows fitted to a dense field.
   std::vector<Arrow> arrows;
   PaintedFit fit = PaintedFit::mlp;
@@ -70,6 +81,7 @@ struct FieldSpec {
 
 const char* field_type_name(FieldType t);
 const char* painted_fit_name(PaintedFit f);
+const char* noise_distribution_name(NoiseDistribution d);
 
 // A small MLP f: R^3 -> R^3 with positional encoding, trained full-batch with Adam (deterministic).
 struct Mlp {
@@ -108,6 +120,7 @@ struct CompiledField {
   // wind: derived once by compile_fields for eval's hot path (false: eval derives them per point).
   bool derived = false;
   Vec3d unit_direction = Vec3d::UnitX();
+  Vec3d unit_up = Vec3d::UnitZ();  // the shear's height axis
   uint64_t gust_hash = 0;   // the gust noise's lattice hash up to its time coordinate
 
   Vec3d eval(const Vec3d& p, double t) const;      // strength * region weight * field
