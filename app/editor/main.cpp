@@ -1,5 +1,6 @@
 // cinesplat: the cinemagraph editor (GLFW window + Dear ImGui) over the same core as the CLI.
 //   cinesplat [SCENE | PROJECT.cine.json] [--script FILE] [--screenshot out.png [--frames N]] ...
+//   cinesplat --open-dataset DIR [--downscale N] [--iterations N]  (reconstruct, then edit the result)
 // A thin loop: panels (ui/) draw from the EditorState and return Actions, which are applied here;
 // the live preview (ui/loop_preview.h) re-simulates on a worker thread after every change and the
 // viewport plays its loop. docs/editor.md describes the window; `--help` lists the options.
@@ -23,8 +24,11 @@
 #include "cine/app/arg_parse.h"
 #include "cine/gpu/gl_context.h"
 #include "cine/image.h"
+#include "cine/recon/training_job.h"
 #include "cine/ui/document.h"
 #include "cine/ui/editor_panels.h"
+#include "cine/ui/export_dialog.h"
+#include "cine/ui/export_job.h"
 #include "cine/ui/field_handles.h"
 #include "cine/ui/frame_view.h"
 #include "cine/ui/loop_preview.h"
@@ -34,8 +38,8 @@
 namespace {
 
 struct EditorArgs {
-  std::string document, script, screenshot, size = "1280x800", up;
-  int frames = 5;
+  std::string document, script, screenshot, size = "1280x800", up, dataset;
+  int frames = 5, downscale = 4, iterations = 3000;
   bool no_recover = false, stats = false;
 };
 
@@ -103,6 +107,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   app.add_option("--size", args.size, "window size WxH (default 1280x800)");
   app.add_option("--up", args.up, "up axis x,y,z of the camera (default: the project's, else 0,0,1)");
+  app.add_option("--open-dataset", args.dataset,
+                 "reconstruct a scene from the posed images in DIR (File > Open dataset), then open it")
+      ->check(CLI::ExistingPath);
+  app.add_option("--downscale", args.downscale, "--open-dataset image downscale (default 4)")->check(CLI::Range(1, 64));
+  app.add_option("--iterations", args.iterations, "--open-dataset training iterations (default 3000)")
+      ->check(CLI::Range(1, 1000000));
   app.add_flag("--no-recover", args.no_recover, "do not offer to recover an autosave");
   app.add_flag("--stats", args.stats, "print each new loop's latency and, at exit, the playback frame rate");
   CLI11_PARSE(app, argc, argv);
@@ -131,6 +141,30 @@ int main(int argc, char** argv) {
   }
   if (!args.no_recover && !script && args.screenshot.empty()) ui.recovery = cine::ui::recovery_file(state.path);
   ui.recent = cine::ui::read_recent(state.recent_list);
+
+  // Open dataset: the running reconstruction and the newest scene it published. While it runs the
+  // viewport shows that scene forming; when it ends with a saved PLY, the PLY opens as a document.
+  std::unique_ptr<cine::recon::TrainingJob> job;
+  std::shared_ptr<const cine::SplatScene> forming;
+  bool forming_framed = false, job_opened = false;
+  std::string dataset_error;
+  ui.dataset_form.downscale = args.downscale, ui.dataset_form.iterations = args.iterations;
+  auto start_job = [&] {
+    auto options = cine::ui::reconstruct_options(ui.dataset_form);
+    if (!options) return void(dataset_error = options.message());
+    dataset_error.clear();
+    job.reset();  // a previous run's thread ends before the next starts
+    job = std::make_unique<cine::recon::TrainingJob>(std::move(*options), cine::ui::output_path(ui.dataset_form));
+    forming.reset(), forming_framed = false, job_opened = false;
+  };
+  // Export: the running (or last) export, or the reason the last Start was refused.
+  std::unique_ptr<cine::ui::ExportJob> export_job;
+  std::optional<cine::ui::ExportStatus> export_status;
+  if (!args.dataset.empty()) {
+    ui.dataset_form.dataset = args.dataset, ui.show_open_dataset = true;
+    start_job();
+    if (!dataset_error.empty()) return error_exit(dataset_error);
+  }
 
   cine::gpu::WindowOptions wo;
   wo.width = size->first, wo.height = size->second;
@@ -217,6 +251,48 @@ int main(int argc, char** argv) {
     take(cine::ui::timeline_panel(state, ui, info));
     take(cine::ui::dialogs(state, ui));
 
+    // The Open-dataset panel and its job.
+    cine::recon::TrainingProgress progress = job ? job->progress() : cine::recon::TrainingProgress{};
+    if (ui.show_open_dataset || (job && !progress.finished())) {
+      bool open = true;
+      switch (cine::ui::reconstruct_panel(ui.dataset_form, job ? &progress : nullptr, dataset_error, &open)) {
+        case cine::ui::ReconstructAction::start: start_job(); break;
+        case cine::ui::ReconstructAction::cancel: job->cancel(); break;
+        case cine::ui::ReconstructAction::none: break;
+      }
+      ui.show_open_dataset = open;
+    }
+    if (job) progress = job->progress();  // a job started above replaces the one read before the panel
+    if (export_job) export_status = export_job->status();
+    if (ui.show_export && state.has_document()) {
+      if (!ui.export_form.filled) ui.export_form = cine::ui::export_form(state.doc.project);
+      take(cine::ui::export_dialog(state, ui, export_status ? &*export_status : nullptr));
+    }
+    const bool job_running = job && !progress.finished();
+    if (job_running) {
+      if (auto snapshot = job->take_snapshot()) {
+        forming = std::make_shared<const cine::SplatScene>(std::move(*snapshot));
+        if (!forming_framed) {  // the first scene is framed, like an opened one
+          const auto keep = state.scene;
+          state.scene = forming;
+          cine::ui::frame_scene(state, state.has_document() && keep ? state.doc.project.camera.up.normalized()
+                                                                    : Eigen::Vector3f(0, 0, 1));
+          state.scene = keep;
+          forming_framed = true;
+        }
+      }
+    } else if (job && !job_opened) {  // ended: whatever was trained is in the PLY (training_job.h)
+      job_opened = true, forming.reset();
+      if (std::filesystem::exists(job->output())) {
+        actions.push_back(cine::ui::open_path(job->output()));
+        const Eigen::Vector3f bg = progress.background;  // shown on what it was trained on
+        actions.push_back(cine::ui::edit("Background of the reconstruction",
+                                         [bg](cine::Project& p) { p.render.background = bg; }));
+      } else {
+        state.message = {progress.message, true};
+      }
+    }
+
     // Viewport: the picture, the handles over it, and the camera under the rest of the mouse.
     const ViewportRect rect = viewport_rect(fb_w, fb_h);
     state.view.viewport_w = int(rect.w), state.view.viewport_h = int(rect.h);
@@ -253,12 +329,32 @@ int main(int argc, char** argv) {
       cine::ui::ScriptDriver::Frame f;
       f.preview_settled = !pstatus.busy && submitted == state.change_count &&
                           ((playing && playing->change == submitted) || pstatus.error_change == submitted ||
-                           !state.has_document());
+                           !state.has_document()) &&
+                          !job_running && (!job || job_opened);
       f.view = &vp;
       f.hidden_fields = ui.hidden_fields;
+      f.export_status = export_status ? &*export_status : nullptr;
       take(script->step(state, ui, f));
     }
     cine::ui::apply_actions(state, actions);
+
+    // Export Start / Cancel from the dialog or the script. The export renders the loop the viewport
+    // plays, which must be the current document's; on the worker with the CPU renderer.
+    if (ui.export_ask == cine::ui::ExportAsk::cancel && export_job) export_job->cancel();
+    if (ui.export_ask == cine::ui::ExportAsk::start && !(export_status && !export_status->finished)) {
+      auto refuse = [&](std::string why) { export_status = cine::ui::ExportStatus{true, false, 0, 0, -1, std::move(why)}; };
+      if (!playing || playing->change != state.change_count) {
+        refuse("The loop of the current settings is not ready yet; export when the preview has it.");
+      } else if (auto request = cine::ui::export_request(*playing->cinemagraph, state.doc.project, ui.export_form);
+                 !request) {
+        refuse(request.message());
+      } else {
+        export_job.reset();
+        export_job = std::make_unique<cine::ui::ExportJob>(playing->cinemagraph, std::move(*request));
+        export_status = export_job->status();
+      }
+    }
+    ui.export_ask = cine::ui::ExportAsk::none;
     ImGui::Render();
 
     // A changed document goes to the preview; an opened one resets playback.
@@ -272,7 +368,10 @@ int main(int argc, char** argv) {
     if (const std::string t = cine::ui::window_title(state); t != title) glfwSetWindowTitle(ctx.window(), t.c_str()), title = t;
 
     // The viewport picture for the next frame: the loop's frame, or the still scene before it.
-    if (state.has_document()) {
+    if (forming) {  // a reconstruction running: its newest scene, on the background it trains on
+      RenderKey key{vp.camera, 0, forming.get(), -1, progress.background};
+      if (!(key == last_render)) frame_view->render(*forming, vp.camera, key.background), last_render = key;
+    } else if (state.has_document()) {
       RenderKey key{vp.camera, playing ? playing->change + 1 : 0, state.scene.get(), playing ? ui.frame : -1,
                     state.doc.project.render.background};
       if (!(key == last_render)) {
@@ -338,7 +437,8 @@ int main(int argc, char** argv) {
       if (script->finished() && !ui.confirm_quit) break;
       if (pstatus.busy) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     } else if (!args.screenshot.empty()) {
-      const bool settled = !state.has_document() || (!pstatus.busy && (playing || !pstatus.error.empty()));
+      const bool settled = (!job || job_opened) &&
+                           (!state.has_document() || (!pstatus.busy && (playing || !pstatus.error.empty())));
       if (!settled) {
         --frame_count;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -357,6 +457,8 @@ int main(int argc, char** argv) {
                 stats_rendered ? stats_render_ms / stats_rendered : 0.0, frame_view->width(), frame_view->height());
   cine::ui::remove_autosave(state);  // only a crash leaves an autosave to recover
   preview.reset();
+  export_job.reset();
+  job.reset();  // cancels and waits; the scene so far is saved
   frame_view.reset();  // GL objects go before the context
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();

@@ -176,6 +176,8 @@ std::vector<Action> main_menu(const EditorState& s, UiState& ui) {
                      true);
       ui.pick = UiState::Pick::open;
     }
+    // A reconstruction from posed images; the finished scene opens as a new document.
+    ImGui::MenuItem("Open dataset...", nullptr, &ui.show_open_dataset);
     if (ImGui::BeginMenu("Open recent", !ui.recent.empty())) {
       for (const auto& r : ui.recent)
         if (ImGui::MenuItem(r.c_str())) out.push_back(open_path(r));
@@ -192,6 +194,7 @@ std::vector<Action> main_menu(const EditorState& s, UiState& ui) {
                      {".cine.json"}, false);
       ui.pick = UiState::Pick::save_as;
     }
+    ImGui::MenuItem("Export...", nullptr, &ui.show_export, s.has_document());
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) {
       if (s.dirty()) ui.confirm_quit = true;
@@ -249,6 +252,7 @@ std::vector<Action> dialogs(const EditorState& s, UiState& ui) {
       if (p.extension() != ".json") p += ".cine.json";
       out.push_back(save_as(p));
     }
+    if (ui.pick == UiState::Pick::export_path) ui.export_form.path = chosen->string();
     ui.pick = UiState::Pick::none;
   }
   if (ui.confirm_quit) ImGui::OpenPopup("Unsaved changes");

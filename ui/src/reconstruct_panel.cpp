@@ -46,11 +46,11 @@ void error_text(const std::string& text) {
 }  // namespace
 
 ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::TrainingProgress* progress,
-                                    const std::string& form_error) {
+                                    const std::string& form_error, bool* open) {
   using Stage = recon::TrainingProgress::Stage;
-  ImGui::SetNextWindowPos(ImVec2(10, 380), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(350, 30), ImGuiCond_FirstUseEver);  // over the viewport, beside the side panels
   ImGui::SetNextWindowSizeConstraints(ImVec2(330, 0), ImVec2(330, 1e6f));
-  ImGui::Begin("Open dataset", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::Begin("Open dataset", open, ImGuiWindowFlags_AlwaysAutoResize);
   const bool running = progress && !progress->finished();
   ReconstructAction action = ReconstructAction::none;
   ImGui::BeginDisabled(running);

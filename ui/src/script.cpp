@@ -1,5 +1,7 @@
 #include "cine/ui/script.h"
 
+#include "cine/ui/export_dialog.h"
+
 #include <imgui.h>
 
 #include <chrono>
@@ -23,6 +25,7 @@ const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"key", {1, 1}},         {"undo", {0, 0}},       {"redo", {0, 0}},        {"wait", {1, 1}},
     {"wait-preview", {0, 1}}, {"frame", {1, 1}},     {"play", {0, 0}},        {"pause", {0, 0}},
     {"screenshot", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
+    {"export", {1, 2}},
 };
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
@@ -161,6 +164,25 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
         return out;
       }
       waited_ = 0;
+    } else if (c.verb == "export") {
+      // Waits for the current document's loop, starts the export as the dialog's button would,
+      // then waits for it to end; a failed export fails the script.
+      if (!exporting_) {
+        if (!frame.preview_settled) return out;
+        if (!ui.export_form.filled) ui.export_form = export_form(s.doc.project);
+        ui.export_form.path = a[0];
+        auto format = gpu::parse_video_format(
+            a.size() > 1 ? a[1] : fs::path(a[0]).has_extension() ? fs::path(a[0]).extension().string().substr(1) : "png",
+            "export format");
+        if (!format) return fail(c, format.message()), out;
+        ui.export_form.format = *format;
+        ui.export_ask = ExportAsk::start;
+        exporting_ = true;
+        return out;
+      }
+      if (ui.export_ask != ExportAsk::none || !frame.export_status || !frame.export_status->finished) return out;
+      exporting_ = false;
+      if (!frame.export_status->ok) return fail(c, frame.export_status->message), out;
     } else if (c.verb == "open") {
       out.push_back(open_path(a[0]));
     } else if (c.verb == "add-field") {

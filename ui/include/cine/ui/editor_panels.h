@@ -9,9 +9,11 @@
 #include <vector>
 
 #include "cine/ui/editor_state.h"
+#include "cine/ui/export_form.h"
 #include "cine/ui/field_handles.h"
 #include "cine/ui/file_picker.h"
 #include "cine/ui/loop_preview.h"
+#include "cine/ui/reconstruct_panel.h"
 
 namespace cine::ui {
 
@@ -21,7 +23,7 @@ struct UiState {
   double play_time = 0;           // seconds into the loop
   int frame = 0;                  // frame shown
   FilePicker picker;
-  enum class Pick { none, open, save_as } pick = Pick::none;
+  enum class Pick { none, open, save_as, export_path } pick = Pick::none;
   bool confirm_quit = false;      // quit asked with unsaved changes: the dialog is up
   bool quit = false;              // the main loop ends
   std::optional<std::filesystem::path> recovery;  // an autosave to offer
@@ -29,6 +31,13 @@ struct UiState {
   std::vector<uint8_t> hidden_fields;  // per field index: its handles are hidden
   uint64_t next_gesture = uint64_t(1) << 40;  // ids of handle drags (ImGui item ids are below)
   HandleDrag drag;                // the handle being dragged in the viewport
+  // File > Open dataset: the panel is up; its form (the editor owns the reconstruction job).
+  bool show_open_dataset = false;
+  ReconstructForm dataset_form;
+  // File > Export: the dialog is up, its form, and Start / Cancel for the editor to act on.
+  bool show_export = false;
+  ExportForm export_form;
+  ExportAsk export_ask = ExportAsk::none;
 };
 
 // What the timeline and the parameter panels show of the preview.

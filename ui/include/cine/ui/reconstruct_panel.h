@@ -23,8 +23,9 @@ std::string output_path(const ReconstructForm& form);
 Result<recon::ReconstructOptions> reconstruct_options(const ReconstructForm& form);
 
 enum class ReconstructAction { none, start, cancel };
-// `progress` is the current job's, or null when none has run.
+// `progress` is the current job's, or null when none has run; `open`, when given, gets the
+// window's close button.
 ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::TrainingProgress* progress,
-                                    const std::string& form_error);
+                                    const std::string& form_error, bool* open = nullptr);
 
 }  // namespace cine::ui

@@ -16,6 +16,7 @@
 
 #include "cine/result.h"
 #include "cine/ui/editor_panels.h"
+#include "cine/ui/export_job.h"
 #include "cine/ui/view_projection.h"
 
 struct ImGuiIO;
@@ -53,6 +54,7 @@ class ScriptDriver {
     bool preview_settled = false;  // no run in flight and the loop (or error) is for the current change
     const ViewProjection* view = nullptr;
     std::vector<uint8_t> hidden_fields;
+    const ExportStatus* export_status = nullptr;  // the last export's (or refusal's); null: none yet
   };
   // Runs the next commands whose input has been fed; returns the actions to apply this frame.
   std::vector<Action> step(const EditorState& s, UiState& ui, const Frame& frame);
@@ -76,6 +78,7 @@ class ScriptDriver {
   int wait_frames_ = 0;
   int waited_ = 0;
   int shot_countdown_ = -1;
+  bool exporting_ = false;  // an `export` command started its export
   std::optional<std::filesystem::path> screenshot_;
   int exit_code_ = 0;
   std::string error_;
