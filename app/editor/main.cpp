@@ -354,6 +354,8 @@ int main(int argc, char** argv) {
         export_status = export_job->status();
       }
     }
+    if (ui.export_ask != cine::ui::ExportAsk::none && export_status)
+      std::fprintf(stderr, "cinesplat: export: %s\n", export_status->message.empty() ? "started" : export_status->message.c_str());
     ui.export_ask = cine::ui::ExportAsk::none;
     ImGui::Render();
 
