@@ -10,9 +10,11 @@
 
 #include "cine/ui/arrow_paint.h"
 #include "cine/ui/editor_state.h"
+#include "cine/ui/export_form.h"
 #include "cine/ui/field_handles.h"
 #include "cine/ui/file_picker.h"
 #include "cine/ui/loop_preview.h"
+#include "cine/ui/reconstruct_panel.h"
 
 namespace cine::ui {
 
@@ -22,7 +24,7 @@ struct UiState {
   double play_time = 0;           // seconds into the loop
   int frame = 0;                  // frame shown
   FilePicker picker;
-  enum class Pick { none, open, save_as } pick = Pick::none;
+  enum class Pick { none, open, save_as, export_path } pick = Pick::none;
   bool confirm_quit = false;      // quit asked with unsaved changes: the dialog is up
   bool quit = false;              // the main loop ends
   std::optional<std::filesystem::path> recovery;  // an autosave to offer
@@ -32,6 +34,13 @@ struct UiState {
   HandleDrag drag;                // the handle being dragged in the viewport
   bool arrow_tool = false;        // left drags on the scene paint force arrows
   ArrowStroke stroke;             // the arrow being painted
+  // File > Open dataset: the panel is up; its form (the editor owns the reconstruction job).
+  bool show_open_dataset = false;
+  ReconstructForm dataset_form;
+  // File > Export: the dialog is up, its form, and Start / Cancel for the editor to act on.
+  bool show_export = false;
+  ExportForm export_form;
+  ExportAsk export_ask = ExportAsk::none;
 };
 
 // What the timeline and the parameter panels show of the preview.
