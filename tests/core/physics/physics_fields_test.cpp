@@ -4,16 +4,13 @@
 
 #include "cine/physics/fields.h"
 #include "cine/rng.h"
+#include "core/physics/compile_one_field.h"
 
 namespace {
 
 using cine::Vec3d;
 
-cine::CompiledField compile_one(const cine::FieldSpec& s) {
-  auto set = cine::compile_fields({s});
-  EXPECT_TRUE(set) << set.message();
-  return set->fields.at(0);
-}
+using cine::test::compile_one;
 
 TEST(PhysicsFields, RegionFallsOffSmoothlyAndFieldsAdd) {
   cine::FieldSpec w;
