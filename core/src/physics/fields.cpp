@@ -23,15 +23,20 @@ double smoothstep01(double x) {
 }
 double fade(double x) { return x * x * x * (x * (x * 6.0 - 15.0) + 10.0); }  // quintic, C2
 
-// Lattice value in [-1, 1] for integer coordinates, seed and channel.
-double lattice(int64_t x, int64_t y, int64_t z, int64_t t, uint64_t seed, int channel) {
-  uint64_t h = mix64(seed ^ 0x5bd1e995ull);
+// Hash of a lattice cell (x, y, z, t), the seed and a channel; `salt` keeps the lattices of
+// different noise kinds independent.
+uint64_t lattice_hash(int64_t x, int64_t y, int64_t z, int64_t t, uint64_t seed, uint64_t salt, int channel) {
+  uint64_t h = mix64(seed ^ salt);
   h = mix64(h ^ uint64_t(x));
   h = mix64(h ^ uint64_t(y));
   h = mix64(h ^ uint64_t(z));
   h = mix64(h ^ uint64_t(t));
-  h = mix64(h ^ uint64_t(channel));
-  return 2.0 * to_unit_double(h) - 1.0;
+  return mix64(h ^ uint64_t(channel));
+}
+
+// Lattice value in [-1, 1] for integer coordinates, seed and channel.
+double lattice(int64_t x, int64_t y, int64_t z, int64_t t, uint64_t seed, int channel) {
+  return 2.0 * to_unit_double(lattice_hash(x, y, z, t, seed, 0x5bd1e995ull, channel)) - 1.0;
 }
 
 // Lattice time index wrapped to [0, cells) when cells > 0 (a lattice that repeats in time).
@@ -71,13 +76,7 @@ double value_noise(const Vec3d& p, double t, uint64_t seed, int channel, bool sm
 // so the same (cell, seed, channel) gives the same bits everywhere. A different salt from lattice():
 // the Gaussian noise is not a transform of the uniform one's values.
 double lattice_normal(int64_t x, int64_t y, int64_t z, int64_t t, uint64_t seed, int channel) {
-  uint64_t h = mix64(seed ^ 0x27d4eb2f165667c5ull);
-  h = mix64(h ^ uint64_t(x));
-  h = mix64(h ^ uint64_t(y));
-  h = mix64(h ^ uint64_t(z));
-  h = mix64(h ^ uint64_t(t));
-  h = mix64(h ^ uint64_t(channel));
-  return Rng(h).normal();
+  return Rng(lattice_hash(x, y, z, t, seed, 0x27d4eb2f165667c5ull, channel)).normal();
 }
 
 // Gaussian noise: the same quintic-weighted interpolation of i.i.d. N(0, 1) lattice values as
