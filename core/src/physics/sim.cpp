@@ -161,6 +161,8 @@ Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInp
           if (a.contains(p)) { m.anchored[i] = 1; break; }
       }
     });
+  if (auto st = check_anchor_mask(in.anchor_mask, n); !st) return st.error();
+  mark_anchored(in.anchor_mask, m.anchored);
   if (in.per_gaussian) {
     m.clustering = singleton_clustering(n);
   } else {

@@ -6,7 +6,7 @@ namespace cine {
 
 bool needs_rebuild(const Project& built, const Project& wanted) {
   const nlohmann::json a = project_to_json(built), b = project_to_json(wanted);
-  for (const char* key : {"scene", "clustering", "graph", "anchors", "pinned_clusters", "posing"}) {
+  for (const char* key : {"scene", "clustering", "graph", "anchors", "anchor_mask", "pinned_clusters", "posing"}) {
     const bool ha = a.contains(key), hb = b.contains(key);
     if (ha != hb || (ha && a.at(key) != b.at(key))) return true;
   }

@@ -8,13 +8,14 @@ namespace cine {
 
 namespace fs = std::filesystem;
 
-Result<fs::path> project_output_path(const fs::path& project_path, const std::string& rel, const std::string& json_path) {
+Result<fs::path> project_output_path(const fs::path& project_path, const std::string& rel, const std::string& json_path,
+                                     const std::string& elsewhere) {
   const std::string where = project_path.string() + ": " + json_path + ": ";
   std::string shown;  // appended piecewise: GCC 12 at -O3 warns falsely (-Wrestrict) on "'" + string
   shown += '\'';
   shown += escaped(rel);
   shown += '\'';
-  const std::string hint = "; a project file may only write inside its own folder (give the path on the command line to write elsewhere)";
+  const std::string hint = "; a project file may only write inside its own folder (" + elsewhere + " to write elsewhere)";
   if (rel.empty()) return fail(where, "expected an output path, found an empty string");
   const fs::path r(rel);
   if (r.is_absolute() || r.has_root_name() || r.has_root_directory()) return fail(where, shown, " is an absolute path", hint);

@@ -53,8 +53,9 @@ class Reader {
     out = x;
     return ok_status();
   }
-  Status integer(const char* key, int& out, int lo, int hi) const {
-    if (!has(key)) return ok_status();
+  Status integer(const char* key, int& out, int lo, int hi, bool required = false) const {
+    if (!has(key))
+      return required ? fail(label_, ": ", path(key), ": missing (expected an integer in [", lo, ", ", hi, "])") : ok_status();
     const json& v = obj_.at(key);
     if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
       return error(path(key), "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", v);
@@ -156,7 +157,7 @@ struct ReadVisitor {
     *v = float(d);
     return ok_status();
   }
-  Status operator()(int* v) const { return rd.integer(info.key, *v, int(r().lo), int(r().hi)); }
+  Status operator()(int* v) const { return rd.integer(info.key, *v, int(r().lo), int(r().hi), required); }
   Status operator()(bool* v) const { return rd.boolean(info.key, *v); }
   Status operator()(uint64_t* v) const { return rd.seed(info.key, *v); }
   Status operator()(std::string* v) const { return rd.string(info.key, *v, required); }
@@ -242,6 +243,48 @@ Status read_field(const std::string& label, const json& j, const std::string& at
   return ok_status();
 }
 
+// "anchor_mask" / "ranges": sorted, disjoint [begin, end) pairs or bare indices, each below
+// "gaussians" (read before it). Touching ranges are joined, so the mask's runs are maximal.
+Status read_mask_ranges(const Reader& rd, AnchorMask& m) {
+  const std::string at = rd.path("ranges");
+  const char* what = "expected an array of [begin, end) index pairs and single indices";
+  if (!rd.has("ranges") || !rd.at("ranges").is_array()) return rd.error(at, what, rd.has("ranges") ? rd.at("ranges") : json());
+  const json& arr = rd.at("ranges");
+  m.ranges.clear();
+  long long prev_end = 0;
+  for (size_t i = 0; i < arr.size(); ++i) {
+    const json& e = arr[i];
+    const std::string ei = at + "/" + std::to_string(i);
+    const bool single = e.is_number_integer();
+    if (!single && !(e.is_array() && e.size() == 2 && e[0].is_number_integer() && e[1].is_number_integer()))
+      return rd.error(ei, "expected an index or a [begin, end) pair of integers", e);
+    const long long b = single ? e.get<long long>() : e[0].get<long long>();
+    const long long end = single ? b + 1 : e[1].get<long long>();
+    if (b < prev_end)
+      return rd.error(single ? ei : ei + "/0",
+                      "expected an index >= " + std::to_string(prev_end) + " (ranges sorted and disjoint)", single ? e : e[0]);
+    if (end <= b) return rd.error(ei + "/1", "expected end > begin " + std::to_string(b), e[1]);
+    if (end > m.gaussians)
+      return rd.error(single ? ei : ei + "/1",
+                      std::string(single ? "expected an index < " : "expected an end <= ") + std::to_string(m.gaussians) +
+                          " (anchor_mask/gaussians)",
+                      single ? e : e[1]);
+    if (!m.ranges.empty() && m.ranges.back().end == b) m.ranges.back().end = uint32_t(end);
+    else m.ranges.push_back({uint32_t(b), uint32_t(end)});
+    prev_end = end;
+  }
+  return ok_status();
+}
+
+json mask_ranges_json(const AnchorMask& m) {
+  json arr = json::array();
+  for (const IndexRange& r : m.ranges) {
+    if (r.end == r.begin + 1) arr.push_back(r.begin);  // a single Gaussian: its index
+    else arr.push_back(json::array({r.begin, r.end}));
+  }
+  return arr;
+}
+
 // "export" / "camera", and its optional "view" (which sets has_view).
 Status read_export_camera(const std::string& label, const json& j, const std::string& at, ExportCameraSettings& c) {
   CINE_TRY(read_params(label, j, at, export_camera_keys(), c, [&](const Reader& rd, const char* key) -> Status {
@@ -290,13 +333,18 @@ Result<Project> project_from_json(const json& j, const std::string& label) {
   Project p;
   Reader top(label, j, "");
   CINE_TRY(top.object_check({"format", "version", "scene", "physics", "clustering", "graph", "fields", "anchors",
-                             "pinned_clusters", "loop", "posing", "camera", "render", "export"}));
+                             "anchor_mask", "pinned_clusters", "loop", "posing", "camera", "render", "export"}));
   std::string format;
   CINE_TRY(top.string("format", format, true));
   if (format != "cinesplat-project") return top.error("/format", "expected \"cinesplat-project\"", j.at("format"));
-  if (!j.contains("version") || !j.at("version").is_number_integer() || j.at("version").get<long long>() != kProjectVersion)
-    return top.error("/version", "expected " + std::to_string(kProjectVersion) + " (the version this build reads)",
+  // Version 1 is version 2 without anchor_mask; a file read is the current version in memory.
+  const bool versioned = j.contains("version") && j.at("version").is_number_integer();
+  const long long version = versioned ? j.at("version").get<long long>() : 0;
+  if (version < 1 || version > kProjectVersion)
+    return top.error("/version", "expected 1 to " + std::to_string(kProjectVersion) + " (the versions this build reads)",
                      j.contains("version") ? j.at("version") : json());
+  if (version < 2 && top.has("anchor_mask"))
+    return top.error("/anchor_mask", "expected no anchor_mask in a version 1 file (new in version 2)", json(version));
   CINE_TRY(top.string("scene", p.scene, true));
   CINE_TRY(read_section(label, j, "physics", physics_keys(), p.model.physics));
   CINE_TRY(read_section(label, j, "clustering", clustering_keys(), p.model));
@@ -321,6 +369,12 @@ Result<Project> project_from_json(const json& j, const std::string& label) {
         return top.error(at + "/max", "expected max >= min on every axis", arr[i].at("max"));
       p.model.anchors.push_back(a);
     }
+  }
+  if (top.has("anchor_mask")) {
+    CINE_TRY(read_params(label, j.at("anchor_mask"), "/anchor_mask", anchor_mask_keys(), p.model.anchor_mask,
+                         [&](const Reader& rd, const char* key) -> Status {
+                           return std::string(key) == "ranges" ? read_mask_ranges(rd, p.model.anchor_mask) : ok_status();
+                         }));
   }
   if (top.has("pinned_clusters")) {
     const json& arr = j.at("pinned_clusters");
@@ -358,6 +412,10 @@ json project_to_json(const Project& p) {
   for (const auto& f : p.model.fields) j["fields"].push_back(field_json(f));
   j["anchors"] = json::array();
   for (const auto& a : p.model.anchors) j["anchors"].push_back(section_json(anchor_keys(), a));
+  if (!p.model.anchor_mask.empty()) {  // absent while nothing is painted
+    j["anchor_mask"] = section_json(anchor_mask_keys(), p.model.anchor_mask);
+    j["anchor_mask"]["ranges"] = mask_ranges_json(p.model.anchor_mask);
+  }
   j["pinned_clusters"] = p.model.pinned_clusters;
   j["loop"] = section_json(loop_keys(), p.loop);
   j["posing"] = section_json(posing_keys(), p.posing);

@@ -191,6 +191,20 @@ const ParamTable<AnchorRegion>& anchor_keys() {
   return t;
 }
 
+const ParamTable<AnchorMask>& anchor_mask_keys() {
+  static const ParamTable<AnchorMask> t = {
+      {{.key = "gaussians", .doc = "Gaussians of the scene it was painted on (a scene with another count is refused)",
+        .range = in(1, 2147483647), .required = true},
+       KEY(gaussians)},
+      {{.key = "ranges",
+        .doc = "anchored Gaussians, indices in the scene file's order: sorted, disjoint `[begin, end)` pairs, a bare "
+               "index for a single one (`[[0, 120], 131, [140, 152]]`), each < `gaussians`",
+        .required = true, .custom_type = "array"},
+       [](AnchorMask&) -> ParamRef { return CustomRef{}; }},
+  };
+  return t;
+}
+
 const ParamTable<LoopParams>& loop_keys() {
   static const ParamTable<LoopParams> t = {
       {{.key = "frames", .doc = "loop length N: the video has frames 0..N-1", .range = in(2, 100000)}, KEY(frames)},
@@ -303,6 +317,7 @@ std::string project_keys_markdown() {
   section("`fields` (each an object with `type`; fields add)", params_markdown(field_keys()));
   section("`region` of a field", params_markdown(region_keys()));
   section("`anchors` (each an object with `shape`)", params_markdown(anchor_keys()));
+  section("`anchor_mask` (version 2)", params_markdown(anchor_mask_keys()));
   section("`loop`", params_markdown(loop_keys()));
   section("`posing`", params_markdown(posing_keys()));
   section("`camera`", params_markdown(camera_keys()));

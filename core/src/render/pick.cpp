@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "cine/assert.h"
 #include "cine/parallel.h"
 #include "cine/render/raster_cpu.h"
 
@@ -132,39 +133,52 @@ PickResult pick_rendered(const SplatScene& scene, const Camera& camera, int px, 
   return r;
 }
 
-std::vector<uint32_t> brush_select(const SplatScene& scene, const Camera& camera, float px, float py, float radius,
-                                   const BrushOptions& options) {
-  std::vector<ProjectedSplat> splats;
-  preprocess_splats(scene, camera, splats);
-  std::vector<uint8_t> chosen(splats.size(), 0);
+BrushCanvas brush_canvas(const SplatScene& scene, const Camera& camera, const BrushOptions& options) {
+  BrushCanvas c;
+  c.camera = camera;
+  c.options = options;
+  preprocess_splats(scene, camera, c.splats);
+  if (!options.through) bin_splats(c.splats, TileGrid::for_image(camera.width, camera.height), c.bins);
+  return c;
+}
+
+void brush_dab(const BrushCanvas& c, float px, float py, float radius, std::vector<uint8_t>& chosen) {
+  const std::vector<ProjectedSplat>& splats = c.splats;
+  CINE_ASSERT(chosen.size() == splats.size());
   const float r2 = radius * radius;
   auto in_disc = [&](float x, float y) { return (x - px) * (x - px) + (y - py) * (y - py) <= r2; };
-  if (options.through) {
+  if (c.options.through) {
     for (size_t i = 0; i < splats.size(); ++i)
-      chosen[i] = splats[i].visible() && in_disc(splats[i].mean2d[0], splats[i].mean2d[1]);
-  } else {
-    TileBins bins;
-    bin_splats(splats, TileGrid::for_image(camera.width, camera.height), bins);
-    const int x0 = std::max(0, int(std::floor(px - radius))), x1 = std::min(camera.width - 1, int(std::ceil(px + radius)));
-    const int y0 = std::max(0, int(std::floor(py - radius))), y1 = std::min(camera.height - 1, int(std::ceil(py + radius)));
-    for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) {
-        if (!in_disc(float(x), float(y))) continue;
-        // composite_tiles for this one pixel, noting who is blended visibly.
-        const int tile = (y / kTileSize) * bins.grid.tiles_x + x / kTileSize;
-        float T = 1.f;
-        for (uint32_t j = bins.offsets[size_t(tile)]; j < bins.offsets[size_t(tile) + 1]; ++j) {
-          const ProjectedSplat& s = splats[bins.ids[j]];
-          const float alpha = pixel_alpha(s, x, y);
-          if (alpha == 0.f) continue;
-          const float next_T = T * (1 - alpha);
-          if (next_T < kTransmittanceStop) break;
-          if (alpha * T >= options.min_weight) chosen[bins.ids[j]] = 1;
-          T = next_T;
-        }
+      if (splats[i].visible() && in_disc(splats[i].mean2d[0], splats[i].mean2d[1])) chosen[i] = 1;
+    return;
+  }
+  const int w = c.camera.width, h = c.camera.height;
+  const int x0 = std::max(0, int(std::floor(px - radius))), x1 = std::min(w - 1, int(std::ceil(px + radius)));
+  const int y0 = std::max(0, int(std::floor(py - radius))), y1 = std::min(h - 1, int(std::ceil(py + radius)));
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      if (!in_disc(float(x), float(y))) continue;
+      // composite_tiles for this one pixel, noting who is blended visibly.
+      const int tile = (y / kTileSize) * c.bins.grid.tiles_x + x / kTileSize;
+      float T = 1.f;
+      for (uint32_t j = c.bins.offsets[size_t(tile)]; j < c.bins.offsets[size_t(tile) + 1]; ++j) {
+        const ProjectedSplat& s = splats[c.bins.ids[j]];
+        const float alpha = pixel_alpha(s, x, y);
+        if (alpha == 0.f) continue;
+        const float next_T = T * (1 - alpha);
+        if (next_T < kTransmittanceStop) break;
+        if (alpha * T >= c.options.min_weight) chosen[c.bins.ids[j]] = 1;
+        T = next_T;
       }
     }
   }
+}
+
+std::vector<uint32_t> brush_select(const SplatScene& scene, const Camera& camera, float px, float py, float radius,
+                                   const BrushOptions& options) {
+  const BrushCanvas canvas = brush_canvas(scene, camera, options);
+  std::vector<uint8_t> chosen(canvas.splats.size(), 0);
+  brush_dab(canvas, px, py, radius, chosen);
   std::vector<uint32_t> out;
   for (size_t i = 0; i < chosen.size(); ++i)
     if (chosen[i]) out.push_back(uint32_t(i));

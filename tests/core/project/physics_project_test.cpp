@@ -47,8 +47,8 @@ TEST(PhysicsProject, BadValuesNameTheJsonPathAndTheExpectation) {
   j["physics"] = {{"dtt", 0.1}};
   EXPECT_NE(error_of(j).find("plant.cine.json: /physics/dtt: unknown key (expected one of: dt,"), std::string::npos) << error_of(j);
   j = minimal();
-  j["version"] = 2;
-  EXPECT_EQ(error_of(j), "plant.cine.json: /version: expected 1 (the version this build reads), found 2");
+  j["version"] = 3;
+  EXPECT_EQ(error_of(j), "plant.cine.json: /version: expected 1 to 2 (the versions this build reads), found 3");
   j = minimal();
   j.erase("scene");
   EXPECT_EQ(error_of(j), "plant.cine.json: /scene: missing (expected a string)");

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cine/physics/anchor_mask.h"
 #include "cine/physics/cluster.h"
 #include "cine/physics/fields.h"
 #include "cine/physics/graph.h"
@@ -76,6 +77,7 @@ struct ModelInputs {
   GraphParams graph;
   std::vector<FieldSpec> fields;
   std::vector<AnchorRegion> anchors;
+  AnchorMask anchor_mask;             // Gaussians anchored one by one (the freeze brush), with the regions'
   std::vector<int> pinned_clusters;   // cluster ids held at rest (after clustering)
   bool per_gaussian = false;          // skip clustering: every Gaussian its own cluster (reference)
 };
@@ -88,7 +90,7 @@ struct PhysicsModel {
   ClusterBodies bodies;
   Graph graph;                        // cluster level
   std::vector<double> edge_k, edge_zeta;  // (E) spring stiffness and damping per graph edge
-  std::vector<uint8_t> anchored;      // (n) Gaussian never moves
+  std::vector<uint8_t> anchored;      // (n) Gaussian never moves: inside an anchor region or in the anchor mask
   std::vector<uint8_t> pinned;        // (K) cluster held at rest
   std::vector<uint8_t> influenced;    // (K) some field reaches the cluster at rest
   std::vector<Vec3d> sample_offset;   // (K x 6) sigma points of the member offsets, rest frame

@@ -8,7 +8,7 @@
 namespace cine {
 
 // True if going from the project `built` was built from to `wanted` needs build_model: a change
-// of scene, masses (density, confidence, own inertia), clustering, graph, anchors, pins or posing.
+// of scene, masses (density, confidence, own inertia), clustering, graph, anchors (regions or the mask), pins or posing.
 bool needs_rebuild(const Project& built, const Project& wanted);
 
 // Brings c.model up to c.project where needs_rebuild is false: physics coefficients and switches,

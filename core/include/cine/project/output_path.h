@@ -12,8 +12,10 @@
 namespace cine {
 
 // `rel` (the value at JSON path `json_path` of the project file) resolved against the project's
-// folder, or an error naming the file, the JSON path and where it would have led.
+// folder, or an error naming the file, the JSON path and where it would have led; `elsewhere` says
+// how the user writes elsewhere (the CLI: on the command line; the editor: in the Export dialog).
 Result<std::filesystem::path> project_output_path(const std::filesystem::path& project_path, const std::string& rel,
-                                                  const std::string& json_path = "/export/path");
+                                                  const std::string& json_path = "/export/path",
+                                                  const std::string& elsewhere = "give the path on the command line");
 
 }  // namespace cine

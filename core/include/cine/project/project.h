@@ -15,7 +15,8 @@
 
 namespace cine {
 
-inline constexpr int kProjectVersion = 1;
+// Version 2 adds `anchor_mask` (the freeze brush's Gaussians); version 1 files are still read.
+inline constexpr int kProjectVersion = 2;
 
 struct CameraSettings {
   bool automatic = true;                      // the default 3/4 view that frames the scene

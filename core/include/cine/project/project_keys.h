@@ -18,6 +18,7 @@ const ParamTable<GraphParams>& graph_keys();
 const ParamTable<FieldSpec>& field_keys();          // each entry of "fields"; first row: "type"
 const ParamTable<FieldRegion>& region_keys();       // a field's "region"
 const ParamTable<AnchorRegion>& anchor_keys();      // each entry of "anchors"; first row: "shape"
+const ParamTable<AnchorMask>& anchor_mask_keys();   // "anchor_mask" (version 2): the freeze brush's Gaussians
 const ParamTable<LoopParams>& loop_keys();
 const ParamTable<PosingSettings>& posing_keys();
 const ParamTable<CameraSettings>& camera_keys();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cine/camera.h"
+#include "cine/render/raster_cpu.h"
 #include "cine/scene.h"
 
 namespace cine {
@@ -56,8 +57,20 @@ struct BrushOptions {
   bool through = false;
   float min_weight = 0.05f;
 };
-// Ascending Gaussian indices (no duplicates).
+// Ascending Gaussian indices (no duplicates). One projection and binning of the scene per call.
 std::vector<uint32_t> brush_select(const SplatScene& scene, const Camera& camera, float px, float py, float radius,
                                    const BrushOptions& options = {});
+
+// A brush stroke: the scene projected and binned once (at the stroke's start), then any number of
+// dabs, each selecting what brush_select would for the same disc.
+struct BrushCanvas {
+  Camera camera;
+  BrushOptions options;
+  std::vector<ProjectedSplat> splats;  // (n) the scene through `camera`
+  TileBins bins;                       // empty with options.through
+};
+BrushCanvas brush_canvas(const SplatScene& scene, const Camera& camera, const BrushOptions& options = {});
+// Sets chosen[i] = 1 (chosen: one entry per Gaussian) for the Gaussians under the disc.
+void brush_dab(const BrushCanvas& canvas, float px, float py, float radius, std::vector<uint8_t>& chosen);
 
 }  // namespace cine
