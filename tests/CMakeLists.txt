@@ -31,8 +31,10 @@ target_sources(cine_core_tests PRIVATE fuzz/fuzz_targets.cpp fuzz/fuzz_input.cpp
 cine_test_suite(cine_gpu_tests gl gpu cine_gpu)
 cine_test_suite(cine_ui_tests ui ui cine_ui)
 # The editor end-to-end test runs the built editor under Xvfb (skips without xvfb-run).
-target_compile_definitions(cine_ui_tests PRIVATE CINE_EDITOR_BINARY="$<TARGET_FILE:cinesplat>")
-add_dependencies(cine_ui_tests cinesplat)
+# The editor-vs-animate test (editor_brush_test.cpp) also runs the CLI on the session's saved project.
+target_compile_definitions(cine_ui_tests PRIVATE CINE_EDITOR_BINARY="$<TARGET_FILE:cinesplat>"
+                                                 CINE_CLI_BINARY="$<TARGET_FILE:cinesplat-cli>")
+add_dependencies(cine_ui_tests cinesplat cinesplat-cli)
 cine_test_suite(cine_cli_tests cli cli cine_gpu)
 add_dependencies(cine_cli_tests cinesplat-cli)
 

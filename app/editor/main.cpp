@@ -317,7 +317,15 @@ int main(int argc, char** argv) {
       return frame_view->depth_at(int(std::floor(px.x())), int(std::floor(px.y())));
     };
     const bool painting = cine::ui::paint_arrows(state, ui.arrow_tool && !on_handle, ui.stroke, vp, depth_at, in_view, bg, actions);
-    if (!io.WantCaptureMouse && !on_handle && !painting && in_view) {
+    // The freeze brush paints on the frame shown: the playing loop's, posed (playback order).
+    const cine::ui::ShownSceneFn shown = [&]() -> cine::ui::ShownScene {
+      if (!playing || playing->cinemagraph->scene.size() != state.scene->size()) return {state.scene.get(), nullptr};
+      cine::pose_frame(*playing->cinemagraph, ui.frame, posed);
+      return {&posed, &playing->cinemagraph->order.source};
+    };
+    const bool brushing = cine::ui::freeze_brush(state, ui.brush, ui.brush_stroke, shown, vp, depth_at,
+                                                 in_view && !on_handle && !painting, bg, actions);
+    if (!io.WantCaptureMouse && !on_handle && !painting && !brushing && in_view) {
       cine::ui::OrbitInput input;
       const bool pan = ImGui::IsMouseDown(ImGuiMouseButton_Middle) || (io.KeyShift && ImGui::IsMouseDown(ImGuiMouseButton_Left));
       if (pan) input.pan_dx = io.MouseDelta.x, input.pan_dy = io.MouseDelta.y, input.view_height = rect.h;

@@ -252,7 +252,7 @@ std::vector<Action> dialogs(const EditorState& s, UiState& ui) {
       if (p.extension() != ".json") p += ".cine.json";
       out.push_back(save_as(p));
     }
-    if (ui.pick == UiState::Pick::export_path) ui.export_form.path = chosen->string();
+    if (ui.pick == UiState::Pick::export_path) ui.export_form.path = chosen->string(), ui.export_form.path_from_project = false;
     ui.pick = UiState::Pick::none;
   }
   if (ui.confirm_quit) ImGui::OpenPopup("Unsaved changes");
@@ -313,6 +313,9 @@ std::vector<Action> shortcuts(const EditorState& s, UiState& ui) {
   if (!io.KeyCtrl && pressed(' ')) ui.playing = !ui.playing;
   if (!io.KeyCtrl && pressed('F')) out.push_back({"", [](EditorState& st) { st.view.orbit = st.view.home; }});
   if (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete))) out.push_back(remove_selected());
+  if (!io.KeyCtrl && pressed('B')) ui.brush.on = !ui.brush.on, ui.arrow_tool = ui.arrow_tool && !ui.brush.on;
+  if (!io.KeyCtrl && pressed('[')) ui.brush.radius = brush_radius_step(ui.brush.radius, -1);
+  if (!io.KeyCtrl && pressed(']')) ui.brush.radius = brush_radius_step(ui.brush.radius, 1);
   return out;
 }
 
@@ -388,7 +391,25 @@ std::vector<Action> fields_panel(const EditorState& s, UiState& ui) {
   if (ImGui::Button("+ oscillatory")) out.push_back(add_field(FieldType::oscillatory, bounds));
   ImGui::SameLine();
   if (ImGui::Button("+ noise")) out.push_back(add_field(FieldType::noise, bounds));
-  ImGui::Checkbox("Paint arrows (drag on the scene)", &ui.arrow_tool);
+  if (ImGui::Checkbox("Paint arrows (drag on the scene)", &ui.arrow_tool) && ui.arrow_tool) ui.brush.on = false;
+  if (ImGui::Checkbox("Freeze brush (B)", &ui.brush.on) && ui.brush.on) ui.arrow_tool = false;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("drag on the scene to freeze the Gaussians under the brush; hold Alt to erase");
+  if (ui.brush.on) {
+    ImGui::SameLine();
+    ImGui::Checkbox("erase (Alt)", &ui.brush.erase);
+    ImGui::SetNextItemWidth(170);
+    ImGui::SliderFloat("radius px ([ ])", &ui.brush.radius, kBrushRadiusMin, kBrushRadiusMax, "%.0f",
+                       ImGuiSliderFlags_AlwaysClamp | ImGuiSliderFlags_Logarithmic);
+  }
+  const size_t frozen = s.doc.project.model.anchor_mask.count();
+  if (frozen > 0) {
+    ImGui::TextDisabled("%zu Gaussians frozen by the brush", frozen);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("clear")) out.push_back(clear_frozen());
+  } else if (ui.brush.on) {
+    ImGui::TextDisabled("no Gaussians frozen by the brush yet");
+  }
   for (size_t i = 0; i < fields.size(); ++i) {
     ImGui::PushID(int(i));
     bool visible = !ui.hidden_fields[i];

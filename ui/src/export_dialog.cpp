@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <string>
 
+#include "cine/project/output_path.h"
+
 namespace fs = std::filesystem;
 
 namespace cine::ui {
@@ -20,6 +22,7 @@ ExportForm export_form(const Project& p) {
   ExportForm f;
   f.filled = true;
   f.path = p.export_settings.path;
+  f.path_from_project = true;
   const std::string ext = fs::path(f.path).extension().string();  // none: a PNG folder
   const auto format = gpu::parse_video_format(ext.empty() ? "png" : ext.substr(1), "export path");
   f.format = format ? *format : gpu::VideoFormat::png_sequence;
@@ -50,7 +53,14 @@ Result<gpu::ExportRequest> export_request(const Cinemagraph& loop, const Project
   if (form.crf < 0 || form.crf > 51) return Error("export quality (crf): " + std::to_string(form.crf) + "; expected 0 to 51");
   gpu::ExportRequest r = gpu::export_request(loop);
   fs::path path(form.path);
-  if (path.is_relative() && !loop.project_path.empty()) path = loop.project_path.parent_path() / path;
+  if (form.path_from_project && !loop.project_path.empty()) {
+    // A project may come from a stranger: its own path may only write inside its folder.
+    auto confined = project_output_path(loop.project_path, form.path, "/export/path", "type the path in the Export dialog");
+    if (!confined) return confined.error();
+    path = *confined;
+  } else if (path.is_relative() && !loop.project_path.empty()) {
+    path = loop.project_path.parent_path() / path;
+  }
   r.path = gpu::with_format(path, form.format);
   r.width = form.width, r.height = form.height, r.frames = form.frames, r.crf = form.crf;
   r.camera = current.export_settings.camera;  // the loop may predate the latest camera edit
@@ -67,7 +77,7 @@ std::vector<Action> export_dialog(const EditorState& s, UiState& ui, const Expor
   ImGui::BeginDisabled(running);
   char buf[1024];
   std::snprintf(buf, sizeof buf, "%s", f.path.c_str());
-  if (ImGui::InputText("Path", buf, sizeof buf)) f.path = buf;
+  if (ImGui::InputText("Path", buf, sizeof buf)) f.path = buf, f.path_from_project = false;  // the user's own
   ImGui::SameLine();
   if (ImGui::Button("...")) {
     const fs::path start = fs::path(f.path).is_absolute() ? fs::path(f.path) : fs::current_path() / f.path;

@@ -4,6 +4,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -25,7 +26,7 @@ const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"key", {1, 1}},         {"undo", {0, 0}},       {"redo", {0, 0}},        {"wait", {1, 1}},
     {"wait-preview", {0, 1}}, {"frame", {1, 1}},     {"play", {0, 0}},        {"pause", {0, 0}},
     {"screenshot", {1, 1}},  {"tool", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
-    {"export", {1, 2}},
+    {"export", {0, 2}},      {"brush-freeze", {3, 4}}, {"brush-stroke", {5, 6}},
 };
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
@@ -75,9 +76,13 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
       return fail(label, ":", line_no, ": add-field: expected wind, spiral, oscillatory or noise, found '", c.args[0], "'");
     if (c.verb == "drag-handle" && !kHandleKinds.count(c.args[2]))
       return fail(label, ":", line_no, ": drag-handle: unknown handle '", c.args[2], "'");
-    for (const char* v : {"click", "drag"})
+    const bool brush = c.verb == "brush-freeze" || c.verb == "brush-stroke";
+    if (brush && c.args.size() == (c.verb == "brush-freeze" ? 4u : 6u) && c.args.back() != "erase")
+      return fail(label, ":", line_no, ": ", c.verb, ": expected 'erase' or nothing after the radius, found '",
+                  c.args.back(), "'");
+    for (const char* v : {"click", "drag", "brush-freeze", "brush-stroke"})
       if (c.verb == v)
-        for (size_t i = 0; i < 4 && i < c.args.size(); ++i) {
+        for (size_t i = 0; i < (brush ? (c.verb == "brush-freeze" ? 3u : 5u) : 4u) && i < c.args.size(); ++i) {
           try {
             (void)number(c.args[i]);
           } catch (const std::exception&) {
@@ -110,14 +115,15 @@ void ScriptDriver::feed_input(ImGuiIO& io) {
   io.MousePos = ImVec2(f.mouse.x(), f.mouse.y());
   for (int b = 0; b < 3; ++b) io.MouseDown[b] = f.buttons[b];
   io.MouseWheel += f.wheel;
-  io.KeyCtrl = f.ctrl, io.KeyShift = f.shift;
+  io.KeyCtrl = f.ctrl, io.KeyShift = f.shift, io.KeyAlt = f.alt;
   if (f.key >= 0) io.KeysDown[f.key] = true;
   last_ = f;
 }
 
-void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps) {
+void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps, bool alt) {
   InputFrame f;
   f.mouse = from;
+  f.alt = alt;  // held from the hover to the release (the brush's erase)
   input_.push_back(f);  // move there (hover) first
   f.buttons[button] = true;
   input_.push_back(f);  // press
@@ -128,6 +134,7 @@ void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, 
   input_.push_back(f);  // hold at the end one frame
   f.buttons[button] = false;
   input_.push_back(f);  // release
+  f.alt = false;
   input_.push_back(f);
 }
 
@@ -170,12 +177,15 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       if (!exporting_) {
         if (!frame.preview_settled) return out;
         if (!ui.export_form.filled) ui.export_form = export_form(s.doc.project);
-        ui.export_form.path = a[0];
-        auto format = gpu::parse_video_format(
-            a.size() > 1 ? a[1] : fs::path(a[0]).has_extension() ? fs::path(a[0]).extension().string().substr(1) : "png",
-            "export format");
-        if (!format) return fail(c, format.message()), out;
-        ui.export_form.format = *format;
+        if (!a.empty()) {  // a path typed into the dialog; none: the project's export path, as the dialog opens
+          ui.export_form.path = a[0];
+          ui.export_form.path_from_project = false;
+          auto format = gpu::parse_video_format(
+              a.size() > 1 ? a[1] : fs::path(a[0]).has_extension() ? fs::path(a[0]).extension().string().substr(1) : "png",
+              "export format");
+          if (!format) return fail(c, format.message()), out;
+          ui.export_form.format = *format;
+        }
         ui.export_ask = ExportAsk::start;
         exporting_ = true;
         return out;
@@ -208,6 +218,15 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
     } else if (c.verb == "drag") {
       const int button = a.size() > 4 && a[4] == "middle" ? 2 : a.size() > 4 && a[4] == "right" ? 1 : 0;
       drag({number(a[0]), number(a[1])}, {number(a[2]), number(a[3])}, button, 8);
+    } else if (c.verb == "brush-freeze" || c.verb == "brush-stroke") {
+      // The brush on at the radius (as the checkbox and the slider), then a left drag; "erase"
+      // holds Alt through it.
+      const bool dab = c.verb == "brush-freeze";
+      ui.brush.on = true, ui.arrow_tool = false;
+      ui.brush.radius = std::clamp(number(a[dab ? 2 : 4]), kBrushRadiusMin, kBrushRadiusMax);
+      const Eigen::Vector2f from(number(a[0]), number(a[1]));
+      const Eigen::Vector2f to = dab ? from : Eigen::Vector2f(number(a[2]), number(a[3]));
+      drag(from, to, 0, dab ? 1 : 8, a.size() == (dab ? 4u : 6u));
     } else if (c.verb == "drag-handle") {
       if (!frame.view || !s.has_document()) return fail(c, "no viewport"), out;
       const Selection owner{a[0] == "anchor" ? Selection::Kind::anchor : Selection::Kind::field, std::stoi(a[1])};
@@ -240,8 +259,9 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       ui.frame = std::stoi(a[0]);
       ui.play_time = -1;  // the editor re-derives the time from the frame
     } else if (c.verb == "tool") {
-      if (a[0] != "arrows" && a[0] != "none") return fail(c, "expected arrows or none"), out;
+      if (a[0] != "arrows" && a[0] != "brush" && a[0] != "none") return fail(c, "expected arrows, brush or none"), out;
       ui.arrow_tool = a[0] == "arrows";
+      ui.brush.on = a[0] == "brush";
     } else if (c.verb == "play") {
       ui.playing = true;
     } else if (c.verb == "pause") {

@@ -443,8 +443,72 @@ Result<Project> read_project(const std::filesystem::path& path) {
   return project_from_json(j, label);
 }
 
+namespace {
+
+// An array with no object inside, on one line: "[0.0, 1.0, 2.0]", "[[0, 120], 131]".
+std::string inline_json(const json& v) {
+  if (!v.is_array()) return v.dump();
+  std::string out = "[";
+  for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + inline_json(v[i]);
+  return out + "]";
+}
+
+bool holds_object(const json& v) {
+  if (v.is_object()) return true;
+  if (v.is_array())
+    for (const json& e : v)
+      if (holds_object(e)) return true;
+  return false;
+}
+
+// As json::dump(2), except that arrays without objects stay on one line, wrapped before 100
+// columns: vectors read as [x, y, z] and the anchor mask's ranges take a few bytes each, not a
+// line each.
+void write_json_text(const json& v, int indent, std::string& out) {
+  const std::string pad(size_t(indent) + 2, ' ');
+  if (v.is_array() && !holds_object(v)) {
+    out += '[';
+    size_t line_start = out.rfind('\n') == std::string::npos ? 0 : out.rfind('\n') + 1;
+    for (size_t i = 0; i < v.size(); ++i) {
+      const std::string item = inline_json(v[i]);
+      if (i > 0) {
+        out += ',';
+        if (out.size() - line_start + item.size() + 2 > 100) out += '\n', line_start = out.size(), out += pad;
+        else out += ' ';
+      }
+      out += item;
+    }
+    out += ']';
+    return;
+  }
+  if ((!v.is_object() && !v.is_array()) || v.empty()) {
+    out += v.dump();
+    return;
+  }
+  const bool object = v.is_object();
+  out += object ? "{\n" : "[\n";
+  bool first = true;
+  for (auto it = v.begin(); it != v.end(); ++it, first = false) {
+    out += first ? "" : ",\n";
+    out += pad;
+    if (object) out += json(it.key()).dump() + ": ";
+    write_json_text(it.value(), indent + 2, out);
+  }
+  out += '\n';
+  out.append(size_t(indent), ' ');
+  out += object ? '}' : ']';
+}
+
+}  // namespace
+
+std::string project_text(const Project& p) {
+  std::string out;
+  write_json_text(project_to_json(p), 0, out);
+  return out + "\n";
+}
+
 Status write_project(const std::filesystem::path& path, const Project& p) {
-  return write_file_atomic(path, project_to_json(p).dump(2) + "\n");
+  return write_file_atomic(path, project_text(p));
 }
 
 std::filesystem::path project_relative(const std::filesystem::path& project_path, const std::string& rel) {

@@ -48,6 +48,34 @@ TEST(AnchorMaskProject, RoundTripsCompactly) {
   EXPECT_EQ(r->model.anchor_mask.ranges, (std::vector<cine::IndexRange>{{0, 9}, {20, 21}}));
 }
 
+// The file's text is the same JSON, with arrays of numbers on lines of at most 100 columns: a
+// scattered mask costs a few bytes per run, not a line per number.
+TEST(AnchorMaskProject, TheFileTextIsCompactAndTheSameJson) {
+  cine::Project p;
+  p.scene = "plant.ply";
+  cine::FieldSpec painted;
+  painted.type = cine::FieldType::painted;
+  painted.arrows = {{{0, 0, 1}, {0.5, 0, 0}}, {{1, 0, 1}, {0, 0.5, 0}}};
+  p.model.fields = {painted};
+  std::vector<uint32_t> scattered;
+  for (uint32_t i = 0; i < 3000; ++i)
+    if (i % 7 == 0 || i % 11 == 0) scattered.push_back(i);
+  p.model.anchor_mask = cine::with_indices({}, 5000, scattered, false);
+  const std::string text = cine::project_text(p);
+  EXPECT_EQ(json::parse(text), cine::project_to_json(p));
+  size_t longest = 0, start = 0;
+  for (size_t nl; (nl = text.find('\n', start)) != std::string::npos; start = nl + 1) longest = std::max(longest, nl - start);
+  EXPECT_LE(longest, 100u);
+  const size_t runs = p.model.anchor_mask.ranges.size();
+  const size_t mask_bytes = text.size() - cine::project_text(cine::Project{p.version, p.scene, [&] {
+                                                                 auto m = p.model;
+                                                                 m.anchor_mask = {};
+                                                                 return m;
+                                                               }()}).size();
+  EXPECT_LT(double(mask_bytes) / double(runs), 9.0) << mask_bytes << " bytes for " << runs << " runs";
+  EXPECT_NE(text.find("\"eye\": [3.0, 3.0, 2.0]"), std::string::npos) << text.substr(0, 400);
+}
+
 TEST(AnchorMaskProject, VersionOneIsStillRead) {
   auto p = cine::project_from_json(version(1), "plant.cine.json");
   ASSERT_TRUE(p) << p.message();

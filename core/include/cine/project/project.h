@@ -71,6 +71,8 @@ Result<Project> project_from_json(const nlohmann::json& j, const std::string& la
 nlohmann::json project_to_json(const Project& p);
 
 Result<Project> read_project(const std::filesystem::path& path);
+// The file's text: project_to_json indented, arrays of numbers on one line (wrapped at 100 columns).
+std::string project_text(const Project& p);
 Status write_project(const std::filesystem::path& path, const Project& p);  // atomic
 
 // Scene and export paths resolved against the project file's folder.

@@ -13,6 +13,7 @@
 #include "cine/ui/export_form.h"
 #include "cine/ui/field_handles.h"
 #include "cine/ui/file_picker.h"
+#include "cine/ui/freeze_brush.h"
 #include "cine/ui/loop_preview.h"
 #include "cine/ui/reconstruct_panel.h"
 
@@ -34,6 +35,8 @@ struct UiState {
   HandleDrag drag;                // the handle being dragged in the viewport
   bool arrow_tool = false;        // left drags on the scene paint force arrows
   ArrowStroke stroke;             // the arrow being painted
+  BrushTool brush;                // the freeze brush: on, radius, erase (B, [ and ])
+  BrushStroke brush_stroke;       // the brush stroke in progress
   // File > Open dataset: the panel is up; its form (the editor owns the reconstruction job).
   bool show_open_dataset = false;
   ReconstructForm dataset_form;
@@ -58,7 +61,8 @@ struct PreviewInfo {
 std::vector<Action> main_menu(const EditorState& s, UiState& ui);
 // File picker, quit confirmation, autosave recovery.
 std::vector<Action> dialogs(const EditorState& s, UiState& ui);
-// Keyboard shortcuts: Ctrl+Z, Ctrl+Shift+Z / Ctrl+Y, Ctrl+S, Ctrl+O, Space (play), F (frame all).
+// Keyboard shortcuts: Ctrl+Z, Ctrl+Shift+Z / Ctrl+Y, Ctrl+S, Ctrl+O, Space (play), F (frame all),
+// B (freeze brush on / off), [ and ] (brush radius).
 std::vector<Action> shortcuts(const EditorState& s, UiState& ui);
 std::vector<Action> parameter_panel(const EditorState& s, const PreviewInfo& info);
 std::vector<Action> fields_panel(const EditorState& s, UiState& ui);

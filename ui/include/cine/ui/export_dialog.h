@@ -23,7 +23,9 @@ ExportForm export_form(const Project& p);
 Action set_export_camera(ExportCameraSettings::Mode mode, const OrbitCamera& view);
 
 // What the export renders: the loop's project request with the form's path, size, frames and crf,
-// and the camera of the current document. An unusable form names the field.
+// and the camera of the current document. An unusable form names the field. A path the form took
+// from the project (path_from_project) must stay inside the project's folder, as the CLI checks;
+// one the user typed or picked may go anywhere.
 Result<gpu::ExportRequest> export_request(const Cinemagraph& loop, const Project& current, const ExportForm& form);
 
 }  // namespace cine::ui

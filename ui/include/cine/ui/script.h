@@ -1,7 +1,7 @@
 #pragma once
 // The script driver (`cinesplat PROJECT --script FILE`): a list of commands run one after the
 // other, for tests and reproducible demos. Mouse and keyboard commands (click, drag, drag-handle,
-// key, undo, redo) are synthesised input: the driver writes mouse position, buttons and keys into
+// brush-freeze, brush-stroke, key, undo, redo) are synthesised input: the driver writes mouse position, buttons and keys into
 // ImGui's IO each frame, the same state the GLFW backend fills from the real devices, so they go
 // through the panels and the viewport exactly as a user's would. Document commands (open,
 // add-field, set, save) apply the Action the menu item or widget would. The commands are listed in
@@ -39,7 +39,7 @@ struct InputFrame {
   bool buttons[3] = {false, false, false};
   float wheel = 0;
   int key = -1;  // a key held this frame (GLFW key code)
-  bool ctrl = false, shift = false;
+  bool ctrl = false, shift = false, alt = false;
 };
 
 class ScriptDriver {
@@ -68,7 +68,7 @@ class ScriptDriver {
 
  private:
   void fail(const ScriptCommand& c, const std::string& why);
-  void drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps);
+  void drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps, bool alt = false);
   void key(int code, bool ctrl, bool shift);
 
   std::vector<ScriptCommand> commands_;
