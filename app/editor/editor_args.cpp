@@ -1,0 +1,49 @@
+#include "editor_args.h"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "cine/app/arg_parse.h"
+
+namespace cine::editor {
+
+int error_exit(const std::string& message) {
+  std::fprintf(stderr, "cinesplat: error: %s\n", message.c_str());
+  return 1;
+}
+
+std::optional<EditorArgs> parse_editor_args(int argc, char** argv, int& exit_code) {
+  EditorArgs args;
+  std::string size = "1280x800";
+  CLI::App app{"cinesplat: the cinemagraph editor (docs/editor.md)"};
+  app.add_option("document", args.document, "a splat scene (.ply, .splat) or a project (.cine.json) to open");
+  app.add_option("--script", args.script, "run the commands of FILE (docs/editor.md), then exit")->check(CLI::ExistingFile);
+  app.add_option("--screenshot", args.screenshot, "after --frames frames, save the window to this PNG and exit");
+  app.add_option("--frames", args.frames, "frames before --screenshot (default 5; the preview is waited for)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--size", size, "window size WxH (default 1280x800)");
+  app.add_option("--up", args.up, "up axis x,y,z of the camera (default: the project's, else 0,0,1)");
+  app.add_option("--open-dataset", args.dataset,
+                 "reconstruct a scene from the posed images in DIR (File > Open dataset), then open it")
+      ->check(CLI::ExistingPath);
+  app.add_option("--downscale", args.downscale, "--open-dataset image downscale (default 4)")->check(CLI::Range(1, 64));
+  app.add_option("--iterations", args.iterations, "--open-dataset training iterations (default 3000)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_flag("--no-recover", args.no_recover, "do not offer to recover an autosave");
+  app.add_flag("--stats", args.stats, "print each new loop's latency and, at exit, the playback frame rate");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    exit_code = app.exit(e);
+    return std::nullopt;
+  }
+  auto parsed = cine::args::parse_size(size);
+  if (!parsed) {
+    exit_code = error_exit(parsed.message());
+    return std::nullopt;
+  }
+  args.width = parsed->first, args.height = parsed->second;
+  return args;
+}
+
+}  // namespace cine::editor

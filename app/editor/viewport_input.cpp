@@ -1,0 +1,69 @@
+#include <imgui_internal.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cine/ui/field_handles.h"
+#include "cine/ui/orbit_controls.h"
+#include "editor_session.h"
+
+namespace cine::editor {
+namespace {
+
+// The viewport: the window between the side panels, below the menu and above the timeline.
+struct ViewportRect {
+  float x = 0, y = 0, w = 1, h = 1;
+  bool contains(const ImVec2& p) const { return p.x >= x && p.x < x + w && p.y >= y && p.y < y + h; }
+};
+ViewportRect viewport_rect(int win_w, int win_h) {
+  const float side = 340.f, top = ImGui::GetFrameHeight(), bottom = ui::bottom_strip_height();
+  return {side, top, std::max(1.f, win_w - 2 * side), std::max(1.f, win_h - top - bottom)};
+}
+
+}  // namespace
+
+void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actions) {
+  ui::EditorState& state = s.state;
+  const ImGuiIO& io = ImGui::GetIO();
+  const ViewportRect rect = viewport_rect(window_w, window_h);
+  state.view.viewport_w = int(rect.w), state.view.viewport_h = int(rect.h);
+  // While the camera moves the picture renders at half the preview size, and refines when still.
+  const float scale = s.camera_moving ? 0.5f * state.view.preview_scale : state.view.preview_scale;
+  const int rw = std::max(16, int(rect.w * scale));
+  const int rh = std::max(16, int(rect.h * scale));
+  ui::ViewProjection& vp = s.view;
+  vp.camera = state.view.orbit.camera(rw, rh);
+  vp.origin = Eigen::Vector2f(rect.x, rect.y);
+  vp.scale = rect.w / float(rw);
+
+  ImDrawList* bg = ImGui::GetBackgroundDrawList();
+  if (s.frame_view->texture())
+    bg->AddImage(ImTextureID(intptr_t(s.frame_view->texture())), ImVec2(rect.x, rect.y),
+                 ImVec2(rect.x + rect.w, rect.y + rect.h));
+  ui::UiState& ui = s.ui;
+  const bool on_handle = ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, bg, actions);
+  const bool in_view = rect.contains(io.MousePos);
+  const ui::DepthAt depth_at = [&](const Eigen::Vector2f& w) {
+    const Eigen::Vector2f px = (w - vp.origin) / vp.scale;  // continuous render coordinates
+    return s.frame_view->depth_at(int(std::floor(px.x())), int(std::floor(px.y())));
+  };
+  const bool painting = ui::paint_arrows(state, ui.arrow_tool && !on_handle, ui.stroke, vp, depth_at, in_view, bg, actions);
+
+  // The camera takes the mouse no widget, handle or tool took.
+  s.camera_moving = false;
+  if (!io.WantCaptureMouse && !on_handle && !painting && in_view) {
+    ui::OrbitInput input;
+    const bool pan = ImGui::IsMouseDown(ImGuiMouseButton_Middle) || (io.KeyShift && ImGui::IsMouseDown(ImGuiMouseButton_Left));
+    if (pan) input.pan_dx = io.MouseDelta.x, input.pan_dy = io.MouseDelta.y, input.view_height = rect.h;
+    else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) input.drag_dx = io.MouseDelta.x, input.drag_dy = io.MouseDelta.y;
+    input.wheel = io.MouseWheel;
+    s.camera_moving = ui::apply_orbit_input(state.view.orbit, input);
+  }
+}
+
+void end_finished_gesture(const EditorSession& s, Actions& actions) {
+  if (!ImGui::IsAnyItemActive() && !s.ui.drag.active && !s.ui.stroke.active && s.state.open_gesture != 0)
+    actions.push_back(ui::end_gesture());
+}
+
+}  // namespace cine::editor
