@@ -84,15 +84,15 @@ int Header::find(const std::string& element) const {
   return -1;
 }
 
-Result<Header> parse_header(const std::string& file, std::istream& in, uint64_t file_size) {
-  Header h;
-  // Read the header byte by byte (bounded), so a binary file without end_header cannot make us
-  // read gigabytes into one "line".
-  std::string line;
-  size_t total = 0;
+namespace {
+
+// The header's lines, read byte by byte and bounded, so a binary file without end_header cannot
+// make us read gigabytes into one "line".
+struct HeaderLines {
+  std::istream& in;
+  size_t total = 0;  // bytes read
   int line_no = 0;
-  bool have_format = false;
-  auto next_line = [&](std::string& out) -> bool {
+  bool next(std::string& out) {
     out.clear();
     char c;
     while (in.get(c)) {
@@ -105,80 +105,73 @@ Result<Header> parse_header(const std::string& file, std::istream& in, uint64_t 
       out.push_back(c);
     }
     return false;
-  };
-
-  if (!next_line(line) || line != "ply") return fail(file, ": not a PLY file (it does not start with the line 'ply')");
-  while (true) {
-    if (!next_line(line)) {
-      if (total > kMaxHeaderBytes) return fail(file, ": PLY header has no 'end_header' in its first ", kMaxHeaderBytes, " bytes");
-      return fail(file, ": PLY header is not terminated by 'end_header' (file ends at byte ", total, ")");
-    }
-    std::istringstream ls(line);
-    std::string word;
-    ls >> word;
-    auto where = [&] { return file + ": header line " + std::to_string(line_no) + ": "; };
-    if (word == "end_header") break;
-    if (word == "format") {
-      std::string f, version;
-      ls >> f >> version;
-      if (f == "ascii") h.encoding = Encoding::ascii;
-      else if (f == "binary_little_endian") h.encoding = Encoding::binary_little_endian;
-      else if (f == "binary_big_endian") h.encoding = Encoding::binary_big_endian;
-      else return fail(where(), "unknown format '", f, "' (expected ascii, binary_little_endian or binary_big_endian)");
-      have_format = true;
-    } else if (word == "element") {
-      Element e;
-      std::string count;
-      ls >> e.name >> count;
-      if (e.name.empty()) return fail(where(), "'element' without a name");
-      auto [ptr, ec] = std::from_chars(count.data(), count.data() + count.size(), e.count);
-      if (count.empty() || ec != std::errc() || ptr != count.data() + count.size())
-        return fail(where(), "element '", e.name, "' count '", count, "' is not a non-negative integer");
-      if (h.find(e.name) >= 0) return fail(where(), "element '", e.name, "' is declared twice");
-      e.header_line = line_no;
-      h.elements.push_back(std::move(e));
-    } else if (word == "property") {
-      if (h.elements.empty()) return fail(where(), "'property' before any 'element'");
-      Element& e = h.elements.back();
-      Property p;
-      p.header_line = line_no;
-      std::string type;
-      ls >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        ls >> count_type >> item_type;
-        auto ct = parse_type(count_type);
-        if (!ct) return fail(where(), ct.message());
-        if (!is_integer(*ct)) return fail(where(), "list length type '", count_type, "' is not an integer type");
-        auto it = parse_type(item_type);
-        if (!it) return fail(where(), it.message());
-        p.is_list = true;
-        p.count_type = *ct;
-        p.type = *it;
-        e.has_list = true;
-      } else {
-        auto t = parse_type(type);
-        if (!t) return fail(where(), t.message());
-        p.type = *t;
-        p.offset = e.record_size;
-        e.record_size += size_t(type_size(*t));
-      }
-      ls >> p.name;
-      if (p.name.empty()) return fail(where(), "property without a name");
-      if (e.find(p.name) >= 0) return fail(where(), "property '", p.name, "' of element '", e.name, "' is declared twice");
-      e.properties.push_back(std::move(p));
-    } else if (word == "comment" || word == "obj_info" || word.empty()) {
-    } else {
-      return fail(where(), "unexpected '", word, "' (expected element, property, comment or end_header)");
-    }
   }
-  if (!have_format) return fail(file, ": PLY header has no 'format' line");
-  h.data_offset = total;
-  h.header_lines = line_no;
-  h.file_size = file_size;
+};
 
-  // Lower bound of the data size the header promises, compared with what the file holds.
-  const uint64_t available = file_size > h.data_offset ? file_size - h.data_offset : 0;
+// "format ascii|binary_little_endian|binary_big_endian VERSION"
+Status parse_format(std::istringstream& ls, const std::string& where, Header& h) {
+  std::string f, version;
+  ls >> f >> version;
+  if (f == "ascii") h.encoding = Encoding::ascii;
+  else if (f == "binary_little_endian") h.encoding = Encoding::binary_little_endian;
+  else if (f == "binary_big_endian") h.encoding = Encoding::binary_big_endian;
+  else return fail(where, "unknown format '", f, "' (expected ascii, binary_little_endian or binary_big_endian)");
+  return ok_status();
+}
+
+// "element NAME COUNT"
+Status parse_element(std::istringstream& ls, const std::string& where, int line_no, Header& h) {
+  Element e;
+  std::string count;
+  ls >> e.name >> count;
+  if (e.name.empty()) return fail(where, "'element' without a name");
+  auto [ptr, ec] = std::from_chars(count.data(), count.data() + count.size(), e.count);
+  if (count.empty() || ec != std::errc() || ptr != count.data() + count.size())
+    return fail(where, "element '", e.name, "' count '", count, "' is not a non-negative integer");
+  if (h.find(e.name) >= 0) return fail(where, "element '", e.name, "' is declared twice");
+  e.header_line = line_no;
+  h.elements.push_back(std::move(e));
+  return ok_status();
+}
+
+// "property TYPE NAME" or "property list COUNT_TYPE ITEM_TYPE NAME", of the last element.
+Status parse_property(std::istringstream& ls, const std::string& where, int line_no, Header& h) {
+  if (h.elements.empty()) return fail(where, "'property' before any 'element'");
+  Element& e = h.elements.back();
+  Property p;
+  p.header_line = line_no;
+  std::string type;
+  ls >> type;
+  if (type == "list") {
+    std::string count_type, item_type;
+    ls >> count_type >> item_type;
+    auto ct = parse_type(count_type);
+    if (!ct) return fail(where, ct.message());
+    if (!is_integer(*ct)) return fail(where, "list length type '", count_type, "' is not an integer type");
+    auto it = parse_type(item_type);
+    if (!it) return fail(where, it.message());
+    p.is_list = true;
+    p.count_type = *ct;
+    p.type = *it;
+    e.has_list = true;
+  } else {
+    auto t = parse_type(type);
+    if (!t) return fail(where, t.message());
+    p.type = *t;
+    p.offset = e.record_size;
+    e.record_size += size_t(type_size(*t));
+  }
+  ls >> p.name;
+  if (p.name.empty()) return fail(where, "property without a name");
+  if (e.find(p.name) >= 0) return fail(where, "property '", p.name, "' of element '", e.name, "' is declared twice");
+  e.properties.push_back(std::move(p));
+  return ok_status();
+}
+
+// A lower bound of the data size the header promises, against what the file holds: a header
+// claiming more rows than the file can have is refused before anything is allocated for them.
+Status check_data_fits(const std::string& file, const Header& h) {
+  const uint64_t available = h.file_size > h.data_offset ? h.file_size - h.data_offset : 0;
   uint64_t needed = 0;
   for (const Element& e : h.elements) {
     uint64_t per_row = 0;
@@ -191,11 +184,46 @@ Result<Header> parse_header(const std::string& file, std::istream& in, uint64_t 
       return fail(file, ": header line ", e.header_line, ": element '", e.name, "' promises ", e.count,
                   " rows, more than any file can hold");
     if (total_needed - (h.encoding == Encoding::ascii && total_needed > 0 ? 1 : 0) > available)
-      return fail(file, ": byte ", file_size, ": file is truncated or its header is corrupt: element '", e.name,
+      return fail(file, ": byte ", h.file_size, ": file is truncated or its header is corrupt: element '", e.name,
                   "' (header line ", e.header_line, ") promises ", e.count, " rows, which need at least ",
                   total_needed, " bytes of data, but the file ends ", available, " bytes after the header");
     needed = total_needed;
   }
+  return ok_status();
+}
+
+}  // namespace
+
+Result<Header> parse_header(const std::string& file, std::istream& in, uint64_t file_size) {
+  Header h;
+  HeaderLines lines{in};
+  std::string line;
+  bool have_format = false;
+  if (!lines.next(line) || line != "ply") return fail(file, ": not a PLY file (it does not start with the line 'ply')");
+  while (true) {
+    if (!lines.next(line)) {
+      if (lines.total > kMaxHeaderBytes)
+        return fail(file, ": PLY header has no 'end_header' in its first ", kMaxHeaderBytes, " bytes");
+      return fail(file, ": PLY header is not terminated by 'end_header' (file ends at byte ", lines.total, ")");
+    }
+    std::istringstream ls(line);
+    std::string word;
+    ls >> word;
+    const std::string where = file + ": header line " + std::to_string(lines.line_no) + ": ";
+    Status st = ok_status();
+    if (word == "end_header") break;
+    if (word == "format") st = parse_format(ls, where, h), have_format = true;
+    else if (word == "element") st = parse_element(ls, where, lines.line_no, h);
+    else if (word == "property") st = parse_property(ls, where, lines.line_no, h);
+    else if (word != "comment" && word != "obj_info" && !word.empty())
+      return fail(where, "unexpected '", word, "' (expected element, property, comment or end_header)");
+    if (!st) return st.error();
+  }
+  if (!have_format) return fail(file, ": PLY header has no 'format' line");
+  h.data_offset = lines.total;
+  h.header_lines = lines.line_no;
+  h.file_size = file_size;
+  if (auto st = check_data_fits(file, h); !st) return st.error();
   return h;
 }
 
