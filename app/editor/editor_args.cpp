@@ -14,7 +14,7 @@ int error_exit(const std::string& message) {
 
 std::optional<EditorArgs> parse_editor_args(int argc, char** argv, int& exit_code) {
   EditorArgs args;
-  std::string size = "1280x800";
+  std::string size = "1280x800", time;
   CLI::App app{"cinesplat: the cinemagraph editor (docs/editor.md)"};
   app.add_option("document", args.document, "a splat scene (.ply, .splat) or a project (.cine.json) to open");
   app.add_option("--script", args.script, "run the commands of FILE (docs/editor.md), then exit")->check(CLI::ExistingFile);
@@ -29,6 +29,7 @@ std::optional<EditorArgs> parse_editor_args(int argc, char** argv, int& exit_cod
   app.add_option("--downscale", args.downscale, "--open-dataset image downscale (default 4)")->check(CLI::Range(1, 64));
   app.add_option("--iterations", args.iterations, "--open-dataset training iterations (default 3000)")
       ->check(CLI::Range(1, 1000000));
+  app.add_option("--time", time, "--open-dataset wall-clock budget (90s, 10m, 1.5h) instead of --iterations");
   app.add_flag("--no-recover", args.no_recover, "do not offer to recover an autosave");
   app.add_flag("--stats", args.stats, "print each new loop's latency and, at exit, the playback frame rate");
   try {
@@ -43,6 +44,14 @@ std::optional<EditorArgs> parse_editor_args(int argc, char** argv, int& exit_cod
     return std::nullopt;
   }
   args.width = parsed->first, args.height = parsed->second;
+  if (!time.empty()) {
+    auto budget = cine::args::parse_duration("--time", time);
+    if (!budget) {
+      exit_code = error_exit(budget.message());
+      return std::nullopt;
+    }
+    args.time_s = *budget;
+  }
   return args;
 }
 

@@ -1,6 +1,6 @@
 // cinesplat: the cinemagraph editor (GLFW window + Dear ImGui) over the same core as the CLI.
 //   cinesplat [SCENE | PROJECT.cine.json] [--script FILE] [--screenshot out.png [--frames N]] ...
-//   cinesplat --open-dataset DIR [--downscale N] [--iterations N]  (reconstruct, then edit the result)
+//   cinesplat --open-dataset DIR [--downscale N] [--iterations N | --time 10m]  (reconstruct, then edit the result)
 // A thin loop over the stages of editor_session.h: panels (ui/) draw from the EditorState and return
 // Actions, which are applied once a frame; the live preview (ui/loop_preview.h) re-simulates on a
 // worker thread after every change and the viewport plays its loop. docs/editor.md describes the

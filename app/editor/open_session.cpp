@@ -27,6 +27,7 @@ std::optional<std::string> open_session(EditorSession& s) {
   s.autosaved_change = s.state.change_count;
 
   s.ui.dataset_form.downscale = args.downscale, s.ui.dataset_form.iterations = args.iterations;
+  s.ui.dataset_form.time_minutes = args.time_s / 60;
   if (!args.dataset.empty()) {
     s.ui.dataset_form.dataset = args.dataset, s.ui.show_open_dataset = true;
     start_dataset_job(s);

@@ -32,6 +32,15 @@ TEST(ReconstructForm, OptionsOrAnErrorNamingTheField) {
   EXPECT_EQ(good->dataset_options.downscale, 4);
   EXPECT_EQ(good->config.iterations, 1234);
   EXPECT_EQ(good->holdout, 5);
+  EXPECT_EQ(good->config.time_budget_seconds, 0);  // iterations, not a clock
+  f.time_minutes = 2.5;
+  auto timed = cine::ui::reconstruct_options(f);
+  ASSERT_TRUE(timed.ok()) << timed.message();
+  EXPECT_EQ(timed->config.time_budget_seconds, 150);
+  f.time_minutes = -1;
+  auto negative = cine::ui::reconstruct_options(f);
+  ASSERT_FALSE(negative.ok());
+  EXPECT_NE(negative.message().find("Time budget: expected 0"), std::string::npos) << negative.message();
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -20,12 +21,15 @@ Result<recon::ReconstructOptions> reconstruct_options(const ReconstructForm& f) 
   if (f.dataset.empty()) return fail("Dataset: expected a dataset folder or transforms*.json");
   if (f.downscale < 1 || f.downscale > 64) return fail("Downscale: expected 1..64, found ", f.downscale);
   if (f.iterations < 1) return fail("Iterations: expected at least 1, found ", f.iterations);
+  if (!(f.time_minutes >= 0 && f.time_minutes <= 7 * 24 * 60))
+    return fail("Time budget: expected 0 (train the iterations) to 10080 minutes, found ", f.time_minutes);
   if (f.holdout < 0) return fail("Hold out: expected 0 (none) or more, found ", f.holdout);
   recon::ReconstructOptions o;
   o.dataset = f.dataset;
   o.dataset_options.downscale = f.downscale;
   o.holdout = f.holdout;
   o.config.iterations = f.iterations;
+  o.config.time_budget_seconds = f.time_minutes * 60;
   return o;
 }
 
@@ -58,7 +62,14 @@ ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::Training
   input_text("Output", form.output);
   if (form.output.empty() && !form.dataset.empty()) ImGui::TextDisabled("writes %s", output_path(form).c_str());
   ImGui::SliderInt("Downscale", &form.downscale, 1, 16);
+  ImGui::BeginDisabled(form.time_minutes > 0);
   ImGui::InputInt("Iterations", &form.iterations, 500, 5000);
+  ImGui::EndDisabled();
+  ImGui::InputDouble("Time (min)", &form.time_minutes, 1, 10, "%.1f");
+  form.time_minutes = std::clamp(form.time_minutes, 0.0, 7 * 24 * 60.0);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("0: train the iterations. Otherwise the schedule is fitted to this wall-clock time\n"
+                      "and the run ends on time (as cinesplat-cli reconstruct --time).");
   ImGui::InputInt("Hold out", &form.holdout);
   ImGui::EndDisabled();
   if (!running && ImGui::Button("Reconstruct")) action = ReconstructAction::start;

@@ -1,5 +1,6 @@
 #pragma once
-// The Open-dataset panel: a dataset folder, training size and length, Start / Cancel, and the
+// The Open-dataset panel: a dataset folder, training size and length (iterations, or a time
+// budget as `reconstruct --time` has), Start / Cancel, and the
 // running reconstruction's progress. The panel edits the form and reports the button pressed; the
 // editor owns the job (cine/recon/training_job.h) and shows its snapshots in the viewer.
 #include <string>
@@ -14,6 +15,7 @@ struct ReconstructForm {
   std::string output;              // empty: <dataset name>.ply in the working folder
   int downscale = 4;               // lego: 800 / 4 = 200 px
   int iterations = 3000;
+  double time_minutes = 0;         // > 0: the schedule is fitted to this wall-clock budget instead
   int holdout = 8;
 };
 
