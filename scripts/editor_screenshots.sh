@@ -51,6 +51,21 @@ frame 0
 screenshot $out/editor-anchor.png
 quit!"
 
+# The freeze brush from the keyboard and mouse: B turns it on, ] grows it twice (24 -> 37.5 px),
+# a left drag freezes the leaves under it, an Alt drag erases a band through them; the frozen
+# Gaussians show as blue dots, the brush circle at the mouse.
+run "wait-preview
+frame 0
+key b
+key ]
+key ]
+drag 520 230 760 250
+drag 520 285 760 300
+brush-stroke 540 265 740 272 24 erase
+wait-preview
+screenshot $out/editor-brush.png
+quit!"
+
 # The in-window file picker (Ctrl+O).
 run "wait-preview
 key ctrl+o

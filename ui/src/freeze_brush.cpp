@@ -73,7 +73,7 @@ void draw_frozen(const EditorState& s, const ViewProjection& view, const DepthAt
   if (mask.empty() || size_t(mask.gaussians) != s.scene->size()) return;
   constexpr size_t limit = 60000;
   const size_t stride = std::max<size_t>(1, mask.count() / limit);
-  const float slack = 0.01f * std::max(1e-6f, s.scene->bounds().size().norm());
+  const float slack = 0.004f * std::max(1e-6f, s.scene->bounds().size().norm());
   const ImU32 col = IM_COL32(40, 190, 255, 200);
   size_t k = 0;
   for (const IndexRange& r : mask.ranges)
@@ -83,7 +83,7 @@ void draw_frozen(const EditorState& s, const ViewProjection& view, const DepthAt
       const auto w = view.to_window(p);
       if (!w) continue;
       const auto surface = depth_at(*w);
-      if (!surface || view.depth(p) > *surface * 1.02f + slack) continue;  // off the frame, or hidden
+      if (!surface || view.depth(p) > *surface * 1.004f + slack) continue;  // off the frame, or hidden
       draw->AddRectFilled(ImVec2(w->x() - 1, w->y() - 1), ImVec2(w->x() + 1, w->y() + 1), col);
     }
 }
