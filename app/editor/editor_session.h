@@ -20,6 +20,7 @@
 #include "cine/ui/frame_view.h"
 #include "cine/ui/loop_preview.h"
 #include "cine/ui/script.h"
+#include "cine/ui/view_mode_colours.h"
 #include "cine/ui/view_projection.h"
 #include "editor_args.h"
 
@@ -35,6 +36,7 @@ struct RenderKey {
   const void* scene = nullptr;
   int frame = -1;
   Eigen::Vector3f background = Eigen::Vector3f::Zero();
+  ui::ViewMode mode = ui::ViewMode::colour;
   bool operator==(const RenderKey& o) const;
 };
 
@@ -74,6 +76,13 @@ struct EditorSession {
   // The viewport.
   std::unique_ptr<ui::FrameView> frame_view;
   SplatScene posed;  // the playing loop's frame, posed
+  ui::ModePicture mode_picture;  // the view mode's recolouring of it
+  struct GlyphKey {
+    uint64_t loop = 0;
+    int frame = -1, only = -1;
+    bool operator==(const GlyphKey&) const = default;
+  } glyph_key;
+  std::vector<FieldGlyph> glyphs;  // the force-arrow mode's, for glyph_key
   ui::ViewProjection view;
   RenderKey last_render;
   bool camera_moving = false;  // the camera changed last frame
@@ -102,6 +111,8 @@ void draw_panels(EditorSession& s, Actions& actions);
 void follow_dataset_job(EditorSession& s, Actions& actions);
 // The viewport's picture, the handles and arrows over it, and the camera under the rest of the mouse.
 void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actions);
+// Over the viewport's picture (top-left corner at x, y): the view mode's glyphs and legend.
+void viewport_overlay(EditorSession& s, float x, float y, const ui::DepthAt& depth_at, ImDrawList* draw);
 // A drag ends when the mouse lets go of every widget and handle: the next edit is a new step.
 void end_finished_gesture(const EditorSession& s, Actions& actions);
 // --script: the commands whose input has been fed this frame.

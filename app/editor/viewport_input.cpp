@@ -5,6 +5,7 @@
 
 #include "cine/ui/field_handles.h"
 #include "cine/ui/orbit_controls.h"
+#include "cine/ui/viewport_overlay.h"
 #include "editor_session.h"
 
 namespace cine::editor {
@@ -40,14 +41,16 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
   if (s.frame_view->texture())
     bg->AddImage(ImTextureID(intptr_t(s.frame_view->texture())), ImVec2(rect.x, rect.y),
                  ImVec2(rect.x + rect.w, rect.y + rect.h));
-  ui::UiState& ui = s.ui;
-  const bool on_handle = ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, bg, actions);
-  const bool in_view = rect.contains(io.MousePos);
   const ui::DepthAt depth_at = [&](const Eigen::Vector2f& w) {
     const Eigen::Vector2f px = (w - vp.origin) / vp.scale;  // continuous render coordinates
     return s.frame_view->depth_at(int(std::floor(px.x())), int(std::floor(px.y())));
   };
-  const bool painting = ui::paint_arrows(state, ui.arrow_tool && !on_handle, ui.stroke, vp, depth_at, in_view, bg, actions);
+  viewport_overlay(s, rect.x, rect.y, depth_at, bg);
+  ui::UiState& ui = s.ui;
+  const bool on_handle = ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, bg, actions);
+  const bool in_view = rect.contains(io.MousePos);
+  const bool painting = ui::paint_arrows(state, ui.arrow_tool, !on_handle, ui.stroke, ui.next_gesture, vp, depth_at,
+                                         in_view, bg, actions);
 
   // The camera takes the mouse no widget, handle or tool took.
   s.camera_moving = false;
@@ -58,11 +61,15 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
     else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) input.drag_dx = io.MouseDelta.x, input.drag_dy = io.MouseDelta.y;
     input.wheel = io.MouseWheel;
     s.camera_moving = ui::apply_orbit_input(state.view.orbit, input);
+    // Right drag looks around, W/A/S/D/Q/E fly while it is held.
+    const float extent = state.has_document() ? state.scene->bounds().size().norm() : 1.f;
+    s.camera_moving |= ui::apply_fly_input(state.view.orbit, ui::fly_input(io, extent));
   }
 }
 
 void end_finished_gesture(const EditorSession& s, Actions& actions) {
-  if (!ImGui::IsAnyItemActive() && !s.ui.drag.active && !s.ui.stroke.active && s.state.open_gesture != 0)
+  if (!ImGui::IsAnyItemActive() && !s.ui.drag.active && !s.ui.stroke.active && !s.ui.stroke.editing &&
+      s.state.open_gesture != 0)
     actions.push_back(ui::end_gesture());
 }
 

@@ -8,7 +8,7 @@ namespace cine::editor {
 bool RenderKey::operator==(const RenderKey& o) const {
   return camera.width == o.camera.width && camera.height == o.camera.height && camera.fx == o.camera.fx &&
          camera.R == o.camera.R && camera.t == o.camera.t && loop == o.loop && scene == o.scene && frame == o.frame &&
-         background == o.background;
+         background == o.background && mode == o.mode;
 }
 
 namespace {
@@ -22,6 +22,7 @@ uint64_t view_hash(const RenderKey& k) {
   mix(&k.camera.width, sizeof(int)), mix(&k.camera.height, sizeof(int)), mix(&k.camera.fx, sizeof(float));
   mix(k.camera.R.data(), 9 * sizeof(float)), mix(k.camera.t.data(), 3 * sizeof(float));
   mix(&k.loop, sizeof(k.loop)), mix(&k.scene, sizeof(k.scene)), mix(k.background.data(), 3 * sizeof(float));
+  mix(&k.mode, sizeof(k.mode));
   return h;
 }
 
@@ -45,8 +46,9 @@ void show_loop_frame(EditorSession& s, const RenderKey& key) {
   const int frame = s.ui.frame;
   view.use_view(view_hash(key), s.playing->cinemagraph->loop.frames);
   if (view.show_kept(frame)) return;
-  pose_frame(*s.playing->cinemagraph, frame, s.posed);
-  view.render(s.posed, key.camera, key.background);
+  const Cinemagraph& c = *s.playing->cinemagraph;
+  pose_frame(c, frame, s.posed);
+  view.render(s.mode_picture.of(c, s.playing->change, key.mode, s.posed, frame), key.camera, key.background);
   view.keep(frame);
   if (s.ui.playing) s.stats.render_ms += view.last_render_ms(), ++s.stats.rendered;
 }
@@ -56,13 +58,14 @@ void show_loop_frame(EditorSession& s, const RenderKey& key) {
 void render_viewport(EditorSession& s) {
   const Camera& camera = s.view.camera;
   if (s.forming) {  // a reconstruction running: its newest scene, on the background it trains on
-    RenderKey key{camera, 0, s.forming.get(), -1, s.progress.background};
+    RenderKey key{camera, 0, s.forming.get(), -1, s.progress.background, ui::ViewMode::colour};
     if (!(key == s.last_render)) s.frame_view->render(*s.forming, camera, key.background), s.last_render = key;
     return;
   }
   if (!s.state.has_document()) return;
+  // Before the first loop there is no model to colour by: the still scene in colour.
   RenderKey key{camera, s.playing ? s.playing->change + 1 : 0, s.state.scene.get(), s.playing ? s.ui.frame : -1,
-                s.state.doc.project.render.background};
+                s.state.doc.project.render.background, s.playing ? s.state.view.mode : ui::ViewMode::colour};
   if (key == s.last_render) return;
   if (s.playing) {
     if (s.ui.playing) ++s.stats.frames;

@@ -17,9 +17,18 @@ TEST(Script, ParsesCommandsAndSkipsComments) {
 }
 
 TEST(Script, ErrorsNameTheLine) {
-  auto unknown = cine::ui::parse_script("open a.ply\nfly 1 2\n", "s.txt");
+  auto unknown = cine::ui::parse_script("open a.ply\nteleport 1 2\n", "s.txt");
   ASSERT_FALSE(unknown);
-  EXPECT_NE(unknown.message().find("s.txt:2: unknown command 'fly'"), std::string::npos) << unknown.message();
+  EXPECT_NE(unknown.message().find("s.txt:2: unknown command 'teleport'"), std::string::npos) << unknown.message();
+  // The view commands check their words: a view mode's name, fly's keys, an arrow's end.
+  EXPECT_TRUE(cine::ui::parse_script("view-mode clusters\nfly 600 400 30 0 shift+wd 10\ndrag-arrow 0 head 5 5\n", "s.txt"));
+  auto mode = cine::ui::parse_script("view-mode sparkles\n", "s.txt");
+  ASSERT_FALSE(mode);
+  EXPECT_NE(mode.message().find("s.txt:1: view-mode: expected colour, clusters"), std::string::npos) << mode.message();
+  auto keys = cine::ui::parse_script("fly 600 400 0 0 wx 10\n", "s.txt");
+  ASSERT_FALSE(keys);
+  EXPECT_NE(keys.message().find("fly: expected keys from wasdqe"), std::string::npos) << keys.message();
+  EXPECT_FALSE(cine::ui::parse_script("drag-arrow 0 middle 5 5\n", "s.txt"));
   auto count = cine::ui::parse_script("drag 1 2 3\n", "s.txt");
   ASSERT_FALSE(count);
   EXPECT_NE(count.message().find("s.txt:1: drag: expected 4..5 arguments, found 3"), std::string::npos) << count.message();

@@ -3,8 +3,39 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 namespace cine::ui {
+
+namespace {
+
+// The region of a painted field: its arrows' bounding sphere, grown so that a single arrow reaches
+// its neighbourhood.
+void fit_region(FieldSpec& f, double extent) {
+  if (f.arrows.empty()) return;
+  Vec3d lo = f.arrows[0].position, hi = lo;
+  for (const Arrow& a : f.arrows) lo = lo.cwiseMin(a.position), hi = hi.cwiseMax(a.position);
+  f.region.global = false;
+  f.region.center = 0.5 * (lo + hi);
+  f.region.radius = std::max(0.5 * (hi - lo).norm(), 0.1 * extent);
+  f.region.falloff = 0.1 * extent;
+}
+
+bool valid(const Project& p, int field, int arrow) {
+  return field >= 0 && field < int(p.model.fields.size()) && p.model.fields[size_t(field)].type == FieldType::painted &&
+         arrow >= 0 && arrow < int(p.model.fields[size_t(field)].arrows.size());
+}
+
+ImVec2 im(const Eigen::Vector2f& v) { return ImVec2(v.x(), v.y()); }
+
+float segment_distance(const Eigen::Vector2f& p, const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
+  const Eigen::Vector2f ab = b - a;
+  const float t = ab.squaredNorm() > 1e-9f ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.f, 1.f) : 0.f;
+  return (p - (a + t * ab)).norm();
+}
+
+}  // namespace
 
 Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& head, double extent) {
   return edit("Paint arrow", [tail, head, extent](Project& p) {
@@ -20,57 +51,167 @@ Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& hea
       it = fields.end() - 1;
     }
     it->arrows.push_back({tail.cast<double>(), (head - tail).cast<double>()});
-    // The region: the arrows' bounding sphere, grown so that a single arrow reaches its neighbourhood.
-    Vec3d lo = it->arrows[0].position, hi = lo;
-    for (const Arrow& a : it->arrows) lo = lo.cwiseMin(a.position), hi = hi.cwiseMax(a.position);
-    it->region.global = false;
-    it->region.center = 0.5 * (lo + hi);
-    it->region.radius = std::max(0.5 * (hi - lo).norm(), 0.1 * extent);
-    it->region.falloff = 0.1 * extent;
+    fit_region(*it, extent);
   });
 }
 
-namespace {
-ImVec2 im(const Eigen::Vector2f& v) { return ImVec2(v.x(), v.y()); }
-void arrow(ImDrawList* d, const Eigen::Vector2f& a, const Eigen::Vector2f& b, ImU32 col) {
-  d->AddLine(im(a), im(b), col, 3.f);
-  const Eigen::Vector2f dir = (b - a).norm() > 1e-3f ? Eigen::Vector2f((b - a).normalized()) : Eigen::Vector2f(1, 0);
-  const Eigen::Vector2f n(-dir.y(), dir.x());
-  d->AddTriangleFilled(im(b), im(b - 12 * dir + 6 * n), im(b - 12 * dir - 6 * n), col);
-  d->AddCircleFilled(im(a), 3.5f, col);
-}
-}  // namespace
-
-bool paint_arrows(const EditorState& s, bool tool_on, ArrowStroke& stroke, const ViewProjection& view,
-                  const DepthAt& depth_at, bool mouse_in_view, ImDrawList* draw, std::vector<Action>& out) {
-  if (!s.has_document()) return false;
-  const ImU32 col = IM_COL32(60, 230, 90, 255);
-  for (const FieldSpec& f : s.doc.project.model.fields) {
-    if (f.type != FieldType::painted) continue;
-    for (const Arrow& a : f.arrows) {
-      auto t = view.to_window(a.position.cast<float>()), h = view.to_window((a.position + a.force).cast<float>());
-      if (t && h) arrow(draw, *t, *h, col);
+std::optional<ArrowGrab> grab_arrow(const Project& p, const ViewProjection& view, const Eigen::Vector2f& mouse,
+                                    float max_px) {
+  std::optional<ArrowGrab> best;
+  float best_d = max_px;
+  // Heads win over tails and shafts at the same distance: a short arrow's head stays reachable.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int fi = 0; fi < int(p.model.fields.size()); ++fi) {
+      const FieldSpec& f = p.model.fields[size_t(fi)];
+      if (f.type != FieldType::painted) continue;
+      for (int ai = 0; ai < int(f.arrows.size()); ++ai) {
+        const Arrow& a = f.arrows[size_t(ai)];
+        auto t = view.to_window(a.position.cast<float>()), h = view.to_window((a.position + a.force).cast<float>());
+        if (!t || !h) continue;
+        const float d = pass == 0 ? (*h - mouse).norm() : segment_distance(mouse, *t, *h);
+        if (d < best_d) best_d = d, best = ArrowGrab{fi, ai, pass == 0 ? ArrowEnd::head : ArrowEnd::tail};
+      }
     }
+    if (best) return best;
   }
+  return best;
+}
+
+Eigen::Vector3f arrow_end(const Project& p, const ArrowGrab& g) {
+  if (!valid(p, g.field, g.arrow)) return Eigen::Vector3f::Zero();
+  const Arrow& a = p.model.fields[size_t(g.field)].arrows[size_t(g.arrow)];
+  return (g.end == ArrowEnd::tail ? a.position : Vec3d(a.position + a.force)).cast<float>();
+}
+
+Action move_arrow(const ArrowGrab& g, const Eigen::Vector3f& world, double extent, uint64_t gesture) {
+  const char* label = g.end == ArrowEnd::tail ? "Move arrow" : "Aim arrow";
+  return edit(label, [g, world, extent](Project& p) {
+    if (!valid(p, g.field, g.arrow)) return;
+    FieldSpec& f = p.model.fields[size_t(g.field)];
+    Arrow& a = f.arrows[size_t(g.arrow)];
+    if (g.end == ArrowEnd::tail) a.position = world.cast<double>();
+    else a.force = world.cast<double>() - a.position;
+    fit_region(f, extent);
+  }, gesture);
+}
+
+Action delete_arrow(int field, int arrow, double extent) {
+  return {"Delete arrow", [field, arrow, extent](EditorState& s) {
+            if (!valid(s.doc.project, field, arrow)) return;
+            edit("Delete arrow", [field, arrow, extent](Project& p) {
+              auto& fields = p.model.fields;
+              FieldSpec& f = fields[size_t(field)];
+              f.arrows.erase(f.arrows.begin() + arrow);
+              if (f.arrows.empty()) fields.erase(fields.begin() + field);  // a painted field needs arrows
+              else fit_region(f, extent);
+            }).apply(s);
+            s.doc.selection = {};
+          }};
+}
+
+void draw_arrow_3d(ImDrawList* d, const ViewProjection& view, const DepthAt& depth_at, const Eigen::Vector3f& tail,
+                   const Eigen::Vector3f& head, float head_length, uint32_t colour, float thickness) {
+  const Eigen::Vector3f axis = head - tail;
+  const float len = axis.norm();
+  if (!(len > 1e-9f)) return;
+  const Eigen::Vector3f dir = axis / len;
+  const float hl = std::min(head_length, 0.5f * len);
+  const Eigen::Vector3f base = head - hl * dir;
+  // Behind the surface the frame shows there (with a margin: an arrow painted on the surface lies on it).
+  auto hidden = [&](const Eigen::Vector3f& p) {
+    if (!depth_at) return false;
+    auto w = view.to_window(p);
+    if (!w) return false;
+    const std::optional<float> z = depth_at(*w);
+    return z && view.depth(p) > *z * 1.03f;
+  };
+  const ImU32 dim = (colour & 0x00FFFFFFu) | (uint32_t(((colour >> 24) & 0xFF) * 0.3f) << 24);
+  constexpr int kSegments = 16;
+  for (int i = 0; i < kSegments; ++i) {
+    const Eigen::Vector3f a = tail + (base - tail) * (float(i) / kSegments);
+    const Eigen::Vector3f b = tail + (base - tail) * (float(i + 1) / kSegments);
+    auto wa = view.to_window(a), wb = view.to_window(b);
+    if (!wa || !wb) continue;
+    const bool h = hidden(0.5f * (a + b));
+    d->AddLine(im(*wa), im(*wb), h ? dim : colour, h ? 0.6f * thickness : thickness);
+  }
+  // The head: a triangle in the plane through the arrow that faces the camera.
+  Eigen::Vector3f side = dir.cross(head - view.camera.center());
+  if (side.norm() < 1e-9f) side = dir.unitOrthogonal();
+  side.normalize();
+  auto tip = view.to_window(head), l = view.to_window(base + 0.3f * hl * side), r = view.to_window(base - 0.3f * hl * side);
+  if (tip && l && r) {
+    const ImU32 col = hidden(head - 0.5f * hl * dir) ? dim : colour;
+    d->AddTriangleFilled(im(*tip), im(*l), im(*r), col);
+    d->AddTriangle(im(*tip), im(*l), im(*r), IM_COL32(20, 20, 20, (col >> 24) & 0xFF), 1.f);
+  }
+  if (auto t = view.to_window(tail)) d->AddCircleFilled(im(*t), 0.5f * thickness + 1.5f, hidden(tail) ? dim : colour);
+}
+
+bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStroke& stroke, uint64_t& next_gesture,
+                  const ViewProjection& view, const DepthAt& depth_at, bool mouse_in_view, ImDrawList* draw,
+                  std::vector<Action>& out) {
+  if (!s.has_document()) return false;
+  const float extent = std::max(1e-6f, s.scene->bounds().size().norm());
+  const float head = 0.035f * extent;
   const ImGuiIO& io = ImGui::GetIO();
   const Eigen::Vector2f mouse(io.MousePos.x, io.MousePos.y);
+  const Project& p = s.doc.project;
+  const std::optional<ArrowGrab> hover =
+      mouse_free && mouse_in_view && !io.WantCaptureMouse && !stroke.active ? grab_arrow(p, view, mouse) : std::nullopt;
+  for (int fi = 0; fi < int(p.model.fields.size()); ++fi) {
+    const FieldSpec& f = p.model.fields[size_t(fi)];
+    if (f.type != FieldType::painted) continue;
+    for (int ai = 0; ai < int(f.arrows.size()); ++ai) {
+      const Arrow& a = f.arrows[size_t(ai)];
+      const bool selected = s.doc.selection == Selection{Selection::Kind::arrow, fi, ai};
+      const bool hot = (hover && hover->field == fi && hover->arrow == ai) ||
+                       (stroke.editing && stroke.grab.field == fi && stroke.grab.arrow == ai);
+      const ImU32 col = selected ? IM_COL32(255, 220, 60, 255) : hot ? IM_COL32(150, 255, 160, 255) : IM_COL32(60, 230, 90, 255);
+      const Eigen::Vector3f t = a.position.cast<float>(), h = (a.position + a.force).cast<float>();
+      draw_arrow_3d(draw, view, depth_at, t, h, head, col, selected ? 4.f : 3.f);
+      if (selected || hot)
+        for (const Eigen::Vector3f& e : {t, h})
+          if (auto w = view.to_window(e)) {
+            draw->AddCircleFilled(im(*w), 5.f, IM_COL32(255, 255, 255, 230));
+            draw->AddCircle(im(*w), 5.f, IM_COL32(20, 20, 20, 255), 16, 1.5f);
+          }
+    }
+  }
   if (stroke.refused) {
     stroke.refused = io.MouseDown[0];
     return true;
   }
+  if (stroke.editing) {  // dragging an existing arrow's end
+    if (!io.MouseDown[0]) {
+      stroke.editing = false;
+      out.push_back(end_gesture());
+      return true;
+    }
+    if ((mouse - stroke.press).norm() > 0.5f)
+      out.push_back(move_arrow(stroke.grab, view.to_world(mouse, stroke.depth), extent, stroke.gesture));
+    return true;
+  }
   if (stroke.active) {
-    const Eigen::Vector3f head = view.to_world(mouse, stroke.depth);
-    if (auto t = view.to_window(stroke.tail)) arrow(draw, *t, mouse, IM_COL32(160, 255, 170, 255));
+    const Eigen::Vector3f head_at = view.to_world(mouse, stroke.depth);
+    draw_arrow_3d(draw, view, {}, stroke.tail, head_at, head, IM_COL32(160, 255, 170, 255));
     if (!io.MouseDown[0]) {
       stroke.active = false;
-      if ((head - stroke.tail).norm() > 1e-6f) {
-        const double extent = std::max(1e-6, double(s.scene->bounds().size().norm()));
-        out.push_back(add_painted_arrow(stroke.tail, head, extent));
-      }
+      if ((head_at - stroke.tail).norm() > 1e-6f) out.push_back(add_painted_arrow(stroke.tail, head_at, extent));
     }
     return true;
   }
-  if (!tool_on || !mouse_in_view || io.WantCaptureMouse || !ImGui::IsMouseClicked(0)) return false;
+  if (hover && ImGui::IsMouseClicked(0)) {  // select the arrow and drag the end it was grabbed by
+    stroke.editing = true;
+    stroke.grab = *hover;
+    stroke.press = mouse;
+    stroke.depth = view.depth(arrow_end(p, *hover));
+    stroke.gesture = next_gesture++;
+    out.push_back(select({Selection::Kind::arrow, hover->field, hover->arrow}));
+    return true;
+  }
+  if (hover) return true;
+  if (!tool_on || !mouse_free || !mouse_in_view || io.WantCaptureMouse || !ImGui::IsMouseClicked(0)) return false;
   const std::optional<float> z = depth_at(mouse);
   if (!z) {
     out.push_back(show_message("Arrow off the scene: start the stroke on the splats", true));
@@ -81,6 +222,21 @@ bool paint_arrows(const EditorState& s, bool tool_on, ArrowStroke& stroke, const
   stroke.depth = *z;
   stroke.tail = view.to_world(mouse, *z);
   return true;
+}
+
+std::vector<Action> arrow_panel(const EditorState& s) {
+  std::vector<Action> out;
+  const Selection sel = s.doc.selection;
+  if (sel.kind != Selection::Kind::arrow || !valid(s.doc.project, sel.index, sel.arrow)) return out;
+  const Arrow& a = s.doc.project.model.fields[size_t(sel.index)].arrows[size_t(sel.arrow)];
+  ImGui::Separator();
+  ImGui::Text("Arrow %d of field %d (painted)", sel.arrow, sel.index);
+  ImGui::Text("tail  %.3f %.3f %.3f", a.position.x(), a.position.y(), a.position.z());
+  ImGui::Text("force %.3f %.3f %.3f", a.force.x(), a.force.y(), a.force.z());
+  ImGui::TextDisabled("drag its tail to move it, its head to aim and scale it");
+  if (ImGui::Button("Delete arrow"))
+    out.push_back(delete_arrow(sel.index, sel.arrow, s.scene ? double(s.scene->bounds().size().norm()) : 1.0));
+  return out;
 }
 
 }  // namespace cine::ui

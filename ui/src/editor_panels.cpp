@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "cine/ui/document.h"
+#include "cine/ui/fly_controls.h"
 #include "cine/ui/parameter_specs.h"
 
 namespace cine::ui {
@@ -155,6 +156,8 @@ Action remove_selected() {
             else if (sel.kind == Selection::Kind::anchor && sel.index >= 0 &&
                      sel.index < int(s.doc.project.model.anchors.size()))
               edit("Remove anchor", [i = sel.index](Project& p) { p.model.anchors.erase(p.model.anchors.begin() + i); }).apply(s);
+            else if (sel.kind == Selection::Kind::arrow)
+              delete_arrow(sel.index, sel.arrow, s.scene ? double(s.scene->bounds().size().norm()) : 1.0).apply(s);
             else
               return;
             s.doc.selection = {};
@@ -237,6 +240,14 @@ std::vector<Action> main_menu(const EditorState& s, UiState& ui) {
     }
     if (ImGui::MenuItem("Frame all", "F"))
       out.push_back({"", [](EditorState& st) { st.view.orbit = st.view.home; }});
+    if (ImGui::MenuItem("Frame selection", "Shift+F", false, s.doc.selection.kind != Selection::Kind::none))
+      out.push_back(frame_selection());
+    ImGui::Separator();
+    for (int m = 0; m < kViewModeCount; ++m) {
+      const std::string key = std::to_string(m + 1);
+      if (ImGui::MenuItem(view_mode_name(ViewMode(m)), key.c_str(), s.view.mode == ViewMode(m)))
+        out.push_back(set_view_mode(ViewMode(m)));
+    }
     ImGui::EndMenu();
   }
   ImGui::EndMainMenuBar();
@@ -311,7 +322,10 @@ std::vector<Action> shortcuts(const EditorState& s, UiState& ui) {
   }
   if (io.KeyCtrl && pressed('Q')) (s.dirty() ? ui.confirm_quit : ui.quit) = true;
   if (!io.KeyCtrl && pressed(' ')) ui.playing = !ui.playing;
-  if (!io.KeyCtrl && pressed('F')) out.push_back({"", [](EditorState& st) { st.view.orbit = st.view.home; }});
+  if (!io.KeyCtrl && !io.KeyShift && pressed('F')) out.push_back({"", [](EditorState& st) { st.view.orbit = st.view.home; }});
+  if (!io.KeyCtrl && io.KeyShift && pressed('F')) out.push_back(frame_selection());
+  for (int m = 0; m < kViewModeCount; ++m)
+    if (!io.KeyCtrl && pressed('1' + m)) out.push_back(set_view_mode(ViewMode(m)));
   if (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete))) out.push_back(remove_selected());
   return out;
 }
@@ -409,6 +423,7 @@ std::vector<Action> fields_panel(const EditorState& s, UiState& ui) {
     if (ImGui::Selectable(label, s.doc.selection == me)) out.push_back(select(me));
     ImGui::PopID();
   }
+  for (Action& a : arrow_panel(s)) out.push_back(std::move(a));
   ImGui::Separator();
   const json j = project_to_json(s.doc.project);
   const Selection sel = s.doc.selection;

@@ -6,9 +6,24 @@ const char* view_mode_name(ViewMode m) {
   switch (m) {
     case ViewMode::colour: return "Colour";
     case ViewMode::clusters: return "Clusters";
-    case ViewMode::anchored: return "Anchored";
+    case ViewMode::anchored: return "Anchored / frozen";
     case ViewMode::mass: return "Mass";
+    case ViewMode::force: return "Force heat map";
     case ViewMode::motion: return "Motion";
+    case ViewMode::glyphs: return "Force arrows";
+  }
+  return "?";
+}
+
+const char* view_mode_key(ViewMode m) {
+  switch (m) {
+    case ViewMode::colour: return "colour";
+    case ViewMode::clusters: return "clusters";
+    case ViewMode::anchored: return "anchored";
+    case ViewMode::mass: return "mass";
+    case ViewMode::force: return "force";
+    case ViewMode::motion: return "motion";
+    case ViewMode::glyphs: return "glyphs";
   }
   return "?";
 }

@@ -4,12 +4,15 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "cine/ui/arrow_paint.h"
 #include "cine/ui/document.h"
+#include "cine/ui/fly_controls.h"
 
 namespace cine::ui {
 
@@ -25,7 +28,7 @@ const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"key", {1, 1}},         {"undo", {0, 0}},       {"redo", {0, 0}},        {"wait", {1, 1}},
     {"wait-preview", {0, 1}}, {"frame", {1, 1}},     {"play", {0, 0}},        {"pause", {0, 0}},
     {"screenshot", {1, 1}},  {"tool", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
-    {"export", {1, 2}},
+    {"export", {1, 2}},      {"view-mode", {1, 1}},  {"fly", {6, 6}},         {"drag-arrow", {4, 4}},
 };
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
@@ -75,7 +78,22 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
       return fail(label, ":", line_no, ": add-field: expected wind, spiral, oscillatory or noise, found '", c.args[0], "'");
     if (c.verb == "drag-handle" && !kHandleKinds.count(c.args[2]))
       return fail(label, ":", line_no, ": drag-handle: unknown handle '", c.args[2], "'");
-    for (const char* v : {"click", "drag"})
+    if (c.verb == "drag-arrow" && c.args[1] != "tail" && c.args[1] != "head")
+      return fail(label, ":", line_no, ": drag-arrow: expected tail or head, found '", c.args[1], "'");
+    if (c.verb == "view-mode") {
+      bool known = false;
+      for (int m = 0; m < kViewModeCount; ++m) known |= c.args[0] == view_mode_key(ViewMode(m));
+      if (!known)
+        return fail(label, ":", line_no, ": view-mode: expected colour, clusters, anchored, mass, force, motion or glyphs, found '",
+                    c.args[0], "'");
+    }
+    if (c.verb == "fly") {
+      std::string keys = c.args[4];
+      if (keys.rfind("shift+", 0) == 0) keys = keys.substr(6);
+      if (keys != "-" && keys.find_first_not_of("wasdqe") != std::string::npos)
+        return fail(label, ":", line_no, ": fly: expected keys from wasdqe (or -), found '", c.args[4], "'");
+    }
+    for (const char* v : {"click", "drag", "fly"})
       if (c.verb == v)
         for (size_t i = 0; i < 4 && i < c.args.size(); ++i) {
           try {
@@ -101,8 +119,9 @@ ScriptDriver::ScriptDriver(std::vector<ScriptCommand> commands) : commands_(std:
 
 void ScriptDriver::feed_input(ImGuiIO& io) {
   if (last_.key >= 0) io.KeysDown[last_.key] = false;
+  for (int k : last_.held) io.KeysDown[k] = false;
   InputFrame f = last_;
-  f.key = -1, f.wheel = 0;
+  f.key = -1, f.wheel = 0, f.held.clear();
   if (!input_.empty()) {
     f = input_.front();
     input_.pop_front();
@@ -112,6 +131,7 @@ void ScriptDriver::feed_input(ImGuiIO& io) {
   io.MouseWheel += f.wheel;
   io.KeyCtrl = f.ctrl, io.KeyShift = f.shift;
   if (f.key >= 0) io.KeysDown[f.key] = true;
+  for (int k : f.held) io.KeysDown[k] = true;
   last_ = f;
 }
 
@@ -137,6 +157,23 @@ void ScriptDriver::key(int code, bool ctrl, bool shift) {
   f.ctrl = ctrl, f.shift = shift, f.key = code;
   input_.push_back(f);
   f.key = -1, f.ctrl = f.shift = false;
+  input_.push_back(f);
+}
+
+void ScriptDriver::fly(const Eigen::Vector2f& at, const Eigen::Vector2f& look, const std::vector<int>& keys, bool shift,
+                       int frames) {
+  InputFrame f;
+  f.mouse = at;
+  input_.push_back(f);  // hover
+  f.buttons[1] = true;
+  input_.push_back(f);  // press
+  f.held = keys, f.shift = shift;
+  for (int i = 1; i <= frames; ++i) {
+    f.mouse = at + look * (float(i) / float(frames));
+    input_.push_back(f);
+  }
+  f.held.clear(), f.shift = false, f.buttons[1] = false;
+  input_.push_back(f);  // release
   input_.push_back(f);
 }
 
@@ -220,6 +257,28 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
         if (h.owner == owner && h.kind == kind) at = frame.view->to_window(h.world);
       if (!at) return fail(c, "no such handle in view"), out;
       drag(*at, *at + Eigen::Vector2f(number(a[3]), number(a[4])), 0, 8);
+    } else if (c.verb == "drag-arrow") {
+      // The first painted field's arrow N, dragged from where its tail or head is drawn.
+      if (!frame.view || !s.has_document()) return fail(c, "no viewport"), out;
+      const auto& fields = s.doc.project.model.fields;
+      const auto f = std::find_if(fields.begin(), fields.end(), [](const FieldSpec& x) { return x.type == FieldType::painted; });
+      const int n = std::stoi(a[0]);
+      if (f == fields.end() || n < 0 || n >= int(f->arrows.size())) return fail(c, "no such painted arrow"), out;
+      const ArrowGrab g{int(f - fields.begin()), n, a[1] == "tail" ? ArrowEnd::tail : ArrowEnd::head};
+      auto at = frame.view->to_window(arrow_end(s.doc.project, g));
+      if (!at) return fail(c, "the arrow is behind the camera"), out;
+      drag(*at, *at + Eigen::Vector2f(number(a[2]), number(a[3])), 0, 8);
+    } else if (c.verb == "view-mode") {
+      for (int m = 0; m < kViewModeCount; ++m)
+        if (a[0] == view_mode_key(ViewMode(m))) out.push_back(set_view_mode(ViewMode(m)));
+    } else if (c.verb == "fly") {
+      std::string keys = a[4];
+      const bool shift = keys.rfind("shift+", 0) == 0;
+      if (shift) keys = keys.substr(6);
+      std::vector<int> codes;
+      for (char k : keys)
+        if (k != '-') codes.push_back(std::toupper(static_cast<unsigned char>(k)));
+      fly({number(a[0]), number(a[1])}, {number(a[2]), number(a[3])}, codes, shift, std::max(1, std::stoi(a[5])));
     } else if (c.verb == "key" || c.verb == "undo" || c.verb == "redo") {
       std::string chord = c.verb == "undo" ? "ctrl+z" : c.verb == "redo" ? "ctrl+shift+z" : a[0];
       bool ctrl = false, shift = false;

@@ -1,10 +1,17 @@
 #pragma once
 // Painted force arrows: with the arrow tool on, a left drag on the scene places an arrow whose tail
 // is the surface point under the press (from the depth of the rendered frame) and whose head is
-// where the mouse lets go, in the view plane at the tail's depth. The arrows form the project's
-// painted field (fitted by radial basis functions, cine/physics/fields.h), one stroke one undo
-// step. A stroke that starts off the scene changes nothing and says so.
+// where the mouse lets go, in the view plane at the tail's depth. Existing arrows (tool on or off)
+// are picked by their ends: a press near an arrow selects it; dragging its tail (or shaft) moves
+// it, dragging its head re-aims and scales it, in the view plane at the grabbed end's depth;
+// Delete (or the arrow panel's button) removes it. Each stroke, drag or removal is one undo step.
+// The arrows form the project's painted field (fitted by radial basis functions,
+// cine/physics/fields.h); its region is re-fitted around its arrows after every edit. A stroke
+// that starts off the scene changes nothing and says so. Arrows are drawn as 3D arrows over the
+// splats: the parts behind the frame's surface (its depth map) dimmed, the head a world-sized
+// cone that shrinks with distance.
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -20,19 +27,53 @@ namespace cine::ui {
 // the field's region is re-fitted around its arrows. `extent`: the scene's size.
 Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& head, double extent);
 
+// Which end of an arrow a press grabbed.
+enum class ArrowEnd { tail, head };
+struct ArrowGrab {
+  int field = -1, arrow = -1;
+  ArrowEnd end = ArrowEnd::tail;
+};
+// The arrow end within `max_px` window pixels of `mouse` (heads first, then tails and shafts: a
+// press on the shaft moves the arrow), nearest first; nullopt if none.
+std::optional<ArrowGrab> grab_arrow(const Project& p, const ViewProjection& view, const Eigen::Vector2f& mouse,
+                                    float max_px = 9.f);
+// Moves the grabbed end to `world`: the tail moves the whole arrow (its force unchanged), the head
+// changes the force to world - tail. Edits with the same `gesture` are one undo step.
+Action move_arrow(const ArrowGrab& g, const Eigen::Vector3f& world, double extent, uint64_t gesture);
+// Removes arrow `arrow` of painted field `field`; the field goes with its last arrow.
+Action delete_arrow(int field, int arrow, double extent);
+// The world point of the grabbed end.
+Eigen::Vector3f arrow_end(const Project& p, const ArrowGrab& g);
+
 struct ArrowStroke {
   bool active = false;
   bool refused = false;  // started off the scene: the drag is swallowed until release (no orbit)
   Eigen::Vector3f tail = Eigen::Vector3f::Zero();
   float depth = 0;
+  // An existing arrow being dragged (editing), where the press was, and the drag's undo gesture.
+  bool editing = false;
+  ArrowGrab grab;
+  Eigen::Vector2f press = Eigen::Vector2f::Zero();
+  uint64_t gesture = 0;
 };
 
 // View depth of the surface under a window point, or nullopt where there is none.
 using DepthAt = std::function<std::optional<float>(const Eigen::Vector2f& window)>;
 
-// Draws the painted arrows, and with `tool_on` turns left drags in the viewport into arrows.
-// Returns true while a stroke is in progress (the camera leaves the mouse alone).
-bool paint_arrows(const EditorState& s, bool tool_on, ArrowStroke& stroke, const ViewProjection& view,
-                  const DepthAt& depth_at, bool mouse_in_view, ImDrawList* draw, std::vector<Action>& out);
+// An arrow from `tail` to `head` (world) as a 3D arrow: the shaft in segments, each dimmed where
+// it lies behind the surface of the frame (`depth_at`, may be empty: no occlusion), and a head of
+// world length `head_length` (its width half of that) that perspective shrinks with distance.
+void draw_arrow_3d(ImDrawList* draw, const ViewProjection& view, const DepthAt& depth_at, const Eigen::Vector3f& tail,
+                   const Eigen::Vector3f& head, float head_length, uint32_t colour, float thickness = 3.f);
+
+// Draws the painted arrows, lets the mouse grab them (when `mouse_free`: no handle took it), and
+// with `tool_on` turns other left drags in the viewport into new arrows. Returns true while the
+// mouse is on an arrow end or a stroke / drag is in progress (the camera leaves the mouse alone).
+bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStroke& stroke, uint64_t& next_gesture,
+                  const ViewProjection& view, const DepthAt& depth_at, bool mouse_in_view, ImDrawList* draw,
+                  std::vector<Action>& out);
+
+// The selected arrow's panel (in the Forces and anchors panel): its tail and force, Delete.
+std::vector<Action> arrow_panel(const EditorState& s);
 
 }  // namespace cine::ui

@@ -19,10 +19,12 @@
 
 namespace cine::ui {
 
-// What is selected: a field or an anchor region, by index into the project's lists.
+// What is selected: a field or an anchor region, by index into the project's lists, or one arrow
+// of a painted field (index: the field, arrow: into its arrows).
 struct Selection {
-  enum class Kind { none, field, anchor } kind = Kind::none;
+  enum class Kind { none, field, anchor, arrow } kind = Kind::none;
   int index = -1;
+  int arrow = -1;
   bool operator==(const Selection&) const = default;
 };
 
@@ -34,8 +36,11 @@ struct Snapshot {
   uint64_t revision = 0;
 };
 
-enum class ViewMode { colour, clusters, anchored, mass, motion };
-const char* view_mode_name(ViewMode m);
+// What the viewport colours the splats by (cine/ui/view_mode_colours.h); number keys 1-7 in order.
+enum class ViewMode { colour, clusters, anchored, mass, force, motion, glyphs };
+inline constexpr int kViewModeCount = 7;
+const char* view_mode_name(ViewMode m);  // for the View menu: "Clusters"
+const char* view_mode_key(ViewMode m);   // for scripts: "clusters"
 
 struct ViewState {
   OrbitCamera orbit, home;          // current camera, and the framing F returns to

@@ -39,6 +39,7 @@ struct InputFrame {
   bool buttons[3] = {false, false, false};
   float wheel = 0;
   int key = -1;  // a key held this frame (GLFW key code)
+  std::vector<int> held;  // more keys held this frame (fly: W/A/S/D/Q/E)
   bool ctrl = false, shift = false;
 };
 
@@ -70,6 +71,8 @@ class ScriptDriver {
   void fail(const ScriptCommand& c, const std::string& why);
   void drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps);
   void key(int code, bool ctrl, bool shift);
+  // The right button held at `at` for `frames` frames, moving by `look` in all, with `keys` held.
+  void fly(const Eigen::Vector2f& at, const Eigen::Vector2f& look, const std::vector<int>& keys, bool shift, int frames);
 
   std::vector<ScriptCommand> commands_;
   size_t next_ = 0;
