@@ -95,4 +95,21 @@ TEST(ArrowEdit, APressGrabsTheNearestEndHeadsFirst) {
   EXPECT_FALSE(grab_arrow(p, view, mid + Eigen::Vector2f(0, 60)));
 }
 
+TEST(ArrowEdit, PartsBehindTheFramesSurfaceAreTheOnesDimmed) {
+  ViewProjection view;
+  view.camera = cine::Camera::look_at({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 40.f, 100, 100);
+  // A wall at view depth 5 (the world plane z = 0) over the left half of the window, nothing right.
+  const DepthAt wall = [](const Eigen::Vector2f& w) -> std::optional<float> {
+    if (w.x() < 50.f) return 5.f;
+    return std::nullopt;
+  };
+  const Eigen::Vector3f left_front(-0.5f, 0, 1), left_on(-0.5f, 0, 0.05f), left_behind(-0.5f, 0, -1), right_behind(0.5f, 0, -1);
+  ASSERT_LT(view.to_window(left_behind)->x(), 50.f);
+  EXPECT_FALSE(behind_surface(view, wall, left_front));
+  EXPECT_FALSE(behind_surface(view, wall, left_on));  // on the surface: painted there, shown
+  EXPECT_TRUE(behind_surface(view, wall, left_behind));
+  EXPECT_FALSE(behind_surface(view, wall, right_behind));  // no surface there
+  EXPECT_FALSE(behind_surface(view, {}, left_behind));     // no depth map: nothing hidden
+}
+
 }  // namespace

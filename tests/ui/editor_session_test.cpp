@@ -5,38 +5,16 @@
 // panels and the viewport where they belong, the field arrows drawn). Skips without xvfb-run.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <fstream>
-
-#include "cine/image.h"
 #include "cine/project/project.h"
-#include "test_support.h"
+#include "editor_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
-
-int run_editor(const std::string& args, const fs::path& log) {
-  const std::string cmd = "xvfb-run -a -s \"-screen 0 1280x800x24\" " CINE_EDITOR_BINARY " " + args + " > " +
-                          log.string() + " 2>&1";
-  return std::system(cmd.c_str());
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// Fraction of pixels in a window rectangle that satisfy `pred` (rgb in [0, 1]).
-template <class Pred>
-double fraction(const cine::Image& im, int x0, int y0, int x1, int y1, Pred pred) {
-  size_t n = 0, hit = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x, ++n) hit += pred(im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2));
-  return n ? double(hit) / double(n) : 0.0;
-}
+using cine::test::fraction;
+using cine::test::have_xvfb;
+using cine::test::run_editor;
+using cine::test::slurp;
 
 void expect_editor_layout(const fs::path& png) {
   auto im = cine::read_image(png);
@@ -56,9 +34,7 @@ void expect_editor_layout(const fs::path& png) {
 
 TEST(EditorSession, ScriptedSessionSavesWhatWasDoneAndUndone) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed; the editor's end-to-end test needs it";
-  const fs::path dir = cine::test::scratch_dir("editor_session");
-  fs::copy_file(cine::test::source_path("assets/plant.cine.json"), dir / "plant.cine.json");
-  fs::create_symlink(fs::absolute(cine::test::source_path("assets/plant.ply")), dir / "plant.ply");
+  const fs::path dir = cine::test::plant_dir("editor_session");
   const std::string d = dir.string();
   std::ofstream(dir / "session.txt") << "wait-preview\n"
                                         "frame 12\n"

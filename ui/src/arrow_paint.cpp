@@ -109,6 +109,14 @@ Action delete_arrow(int field, int arrow, double extent) {
           }};
 }
 
+bool behind_surface(const ViewProjection& view, const DepthAt& depth_at, const Eigen::Vector3f& p) {
+  if (!depth_at) return false;
+  auto w = view.to_window(p);
+  if (!w) return false;
+  const std::optional<float> z = depth_at(*w);
+  return z && view.depth(p) > *z * 1.03f;
+}
+
 void draw_arrow_3d(ImDrawList* d, const ViewProjection& view, const DepthAt& depth_at, const Eigen::Vector3f& tail,
                    const Eigen::Vector3f& head, float head_length, uint32_t colour, float thickness) {
   const Eigen::Vector3f axis = head - tail;
@@ -117,14 +125,7 @@ void draw_arrow_3d(ImDrawList* d, const ViewProjection& view, const DepthAt& dep
   const Eigen::Vector3f dir = axis / len;
   const float hl = std::min(head_length, 0.5f * len);
   const Eigen::Vector3f base = head - hl * dir;
-  // Behind the surface the frame shows there (with a margin: an arrow painted on the surface lies on it).
-  auto hidden = [&](const Eigen::Vector3f& p) {
-    if (!depth_at) return false;
-    auto w = view.to_window(p);
-    if (!w) return false;
-    const std::optional<float> z = depth_at(*w);
-    return z && view.depth(p) > *z * 1.03f;
-  };
+  auto hidden = [&](const Eigen::Vector3f& p) { return behind_surface(view, depth_at, p); };
   const ImU32 dim = (colour & 0x00FFFFFFu) | (uint32_t(((colour >> 24) & 0xFF) * 0.3f) << 24);
   constexpr int kSegments = 16;
   for (int i = 0; i < kSegments; ++i) {

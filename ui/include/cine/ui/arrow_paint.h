@@ -60,6 +60,11 @@ struct ArrowStroke {
 // View depth of the surface under a window point, or nullopt where there is none.
 using DepthAt = std::function<std::optional<float>(const Eigen::Vector2f& window)>;
 
+// True if world point `p` lies behind the surface the frame shows at its window position (by
+// more than 3% of the depth: an arrow painted on the surface lies on it); false off the scene or
+// without a depth map (`depth_at` empty).
+bool behind_surface(const ViewProjection& view, const DepthAt& depth_at, const Eigen::Vector3f& p);
+
 // An arrow from `tail` to `head` (world) as a 3D arrow: the shaft in segments, each dimmed where
 // it lies behind the surface of the frame (`depth_at`, may be empty: no occlusion), and a head of
 // world length `head_length` (its width half of that) that perspective shrinks with distance.
