@@ -51,6 +51,29 @@ frame 0
 screenshot $out/editor-anchor.png
 quit!"
 
+# View modes: the SuperGaussian clusters (key 2), a colour each, with the legend.
+run "wait-preview
+frame 18
+key 2
+screenshot $out/editor-clusters.png
+quit!"
+
+# Painted arrows: three painted on the leaves, one re-aimed by its head (selected: its panel), in
+# the force-arrow view (key 7): the painted field's fit on a grid, what the simulation samples.
+run "wait-preview
+frame 18
+tool arrows
+drag 600 230 700 200
+drag 660 300 740 330
+drag 560 280 520 240
+tool none
+drag-arrow 2 head 0 -40
+wait-preview
+key 7
+wait 3
+screenshot $out/editor-arrows.png
+quit!"
+
 # The in-window file picker (Ctrl+O).
 run "wait-preview
 key ctrl+o
