@@ -61,7 +61,9 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
     else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) input.drag_dx = io.MouseDelta.x, input.drag_dy = io.MouseDelta.y;
     input.wheel = io.MouseWheel;
     s.camera_moving = ui::apply_orbit_input(state.view.orbit, input);
-    // Right drag looks around, W/A/S/D/Q/E fly while it is held.
+  }
+  // Right drag looks around, W/A/S/D/Q/E fly while it is held (handles and arrows take only the left button).
+  if (!io.WantCaptureMouse && in_view && !ui.drag.active && !ui.stroke.active && !ui.stroke.editing) {
     const float extent = state.has_document() ? state.scene->bounds().size().norm() : 1.f;
     s.camera_moving |= ui::apply_fly_input(state.view.orbit, ui::fly_input(io, extent));
   }

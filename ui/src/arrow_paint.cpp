@@ -158,8 +158,11 @@ bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStro
   const ImGuiIO& io = ImGui::GetIO();
   const Eigen::Vector2f mouse(io.MousePos.x, io.MousePos.y);
   const Project& p = s.doc.project;
-  const std::optional<ArrowGrab> hover =
-      mouse_free && mouse_in_view && !io.WantCaptureMouse && !stroke.active ? grab_arrow(p, view, mouse) : std::nullopt;
+  // Arrows take a press, not a drag of another button or one that started elsewhere passing over them.
+  const bool idle_or_press = ImGui::IsMouseClicked(0) || (!io.MouseDown[0] && !io.MouseDown[1] && !io.MouseDown[2]);
+  const std::optional<ArrowGrab> hover = idle_or_press && mouse_free && mouse_in_view && !io.WantCaptureMouse && !stroke.active
+                                             ? grab_arrow(p, view, mouse)
+                                             : std::nullopt;
   for (int fi = 0; fi < int(p.model.fields.size()); ++fi) {
     const FieldSpec& f = p.model.fields[size_t(fi)];
     if (f.type != FieldType::painted) continue;
