@@ -1,7 +1,8 @@
 // The editor's viewport end to end under Xvfb, on the demo plant: the view modes (number keys and
 // the script's view-mode) change the picture the way each should (clusters: many hues; the
 // anchored mask: its highlight blue; motion: the heat ramp's dark end on the still pot), painted
-// arrows are moved by the tail, re-aimed by the head and deleted, one undo step each, and frame
+// arrows are moved by the tail, re-aimed by the head and deleted (Delete key, right-click menu),
+// one undo step each, and frame
 // selection and fly (right button + W) move the camera. Skips without xvfb-run.
 #include <gtest/gtest.h>
 
@@ -74,6 +75,10 @@ TEST(EditorView, ViewModesArrowEditsFramingAndFly) {
                                      "save " << d << "/deleted.cine.json\n"
                                      "undo\n"
                                      "save " << d << "/undone.cine.json\n"
+                                     // A right click on arrow 1 (its tail at 600,360): the menu's Delete.
+                                     "drag-arrow 1 tail 0 0 right\nclick 640 392\n"
+                                     "save " << d << "/context.cine.json\n"
+                                     "undo\n"
                                      "screenshot " << d << "/home.png\n"
                                      "key shift+f\nwait 2\nscreenshot " << d << "/framed.png\n"
                                      "key f\n"
@@ -126,6 +131,9 @@ TEST(EditorView, ViewModesArrowEditsFramingAndFly) {
   EXPECT_LT((deleted[0].position - edited[0].position).norm(), 1e-9);
   ASSERT_EQ(undone.size(), 2u);
   EXPECT_LT((undone[1].position - edited[1].position).norm(), 1e-9);
+  const auto context = arrows(read("context.cine.json"));
+  ASSERT_EQ(context.size(), 1u) << "the context menu's Delete arrow";
+  EXPECT_LT((context[0].position - edited[0].position).norm(), 1e-9);
 
   // Shift+F frames the selected arrow (closer in); F and then W with the right button flies in.
   const cine::Image home = shot(dir / "home.png");

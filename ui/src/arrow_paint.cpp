@@ -182,6 +182,16 @@ bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStro
           }
     }
   }
+  // A right click (no drag) on an arrow: its context menu.
+  if (mouse_free && mouse_in_view && !io.WantCaptureMouse && ImGui::IsMouseReleased(1) && io.MouseDragMaxDistanceSqr[1] < 16.f)
+    if (auto g = grab_arrow(p, view, mouse)) stroke.context = *g, ImGui::OpenPopup("arrow context");
+  if (ImGui::BeginPopup("arrow context")) {
+    const ArrowGrab g = stroke.context;
+    ImGui::TextDisabled("arrow %d of field %d", g.arrow, g.field);
+    if (ImGui::MenuItem("Delete arrow", "Delete")) out.push_back(delete_arrow(g.field, g.arrow, extent));
+    if (ImGui::MenuItem("Select")) out.push_back(select({Selection::Kind::arrow, g.field, g.arrow}));
+    ImGui::EndPopup();
+  }
   if (stroke.refused) {
     stroke.refused = io.MouseDown[0];
     return true;

@@ -28,7 +28,7 @@ const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"key", {1, 1}},         {"undo", {0, 0}},       {"redo", {0, 0}},        {"wait", {1, 1}},
     {"wait-preview", {0, 1}}, {"frame", {1, 1}},     {"play", {0, 0}},        {"pause", {0, 0}},
     {"screenshot", {1, 1}},  {"tool", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
-    {"export", {1, 2}},      {"view-mode", {1, 1}},  {"fly", {6, 6}},         {"drag-arrow", {4, 4}},
+    {"export", {1, 2}},      {"view-mode", {1, 1}},  {"fly", {6, 6}},         {"drag-arrow", {4, 5}},
 };
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
@@ -267,7 +267,7 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       const ArrowGrab g{int(f - fields.begin()), n, a[1] == "tail" ? ArrowEnd::tail : ArrowEnd::head};
       auto at = frame.view->to_window(arrow_end(s.doc.project, g));
       if (!at) return fail(c, "the arrow is behind the camera"), out;
-      drag(*at, *at + Eigen::Vector2f(number(a[2]), number(a[3])), 0, 8);
+      drag(*at, *at + Eigen::Vector2f(number(a[2]), number(a[3])), a.size() > 4 && a[4] == "right" ? 1 : 0, 8);
     } else if (c.verb == "view-mode") {
       for (int m = 0; m < kViewModeCount; ++m)
         if (a[0] == view_mode_key(ViewMode(m))) out.push_back(set_view_mode(ViewMode(m)));

@@ -4,7 +4,7 @@
 // where the mouse lets go, in the view plane at the tail's depth. Existing arrows (tool on or off)
 // are picked by their ends: a press near an arrow selects it; dragging its tail (or shaft) moves
 // it, dragging its head re-aims and scales it, in the view plane at the grabbed end's depth;
-// Delete (or the arrow panel's button) removes it. Each stroke, drag or removal is one undo step.
+// Delete (or the arrow panel's button, or the right-click menu) removes it. Each stroke, drag or removal is one undo step.
 // The arrows form the project's painted field (fitted by radial basis functions,
 // cine/physics/fields.h); its region is re-fitted around its arrows after every edit. A stroke
 // that starts off the scene changes nothing and says so. Arrows are drawn as 3D arrows over the
@@ -55,6 +55,7 @@ struct ArrowStroke {
   ArrowGrab grab;
   Eigen::Vector2f press = Eigen::Vector2f::Zero();
   uint64_t gesture = 0;
+  ArrowGrab context;  // the arrow a right click opened the context menu of
 };
 
 // View depth of the surface under a window point, or nullopt where there is none.
@@ -71,8 +72,9 @@ bool behind_surface(const ViewProjection& view, const DepthAt& depth_at, const E
 void draw_arrow_3d(ImDrawList* draw, const ViewProjection& view, const DepthAt& depth_at, const Eigen::Vector3f& tail,
                    const Eigen::Vector3f& head, float head_length, uint32_t colour, float thickness = 3.f);
 
-// Draws the painted arrows, lets the mouse grab them (when `mouse_free`: no handle took it), and
-// with `tool_on` turns other left drags in the viewport into new arrows. Returns true while the
+// Draws the painted arrows, lets the mouse grab them (when `mouse_free`: no handle took it), opens
+// an arrow's context menu (select, delete) on a right click that did not drag (a right drag flies),
+// and with `tool_on` turns other left drags in the viewport into new arrows. Returns true while the
 // mouse is on an arrow end or a stroke / drag is in progress (the camera leaves the mouse alone).
 bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStroke& stroke, uint64_t& next_gesture,
                   const ViewProjection& view, const DepthAt& depth_at, bool mouse_in_view, ImDrawList* draw,
