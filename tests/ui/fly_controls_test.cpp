@@ -126,4 +126,31 @@ TEST(FlyControls, FramingASelectionFitsItsRegionFromTheSameDirection) {
   EXPECT_NEAR(framed.distance, cine::OrbitCamera::framing(*region, 100, 100).distance, 1e-5f);
 }
 
+TEST(FlyControls, FrameSelectionFramesTheSelectedRegionAndNothingWithoutOne) {
+  cine::ui::EditorState s;
+  auto scene = std::make_shared<cine::SplatScene>();
+  scene->positions = {-1, -1, -1, 1, 1, 1};
+  scene->log_scales.assign(6, -3.f);
+  scene->rotations = {1, 0, 0, 0, 1, 0, 0, 0};
+  scene->opacity_logits = {0, 0};
+  scene->sh.assign(6, 0.f);
+  s.scene = scene;
+  s.view.orbit = cine::OrbitCamera::framing(scene->bounds(), 100, 100);
+  s.view.viewport_w = s.view.viewport_h = 100;
+  cine::AnchorRegion a;
+  a.shape = cine::AnchorRegion::Shape::sphere;
+  a.center = {0.5, 0.5, 0.5}, a.radius = 0.1;
+  s.doc.project.model.anchors = {a};
+  const cine::OrbitCamera before = s.view.orbit;
+  cine::ui::apply_actions(s, {cine::ui::frame_selection()});  // nothing selected
+  EXPECT_EQ(s.view.orbit.target, before.target);
+  EXPECT_EQ(s.view.orbit.distance, before.distance);
+  cine::ui::apply_actions(s, {cine::ui::select({cine::ui::Selection::Kind::anchor, 0}), cine::ui::frame_selection()});
+  EXPECT_TRUE(s.view.orbit.target.isApprox(Eigen::Vector3f(0.5f, 0.5f, 0.5f)));
+  EXPECT_LT(s.view.orbit.distance, 0.2f * before.distance);
+  EXPECT_EQ(s.view.orbit.azimuth_deg, before.azimuth_deg);
+  cine::ui::apply_actions(s, {cine::ui::set_view_mode(cine::ui::ViewMode::mass)});
+  EXPECT_EQ(s.view.mode, cine::ui::ViewMode::mass);
+}
+
 }  // namespace
