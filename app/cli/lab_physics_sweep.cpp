@@ -1,0 +1,204 @@
+// Physics error against cost on one lab scene. The reference is the per-Gaussian simulation (every
+// Gaussian its own body, Gaussian-level graph, 10 sub-steps, per-Gaussian force sums); each point
+// changes one setting of the project's model (cluster resolution, sub-steps, integrator, force
+// sampling, posing, graph mode, graph k) and is measured on the same 48-frame forward run: build and
+// simulation time (medians), RMS position and local error against the reference, and the seam of
+// the project's loop mode run with the point's model.
+#include <cmath>
+#include <cstdio>
+
+#include "cine/physics/loop_seam.h"
+#include "cine/physics/pose_update.h"
+#include "lab.h"
+
+namespace cine::lab {
+namespace {
+
+struct SweepPoint {
+  std::string group, label;
+  ModelInputs inputs;
+  bool skinned = false;
+  double sigma_voxels = 0.25;
+  bool is_default = false;
+};
+
+double diagonal(const SplatScene& s) {
+  const Aabb b = s.bounds();
+  return double((b.max - b.min).norm());
+}
+
+std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
+  const ModelInputs base = scene.project.model;
+  const bool base_skinned = scene.project.posing.skinned;
+  std::vector<SweepPoint> points;
+  auto add = [&](std::string group, std::string label, auto change) {
+    SweepPoint p{std::move(group), std::move(label), base, base_skinned};
+    p.sigma_voxels = scene.project.posing.skinning.sigma_voxels;
+    change(p);
+    points.push_back(std::move(p));
+  };
+  add("default", "project default", [](SweepPoint& p) { p.is_default = true; });
+  const double diag = diagonal(scene.scene);
+  const std::vector<double> divisors = quick ? std::vector<double>{4, 10, 25, 60} : std::vector<double>{3, 5, 8, 13, 20, 32, 50, 80, 120};
+  for (double d : divisors) {
+    char label[64];
+    std::snprintf(label, sizeof label, "voxel diag/%g", d);
+    add("resolution", label, [&](SweepPoint& p) { p.inputs.clustering.voxel_size = diag / d; });
+  }
+  add("resolution", "per-Gaussian, dt 0.1", [](SweepPoint& p) {
+    p.inputs.per_gaussian = true;
+    p.inputs.physics.sampling = ForceSampling::per_gaussian;
+  });
+  for (int s : quick ? std::vector<int>{4} : std::vector<int>{2, 4, 10})
+    add("substeps", std::to_string(s) + " sub-steps", [&](SweepPoint& p) { p.inputs.physics.steps_per_frame = s; });
+  for (Integrator i : {Integrator::explicit_euler, Integrator::semi_implicit_euler})
+    for (int s : {1, 10})
+      add("integrator", std::string(integrator_name(i)) + ", " + std::to_string(s) + " sub-steps", [&](SweepPoint& p) {
+        p.inputs.physics.integrator = i;
+        p.inputs.physics.steps_per_frame = s;
+      });
+  add("force_sampling", "per-Gaussian force sums", [](SweepPoint& p) { p.inputs.physics.sampling = ForceSampling::per_gaussian; });
+  for (double sigma : quick ? std::vector<double>{0.25} : std::vector<double>{0.15, 0.25, 0.5})
+    add("posing", "skinned, sigma " + std::to_string(sigma).substr(0, 4) + " voxel", [&](SweepPoint& p) {
+      p.skinned = true;
+      p.sigma_voxels = sigma;
+    });
+  if (base_skinned) add("posing", "rigid", [](SweepPoint& p) { p.skinned = false; });
+  add("graph", "global (all pairs)", [](SweepPoint& p) { p.inputs.graph.mode = GraphMode::global; });
+  for (int k : quick ? std::vector<int>{4} : std::vector<int>{4, 12, 16})
+    add("graph", "kNN k = " + std::to_string(k), [&](SweepPoint& p) { p.inputs.graph.k = k; });
+  return points;
+}
+
+const char* sampling_name(ForceSampling s) { return s == ForceSampling::per_gaussian ? "per_gaussian" : "sigma_points"; }
+
+nlohmann::json null_if_not_finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+}  // namespace
+
+nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& options) {
+  const SplatScene& sub = scene.scene;
+  const int repeats = options.repeats();
+  const LoopParams forward{48, 24.0, LoopMode::forward};
+
+  // The reference: every Gaussian its own body, 10 sub-steps, every member's force summed.
+  ModelInputs ref_inputs = scene.project.model;
+  ref_inputs.per_gaussian = true;
+  ref_inputs.physics.steps_per_frame = 10;
+  ref_inputs.physics.sampling = ForceSampling::per_gaussian;
+  ref_inputs.physics.integrator = Integrator::implicit_euler;
+  auto t0 = Clock::now();
+  auto ref_model = build_physics_model(sub, ref_inputs);
+  const double ref_build = seconds_since(t0);
+  nlohmann::json out = {{"scene", scene.name}, {"project", scene.project_path.filename().string()},
+                        {"field_setup", scene.field_setup}, {"gaussians_in_file", scene.full_count},
+                        {"stride", scene.stride}, {"gaussians", sub.size()}, {"frames", forward.frames},
+                        {"repeats", repeats}, {"points", nlohmann::json::array()}};
+  if (!ref_model) {
+    out["error"] = ref_model.message();
+    return out;
+  }
+  t0 = Clock::now();
+  auto ref = simulate_loop(*ref_model, forward);
+  const double ref_sim = seconds_since(t0);
+  if (!ref) {
+    out["error"] = "reference: " + ref.message();
+    return out;
+  }
+  // Neighbour pairs for the local error: the Gaussian-level kNN graph of positions.
+  const Graph pairs = gaussian_graph(sub, 8, 0.0, 1.0);
+  out["reference"] = {{"bodies", ref_model->cluster_count()}, {"steps_per_frame", 10}, {"build_seconds", ref_build},
+                      {"simulate_seconds", ref_sim}, {"neighbour_pairs", pairs.edges.size()}};
+  const Posing ref_posing{&*ref_model, nullptr};
+  {
+    const TrajectoryErrors self = trajectory_errors(sub, pairs, ref_posing, *ref, ref_posing, *ref);
+    out["reference"]["rms_displacement"] = self.displacement;
+    out["reference"]["local_rms_motion"] = self.local_motion;
+  }
+
+  const size_t n = sub.size();
+  std::vector<float> pos(3 * n), rot(4 * n);
+  for (const SweepPoint& p : sweep_points(scene, options.quick)) {
+    nlohmann::json j = {{"group", p.group}, {"label", p.label}, {"default", p.is_default},
+                        {"voxel_size", p.inputs.clustering.voxel_size}, {"per_gaussian", p.inputs.per_gaussian},
+                        {"steps_per_frame", p.inputs.physics.steps_per_frame},
+                        {"integrator", integrator_name(p.inputs.physics.integrator)},
+                        {"force_sampling", sampling_name(p.inputs.physics.sampling)},
+                        {"posing", p.skinned ? "skinned" : "rigid"}, {"sigma_voxels", p.sigma_voxels},
+                        {"graph_mode", p.inputs.graph.mode == GraphMode::global ? "global" : "knn"},
+                        {"graph_k", p.inputs.graph.k}};
+    std::vector<double> build_s, sim_s, pose_s;
+    Result<PhysicsModel> model = fail("not built");
+    SkinningWeights skin;
+    for (int r = 0; r < repeats; ++r) {
+      t0 = Clock::now();
+      model = build_physics_model(sub, p.inputs);
+      if (model && p.skinned) {
+        SkinningParams sp;
+        sp.sigma_voxels = p.sigma_voxels;
+        auto w = skinning_weights(sub, *model, sp);
+        if (!w) model = fail(w.message());
+        else skin = std::move(*w);
+      }
+      build_s.push_back(seconds_since(t0));
+      if (!model) break;
+    }
+    if (!model) {
+      j["error"] = model.message();
+      out["points"].push_back(j);
+      continue;
+    }
+    j["clusters"] = model->cluster_count();
+    j["edges"] = model->graph.edges.size();
+    j["voxel_size_used"] = model->clustering.voxel_size;
+    j["build_seconds"] = median(build_s);
+    Result<LoopTrajectory> traj = fail("not run");
+    for (int r = 0; r < repeats; ++r) {
+      t0 = Clock::now();
+      traj = simulate_loop(*model, forward);
+      sim_s.push_back(seconds_since(t0));
+      if (!traj) break;
+    }
+    j["diverged"] = !traj.ok();
+    if (!traj) {
+      j["message"] = traj.message();
+      for (const char* key : {"simulate_seconds", "pose_seconds", "cost_seconds", "loop_seconds", "rms_error_pct",
+                              "local_error_pct", "seam_step_ratio", "seam_accel_ratio", "speedup_vs_reference"})
+        j[key] = nullptr;
+      out["points"].push_back(j);
+      continue;
+    }
+    const Posing posing{&*model, p.skinned ? &skin : nullptr};
+    for (int r = 0; r < repeats; ++r) {
+      t0 = Clock::now();
+      for (const auto& frame : traj->poses) pose_scene(sub, posing, frame, pos.data(), rot.data());
+      pose_s.push_back(seconds_since(t0));
+    }
+    const TrajectoryErrors e = trajectory_errors(sub, pairs, posing, *traj, ref_posing, *ref);
+    const double cost = median(sim_s) + median(pose_s);
+    j["simulate_seconds"] = median(sim_s);
+    j["pose_seconds"] = median(pose_s);
+    j["cost_seconds"] = cost;
+    j["speedup_vs_reference"] = cost > 0 ? ref_sim / cost : 0.0;
+    j["rms_error_pct"] = null_if_not_finite(100 * e.position / e.displacement);
+    j["local_error_pct"] = null_if_not_finite(100 * e.local / e.local_motion);
+    // The seam of the project's loop mode with this model (rigid closed form, cine/physics/loop_seam.h).
+    t0 = Clock::now();
+    auto loop = simulate_loop(*model, scene.project.loop);
+    j["loop_seconds"] = seconds_since(t0);
+    if (loop) {
+      const LoopSeam seam = measure_loop_seam(*model, *loop);
+      j["seam_step_ratio"] = null_if_not_finite(seam.step_ratio);
+      j["seam_accel_ratio"] = null_if_not_finite(seam.accel_ratio);
+    } else {
+      j["seam_step_ratio"] = j["seam_accel_ratio"] = nullptr;
+      j["loop_message"] = loop.message();
+    }
+    std::fprintf(stderr, "lab: %s %-34s %5zu clusters  %.4f s  position %.2f%%  local %.1f%%\n", scene.name.c_str(), p.label.c_str(),
+              model->cluster_count(), cost, 100 * e.position / e.displacement, 100 * e.local / e.local_motion);
+    out["points"].push_back(j);
+  }
+  return out;
+}
+
+}  // namespace cine::lab

@@ -1,0 +1,301 @@
+#!/usr/bin/python3
+"""Charts and tables of the lab (docs/lab.md) from the JSON that `cinesplat-cli lab` writes.
+
+    /usr/bin/python3 scripts/lab_charts.py --json DIR/lab.json --out DIR [--doc docs/lab.md]
+
+Draws one PNG per chart into --out (matplotlib, Debian's python3-matplotlib). With --doc, rewrites
+the tables of that Markdown file between its markers <!-- lab:NAME --> and <!-- /lab:NAME -->, so the
+numbers in the docs always come from the JSON. Every chart states the machine and the load it ran at.
+"""
+import argparse
+import json
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+GROUP_COLOURS = {
+    "default": "black", "resolution": "tab:blue", "substeps": "tab:green", "integrator": "tab:red",
+    "force_sampling": "tab:purple", "posing": "tab:orange", "graph": "tab:brown",
+}
+STATE_COLOURS = {"stable": "#4daf4a", "inaccurate": "#ff9f1c", "diverged": "#e41a1c"}
+
+
+def machine_line(lab):
+    m = lab["machine"]
+    start = ", ".join(f"{x:.1f}" for x in m["load_average_start"])
+    end = ", ".join(f"{x:.1f}" for x in m.get("load_average_end", m["load_average_start"]))
+    return (f"{m['cpu_model']}, nproc {m['nproc']}; load average (1/5/15 min) {start} at start, {end} at end; "
+            f"{lab['mode']} mode, {lab['started_utc']}")
+
+
+def footer(fig, lab, extra=""):
+    text = machine_line(lab) + (f"\n{extra}" if extra else "")
+    fig.text(0.01, 0.005, text, fontsize=7, color="0.3", ha="left", va="bottom")
+
+
+def finite(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def pareto(points, key):
+    """Indices of the points no other point beats in both cost and `key` (lower is better)."""
+    ok = [p for p in points if finite(p.get("cost_seconds")) and finite(p.get(key))]
+    ok.sort(key=lambda p: (p["cost_seconds"], p[key]))
+    front, best = [], float("inf")
+    for p in ok:
+        if p[key] < best:
+            front.append(p)
+            best = p[key]
+    return front
+
+
+def physics_chart(lab, sweep, path):
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5.4))
+    points = sweep["points"]
+    for ax, key, title in ((axes[0], "rms_error_pct", "RMS position error"),
+                           (axes[1], "local_error_pct", "local (neighbour-pair) error")):
+        seen = set()
+        for p in points:
+            if not (finite(p.get("cost_seconds")) and finite(p.get(key))):
+                continue
+            colour = GROUP_COLOURS.get(p["group"], "gray")
+            label = p["group"] if p["group"] not in seen else None
+            seen.add(p["group"])
+            if p["default"]:
+                ax.scatter(p["cost_seconds"], p[key], s=220, marker="*", color="gold", edgecolor="black", zorder=5,
+                           label="project default")
+            else:
+                ax.scatter(p["cost_seconds"], p[key], s=30, color=colour, label=label, zorder=3)
+            ax.annotate(p["label"], (p["cost_seconds"], p[key]), fontsize=6, xytext=(3, 3), textcoords="offset points")
+        front = pareto(points, key)
+        if front:
+            xs = [p["cost_seconds"] for p in front]
+            ys = [p[key] for p in front]
+            ax.step(xs, ys, where="post", color="0.2", linestyle="--", linewidth=1, label="Pareto front", zorder=2)
+        ref = sweep["reference"]
+        ax.axvline(ref["simulate_seconds"], color="0.5", linestyle=":", linewidth=1,
+                   label=f"reference ({ref['bodies']} bodies, 10 sub-steps)")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("cost: 48-frame simulation + posing, seconds (median)")
+        ax.set_ylabel(f"{title}, % of the reference's motion")
+        ax.set_title(f"{sweep['scene']}: {title} against cost")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    diverged = [p["label"] for p in points if p.get("diverged")]
+    extra = (f"{sweep['gaussians']} of {sweep['gaussians_in_file']} Gaussians (every {sweep['stride']}th); "
+             f"field: {sweep['field_setup']}")
+    if diverged:
+        extra += "\ndiverged (not drawn): " + "; ".join(diverged)
+    footer(fig, lab, extra)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def stability_chart(lab, stab, path):
+    maps = stab["maps"]
+    axes_names = sorted({m["axis"] for m in maps}, reverse=True)  # stiffness, damping
+    integrators = []
+    for m in maps:
+        if m["integrator"] not in integrators:
+            integrators.append(m["integrator"])
+    fig, axes = plt.subplots(len(axes_names), len(integrators), figsize=(15, 4.2 * len(axes_names)), squeeze=False)
+    ks, mults = stab["k"], stab["multipliers"]
+    code = {"stable": 0, "inaccurate": 1, "diverged": 2}
+    cmap = matplotlib.colors.ListedColormap([STATE_COLOURS["stable"], STATE_COLOURS["inaccurate"], STATE_COLOURS["diverged"]])
+    for r, axis_name in enumerate(axes_names):
+        for c, integ in enumerate(integrators):
+            ax = axes[r][c]
+            m = next(x for x in maps if x["axis"] == axis_name and x["integrator"] == integ)
+            grid = [[code[s] for s in row] for row in m["state"]]
+            ax.imshow(grid, origin="lower", cmap=cmap, vmin=0, vmax=2, aspect="auto",
+                      extent=(-0.5, len(ks) - 0.5, -0.5, len(mults) - 0.5))
+            # Analytic prediction: x on the cells the amplification radius calls unstable, and the
+            # largest predicted-stable k per row as a line.
+            for yi, row in enumerate(m["predicted_stable"]):
+                for xi, ok in enumerate(row):
+                    if not ok:
+                        ax.plot(xi, yi, marker="x", color="black", markersize=4, linewidth=0)
+            xs, ys = [], []
+            for yi, kmax in enumerate(m["largest_predicted_k_by_row"]):
+                xi = ks.index(kmax) + 0.5 if kmax in ks else -0.5
+                xs += [xi, xi]
+                ys += [yi - 0.5, yi + 0.5]
+            ax.plot(xs, ys, color="black", linewidth=1.5, label="analytic bound (radius <= 1)")
+            ax.set_xticks(range(len(ks)))
+            ax.set_xticklabels([str(k) for k in ks], fontsize=7)
+            ax.set_yticks(range(len(mults)))
+            ax.set_yticklabels([f"{x:g}" for x in mults], fontsize=7)
+            ax.set_xlabel(f"step multiplier k (h = k x {stab['base_step']:g} s)")
+            ax.set_ylabel(f"{axis_name} multiplier")
+            ax.set_title(f"{integ}: largest stable k at x1 = {m['largest_stable_k']} "
+                         f"(analytic {m['largest_predicted_k']})", fontsize=9)
+    handles = [matplotlib.patches.Patch(color=STATE_COLOURS[s], label=s) for s in ("stable", "inaccurate", "diverged")]
+    handles.append(matplotlib.lines.Line2D([], [], color="black", marker="x", linewidth=1.5,
+                                           label="analytic: unstable cell / bound"))
+    fig.legend(handles=handles, loc="upper right", fontsize=8, ncol=4)
+    footer(fig, lab, f"scene {stab['scene']} ({stab['gaussians']} Gaussians), {stab['simulated_seconds']:g} s simulated "
+                     f"per cell; inaccurate: cluster centres > {stab['inaccurate_bound_pct']:g}% of the motion from the "
+                     f"implicit run at h = {stab['reference_step']:g} s; stiffness x1 = {stab['stiffness']:g}, "
+                     f"damping x1 = {stab['damping']:g} per Gaussian")
+    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def render_failures_chart(lab, render, path):
+    cases = render["failure_cases"]["cases"]
+    fig, ax = plt.subplots(figsize=(9, 4.8))
+    names = [c["name"] for c in cases]
+    ax.barh(names, [c["psnr_db"] for c in cases], color="tab:blue")
+    for i, c in enumerate(cases):
+        ax.text(c["psnr_db"] + 0.5, i, f"{c['psnr_db']:.1f} dB, max |diff| {c['max_abs_diff']:.3f}", va="center", fontsize=7)
+    ax.axvline(40, color="tab:red", linestyle="--", linewidth=1, label="40 dB (the GL accuracy test's bar)")
+    ax.invert_yaxis()
+    ax.set_xlabel("PSNR of the GL renderer against the CPU reference, dB")
+    ax.set_title(f"Renderer failure cases, {render['failure_cases']['width']}x{render['failure_cases']['height']}")
+    ax.set_xlim(0, max(c["psnr_db"] for c in cases) * 1.35)
+    ax.legend(fontsize=7, loc="lower right")
+    footer(fig, lab, f"GL: {render['gl_renderer']}")
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def render_scaling_chart(lab, render, path):
+    pts = render["scaling"]["points"]
+    sizes = sorted({p["width"] for p in pts})
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    for i, size in enumerate(sizes):
+        row = sorted((p for p in pts if p["width"] == size), key=lambda p: p["splats"])
+        n = [p["splats"] for p in row]
+        colour = plt.cm.viridis(i / max(1, len(sizes) - 1))
+        axes[0].plot(n, [p["gpu_ms"] for p in row], marker="o", color=colour, label=f"GL {size}x{size}")
+        axes[0].plot(n, [p["cpu_ms"] for p in row], marker="s", linestyle="--", color=colour, label=f"CPU {size}x{size}")
+        axes[1].plot(n, [p["psnr_db"] for p in row], marker="o", color=colour, label=f"{size}x{size}")
+    axes[0].set_xscale("log")
+    axes[0].set_yscale("log")
+    axes[0].set_xlabel("splats")
+    axes[0].set_ylabel("frame time, ms (median)")
+    axes[0].set_title("GL (project + sort + raster) and CPU reference frame time")
+    axes[1].set_xscale("log")
+    axes[1].set_xlabel("splats")
+    axes[1].set_ylabel("PSNR GL vs CPU, dB")
+    axes[1].set_title("GL against the CPU reference")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    footer(fig, lab, f"GL: {render['gl_renderer']} (a software rasterizer on the same CPU cores)")
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fmt(v, spec):
+    return format(v, spec) if finite(v) else "—"
+
+
+def physics_table(sweep):
+    front = {id(p) for key in ("rms_error_pct", "local_error_pct") for p in pareto(sweep["points"], key)}
+    ref = sweep["reference"]
+    lines = [f"**{sweep['scene']}** ({sweep['gaussians']} of {sweep['gaussians_in_file']} Gaussians; reference "
+             f"{ref['bodies']} bodies at 10 sub-steps: {ref['simulate_seconds']:.3f} s, RMS motion "
+             f"{ref['rms_displacement']:.3g} scene units)", "",
+             "| point | group | clusters | build s | cost s | x faster than ref | position % | local % | seam step | seam velocity |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for p in sweep["points"]:
+        name = p["label"] + (" (Pareto)" if id(p) in front else "")
+        if p["default"]:
+            name = f"**{name}**"
+        if p.get("diverged"):
+            lines.append(f"| {name} | {p['group']} | {p.get('clusters', '—')} | {fmt(p.get('build_seconds'), '.4f')} | "
+                         f"diverged | — | — | — | — | — |")
+            continue
+        lines.append(f"| {name} | {p['group']} | {p['clusters']} | {p['build_seconds']:.4f} | {p['cost_seconds']:.4f} | "
+                     f"{fmt(p['speedup_vs_reference'], '.1f')} | {fmt(p['rms_error_pct'], '.2f')} | "
+                     f"{fmt(p['local_error_pct'], '.1f')} | {fmt(p['seam_step_ratio'], '.2f')}x | "
+                     f"{fmt(p['seam_accel_ratio'], '.2f')}x |")
+    return "\n".join(lines)
+
+
+def stability_table(stab):
+    lines = ["| integrator | map | largest stable k at x1 (measured) | accurate | analytic | largest stable k per multiplier " +
+             " / ".join(f"{m:g}" for m in stab["multipliers"]) + " |", "| --- | --- | --- | --- | --- | --- |"]
+    for m in stab["maps"]:
+        lines.append(f"| {m['integrator']} | {m['axis']} | {m['largest_stable_k']} | {m['largest_accurate_k']} | "
+                     f"{m['largest_predicted_k']} | " + " / ".join(str(k) for k in m["largest_stable_k_by_row"]) + " |")
+    return "\n".join(lines)
+
+
+def failures_table(render):
+    lines = ["| case | what | splats | PSNR dB | max abs diff | GL ms | CPU ms |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for c in render["failure_cases"]["cases"]:
+        lines.append(f"| {c['name']} | {c['what']} | {c['splats']} | {c['psnr_db']:.2f} | {c['max_abs_diff']:.4f} | "
+                     f"{c['gpu_ms']:.1f} | {c['cpu_ms']:.1f} |")
+    return "\n".join(lines)
+
+
+def scaling_table(render):
+    lines = ["| splats | image | GL ms | CPU ms | CPU / GL | PSNR dB |", "| --- | --- | --- | --- | --- | --- |"]
+    for p in render["scaling"]["points"]:
+        lines.append(f"| {p['splats']} | {p['width']}x{p['height']} | {p['gpu_ms']:.1f} | {p['cpu_ms']:.1f} | "
+                     f"{p['cpu_over_gpu']:.2f} | {p['psnr_db']:.2f} |")
+    return "\n".join(lines)
+
+
+def write_tables(doc_path, tables):
+    text = open(doc_path, encoding="utf-8").read()
+    for name, body in tables.items():
+        pattern = re.compile(rf"(<!-- lab:{name} -->\n).*?(<!-- /lab:{name} -->)", re.S)
+        if not pattern.search(text):
+            sys.exit(f"lab_charts: {doc_path}: no markers <!-- lab:{name} --> ... <!-- /lab:{name} -->")
+        text = pattern.sub(lambda m: m.group(1) + body + "\n" + m.group(2), text)
+    tmp = doc_path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, doc_path)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--doc")
+    args = ap.parse_args()
+    lab = json.load(open(args.json, encoding="utf-8"))
+    os.makedirs(args.out, exist_ok=True)
+    charts = []
+    for sweep in lab["physics"]:
+        charts.append(f"physics_{sweep['scene']}.png")
+        physics_chart(lab, sweep, os.path.join(args.out, charts[-1]))
+    if "stability" in lab:
+        charts.append("stability.png")
+        stability_chart(lab, lab["stability"], os.path.join(args.out, charts[-1]))
+    if "render" in lab:
+        charts.append("render_failures.png")
+        render_failures_chart(lab, lab["render"], os.path.join(args.out, charts[-1]))
+        charts.append("render_scaling.png")
+        render_scaling_chart(lab, lab["render"], os.path.join(args.out, charts[-1]))
+    with open(os.path.join(args.out, "charts.txt"), "w", encoding="utf-8") as f:
+        f.write("\n".join(charts) + "\n")
+    if args.doc:
+        tables = {"machine": machine_line(lab) + f"; lab wall time {lab['wall_seconds']:.0f} s",
+                  "physics": "\n\n".join(physics_table(s) for s in lab["physics"])}
+        if "stability" in lab:
+            tables["stability"] = stability_table(lab["stability"])
+        if "render" in lab:
+            tables["render_failures"] = failures_table(lab["render"])
+            tables["render_scaling"] = scaling_table(lab["render"])
+        write_tables(args.doc, tables)
+    print(f"lab_charts: wrote {len(charts)} charts to {args.out}" + (f", tables to {args.doc}" if args.doc else ""))
+
+
+if __name__ == "__main__":
+    main()
