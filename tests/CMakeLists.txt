@@ -60,6 +60,12 @@ add_test(NAME cli_reconstruct_eval
                  ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-tmp/cli_reconstruct_eval)
 set_tests_properties(cli_reconstruct_eval PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# The lab's quick mode end to end (scripts/lab.sh --quick, docs/lab.md): JSON schema and every chart.
+add_test(NAME cli_lab_quick
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/lab_test.sh $<TARGET_FILE:cinesplat-cli> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/test-tmp/cli_lab_quick)
+set_tests_properties(cli_lab_quick PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 # Interop: @playcanvas/splat-transform (npm) reads our PLY (skips without npm, network or shared data).
 add_test(NAME interop_splat_transform
          COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_splat_transform.sh $<TARGET_FILE:cinesplat-cli>
