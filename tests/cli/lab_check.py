@@ -75,7 +75,7 @@ def check_physics(sweep, where):
             continue
         for k in MEASURED:
             check(number(p.get(k)) and p[k] >= 0, f"{w}: {k} a number >= 0")
-        check(p.get("rms_error_pct", 0) < 1000, w + ": position error below 1000%")
+        check(not number(p.get("rms_error_pct")) or p["rms_error_pct"] < 1000, w + ": position error below 1000%")
     ok = [p for p in points if not p.get("diverged")]
     check(all(p["integrator"] != "implicit_euler" for p in points if p.get("diverged")),
           f"{where}: the implicit integrator never diverges")
@@ -115,7 +115,8 @@ def check_render(render):
           "render/scaling: >= 3 counts x >= 2 sizes")
     for p in pts:
         keys(p, ["splats", "width", "height", "psnr_db", "max_abs_diff", "gpu_ms", "cpu_ms", "cpu_over_gpu"], "render/scaling")
-        check(p.get("gpu_ms", 0) > 0 and p.get("cpu_ms", 0) > 0, "render/scaling: times > 0")
+        check(number(p.get("gpu_ms")) and p["gpu_ms"] > 0 and number(p.get("cpu_ms")) and p["cpu_ms"] > 0,
+              "render/scaling: times > 0")
 
 
 def check_png(path):
