@@ -225,6 +225,27 @@ def physics_table(sweep):
     return "\n".join(lines)
 
 
+def summary_table(lab):
+    """Per scene: the project default, the most accurate clustered point, the per-Gaussian model at
+    dt 0.1 (the floor the time step leaves) and the cheapest point within the default's position error."""
+    lines = ["| scene | default: clusters, cost s, position %, local % | most accurate clustered point | "
+             "per-Gaussian at dt 0.1: cost s, position %, local % | Pareto points (position) |",
+             "| --- | --- | --- | --- | --- |"]
+    for sweep in lab["physics"]:
+        pts = [p for p in sweep["points"] if not p.get("diverged") and finite(p.get("rms_error_pct"))]
+        default = next(p for p in pts if p["default"])
+        clustered = [p for p in pts if not p["per_gaussian"]]
+        best = min(clustered, key=lambda p: p["rms_error_pct"])
+        per_g = next((p for p in pts if p["per_gaussian"]), None)
+        per_g_text = (f"{per_g['cost_seconds']:.3f}, {per_g['rms_error_pct']:.2f}, {per_g['local_error_pct']:.1f}"
+                      if per_g else "—")
+        lines.append(f"| {sweep['scene']} | {default['clusters']}, {default['cost_seconds']:.3f}, "
+                     f"{default['rms_error_pct']:.2f}, {default['local_error_pct']:.1f} | {best['label']}: "
+                     f"{best['clusters']} clusters, {best['cost_seconds']:.3f} s, {best['rms_error_pct']:.2f}% | "
+                     f"{per_g_text} | {len(pareto(sweep['points'], 'rms_error_pct'))} of {len(sweep['points'])} |")
+    return "\n".join(lines)
+
+
 def stability_table(stab):
     lines = ["| integrator | map | largest stable k at x1 (measured) | accurate | analytic | largest stable k per multiplier " +
              " / ".join(f"{m:g}" for m in stab["multipliers"]) + " |", "| --- | --- | --- | --- | --- | --- |"]
@@ -287,7 +308,8 @@ def main():
         f.write("\n".join(charts) + "\n")
     if args.doc:
         tables = {"machine": machine_line(lab) + f"; lab wall time {lab['wall_seconds']:.0f} s",
-                  "physics": "\n\n".join(physics_table(s) for s in lab["physics"])}
+                  "physics": "\n\n".join(physics_table(s) for s in lab["physics"]),
+                  "summary": summary_table(lab)}
         if "stability" in lab:
             tables["stability"] = stability_table(lab["stability"])
         if "render" in lab:
