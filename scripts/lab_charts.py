@@ -45,8 +45,8 @@ def finite(v):
 
 def pareto(points, key):
     """Indices of the points no other point beats in both cost and `key` (lower is better)."""
-    ok = [p for p in points if finite(p.get("cost_seconds")) and finite(p.get(key))]
-    ok.sort(key=lambda p: (p["cost_seconds"], p[key]))
+    ok = [p for p in points if finite(p.get("cost_cpu_seconds")) and finite(p.get(key))]
+    ok.sort(key=lambda p: (p["cost_cpu_seconds"], p[key]))
     front, best = [], float("inf")
     for p in ok:
         if p[key] < best:
@@ -62,28 +62,28 @@ def physics_chart(lab, sweep, path):
                            (axes[1], "local_error_pct", "local (neighbour-pair) error")):
         seen = set()
         for p in points:
-            if not (finite(p.get("cost_seconds")) and finite(p.get(key))):
+            if not (finite(p.get("cost_cpu_seconds")) and finite(p.get(key))):
                 continue
             colour = GROUP_COLOURS.get(p["group"], "gray")
             label = p["group"] if p["group"] not in seen else None
             seen.add(p["group"])
             if p["default"]:
-                ax.scatter(p["cost_seconds"], p[key], s=220, marker="*", color="gold", edgecolor="black", zorder=5,
+                ax.scatter(p["cost_cpu_seconds"], p[key], s=220, marker="*", color="gold", edgecolor="black", zorder=5,
                            label="project default")
             else:
-                ax.scatter(p["cost_seconds"], p[key], s=30, color=colour, label=label, zorder=3)
-            ax.annotate(p["label"], (p["cost_seconds"], p[key]), fontsize=6, xytext=(3, 3), textcoords="offset points")
+                ax.scatter(p["cost_cpu_seconds"], p[key], s=30, color=colour, label=label, zorder=3)
+            ax.annotate(p["label"], (p["cost_cpu_seconds"], p[key]), fontsize=6, xytext=(3, 3), textcoords="offset points")
         front = pareto(points, key)
         if front:
-            xs = [p["cost_seconds"] for p in front]
+            xs = [p["cost_cpu_seconds"] for p in front]
             ys = [p[key] for p in front]
             ax.step(xs, ys, where="post", color="0.2", linestyle="--", linewidth=1, label="Pareto front", zorder=2)
         ref = sweep["reference"]
-        ax.axvline(ref["simulate_seconds"], color="0.5", linestyle=":", linewidth=1,
+        ax.axvline(ref["simulate_cpu_seconds"], color="0.5", linestyle=":", linewidth=1,
                    label=f"reference ({ref['bodies']} bodies, 10 sub-steps)")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("cost: 48-frame simulation + posing, seconds (median)")
+        ax.set_xlabel("cost: 48-frame simulation + posing, CPU seconds of both threads (median)")
         ax.set_ylabel(f"{title}, % of the reference's motion")
         ax.set_title(f"{sweep['scene']}: {title} against cost")
         ax.grid(True, which="both", alpha=0.3)
@@ -206,19 +206,20 @@ def physics_table(sweep):
     front = {id(p) for key in ("rms_error_pct", "local_error_pct") for p in pareto(sweep["points"], key)}
     ref = sweep["reference"]
     lines = [f"**{sweep['scene']}** ({sweep['gaussians']} of {sweep['gaussians_in_file']} Gaussians; reference "
-             f"{ref['bodies']} bodies at 10 sub-steps: {ref['simulate_seconds']:.3f} s, RMS motion "
+             f"{ref['bodies']} bodies at 10 sub-steps: {ref['simulate_cpu_seconds']:.3f} CPU s, RMS motion "
              f"{ref['rms_displacement']:.3g} scene units)", "",
-             "| point | group | clusters | build s | cost s | x faster than ref | position % | local % | seam step | seam velocity |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| point | group | clusters | build s | cost CPU s | cost wall s | x cheaper than ref (CPU) | position % | local % | seam step | seam velocity |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for p in sweep["points"]:
         name = p["label"] + (" (Pareto)" if id(p) in front else "")
         if p["default"]:
             name = f"**{name}**"
         if p.get("diverged"):
             lines.append(f"| {name} | {p['group']} | {p.get('clusters', '—')} | {fmt(p.get('build_seconds'), '.4f')} | "
-                         f"diverged | — | — | — | — | — |")
+                         f"diverged | — | — | — | — | — | — |")
             continue
-        lines.append(f"| {name} | {p['group']} | {p['clusters']} | {p['build_seconds']:.4f} | {p['cost_seconds']:.4f} | "
+        lines.append(f"| {name} | {p['group']} | {p['clusters']} | {p['build_seconds']:.4f} | {p['cost_cpu_seconds']:.4f} | "
+                     f"{p['cost_seconds']:.4f} | "
                      f"{fmt(p['speedup_vs_reference'], '.1f')} | {fmt(p['rms_error_pct'], '.2f')} | "
                      f"{fmt(p['local_error_pct'], '.1f')} | {fmt(p['seam_step_ratio'], '.2f')}x | "
                      f"{fmt(p['seam_accel_ratio'], '.2f')}x |")
@@ -228,8 +229,8 @@ def physics_table(sweep):
 def summary_table(lab):
     """Per scene: the project default, the most accurate clustered point, the per-Gaussian model at
     dt 0.1 (the floor the time step leaves) and the cheapest point within the default's position error."""
-    lines = ["| scene | default: clusters, cost s, position %, local % | most accurate clustered point | "
-             "per-Gaussian at dt 0.1: cost s, position %, local % | Pareto points (position) |",
+    lines = ["| scene | default: clusters, cost CPU s, position %, local % | most accurate clustered point | "
+             "per-Gaussian at dt 0.1: cost CPU s, position %, local % | Pareto points (position) |",
              "| --- | --- | --- | --- | --- |"]
     for sweep in lab["physics"]:
         pts = [p for p in sweep["points"] if not p.get("diverged") and finite(p.get("rms_error_pct"))]
@@ -237,11 +238,11 @@ def summary_table(lab):
         clustered = [p for p in pts if not p["per_gaussian"]]
         best = min(clustered, key=lambda p: p["rms_error_pct"])
         per_g = next((p for p in pts if p["per_gaussian"]), None)
-        per_g_text = (f"{per_g['cost_seconds']:.3f}, {per_g['rms_error_pct']:.2f}, {per_g['local_error_pct']:.1f}"
+        per_g_text = (f"{per_g['cost_cpu_seconds']:.3f}, {per_g['rms_error_pct']:.2f}, {per_g['local_error_pct']:.1f}"
                       if per_g else "—")
-        lines.append(f"| {sweep['scene']} | {default['clusters']}, {default['cost_seconds']:.3f}, "
+        lines.append(f"| {sweep['scene']} | {default['clusters']}, {default['cost_cpu_seconds']:.3f}, "
                      f"{default['rms_error_pct']:.2f}, {default['local_error_pct']:.1f} | {best['label']}: "
-                     f"{best['clusters']} clusters, {best['cost_seconds']:.3f} s, {best['rms_error_pct']:.2f}% | "
+                     f"{best['clusters']} clusters, {best['cost_cpu_seconds']:.3f} CPU s, {best['rms_error_pct']:.2f}% | "
                      f"{per_g_text} | {len(pareto(sweep['points'], 'rms_error_pct'))} of {len(sweep['points'])} |")
     return "\n".join(lines)
 

@@ -32,6 +32,9 @@ struct LabOptions {
 using Clock = std::chrono::steady_clock;
 inline double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 double median(std::vector<double> v);
+// CPU seconds of all this process's threads: what work costs whatever else the shared machine runs
+// (its wall time depends on how many other jobs hold the cores).
+double process_cpu_seconds();
 
 // The machine a run was made on: nproc, CPU model, load average (1/5/15 min) now.
 nlohmann::json machine_info();

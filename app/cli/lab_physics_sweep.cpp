@@ -88,6 +88,7 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
   ref_inputs.physics.sampling = ForceSampling::per_gaussian;
   ref_inputs.physics.integrator = Integrator::implicit_euler;
   auto t0 = Clock::now();
+  double c0 = process_cpu_seconds();
   auto ref_model = build_physics_model(sub, ref_inputs);
   const double ref_build = seconds_since(t0);
   nlohmann::json out = {{"scene", scene.name}, {"project", scene.project_path.filename().string()},
@@ -99,8 +100,9 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
     return out;
   }
   t0 = Clock::now();
+  c0 = process_cpu_seconds();
   auto ref = simulate_loop(*ref_model, forward);
-  const double ref_sim = seconds_since(t0);
+  const double ref_sim = seconds_since(t0), ref_sim_cpu = process_cpu_seconds() - c0;
   if (!ref) {
     out["error"] = "reference: " + ref.message();
     return out;
@@ -108,7 +110,7 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
   // Neighbour pairs for the local error: the Gaussian-level kNN graph of positions.
   const Graph pairs = gaussian_graph(sub, 8, 0.0, 1.0);
   out["reference"] = {{"bodies", ref_model->cluster_count()}, {"steps_per_frame", 10}, {"build_seconds", ref_build},
-                      {"simulate_seconds", ref_sim}, {"neighbour_pairs", pairs.edges.size()}};
+                      {"simulate_seconds", ref_sim}, {"simulate_cpu_seconds", ref_sim_cpu}, {"neighbour_pairs", pairs.edges.size()}};
   const Posing ref_posing{&*ref_model, nullptr};
   {
     const TrajectoryErrors self = trajectory_errors(sub, pairs, ref_posing, *ref, ref_posing, *ref);
@@ -127,7 +129,7 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
                         {"posing", p.skinned ? "skinned" : "rigid"}, {"sigma_voxels", p.sigma_voxels},
                         {"graph_mode", p.inputs.graph.mode == GraphMode::global ? "global" : "knn"},
                         {"graph_k", p.inputs.graph.k}};
-    std::vector<double> build_s, sim_s, pose_s;
+    std::vector<double> build_s, sim_s, pose_s, sim_cpu, pose_cpu;
     Result<PhysicsModel> model = fail("not built");
     SkinningWeights skin;
     for (int r = 0; r < repeats; ++r) {
@@ -155,14 +157,17 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
     Result<LoopTrajectory> traj = fail("not run");
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
+      c0 = process_cpu_seconds();
       traj = simulate_loop(*model, forward);
       sim_s.push_back(seconds_since(t0));
+      sim_cpu.push_back(process_cpu_seconds() - c0);
       if (!traj) break;
     }
     j["diverged"] = !traj.ok();
     if (!traj) {
       j["message"] = traj.message();
-      for (const char* key : {"simulate_seconds", "pose_seconds", "cost_seconds", "loop_seconds", "rms_error_pct",
+      for (const char* key : {"simulate_seconds", "pose_seconds", "cost_seconds", "simulate_cpu_seconds",
+                              "pose_cpu_seconds", "cost_cpu_seconds", "loop_seconds", "rms_error_pct",
                               "local_error_pct", "seam_step_ratio", "seam_accel_ratio", "speedup_vs_reference"})
         j[key] = nullptr;
       out["points"].push_back(j);
@@ -171,15 +176,20 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
     const Posing posing{&*model, p.skinned ? &skin : nullptr};
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
+      c0 = process_cpu_seconds();
       for (const auto& frame : traj->poses) pose_scene(sub, posing, frame, pos.data(), rot.data());
       pose_s.push_back(seconds_since(t0));
+      pose_cpu.push_back(process_cpu_seconds() - c0);
     }
     const TrajectoryErrors e = trajectory_errors(sub, pairs, posing, *traj, ref_posing, *ref);
-    const double cost = median(sim_s) + median(pose_s);
+    const double cost = median(sim_s) + median(pose_s), cost_cpu = median(sim_cpu) + median(pose_cpu);
     j["simulate_seconds"] = median(sim_s);
     j["pose_seconds"] = median(pose_s);
     j["cost_seconds"] = cost;
-    j["speedup_vs_reference"] = cost > 0 ? ref_sim / cost : 0.0;
+    j["simulate_cpu_seconds"] = median(sim_cpu);
+    j["pose_cpu_seconds"] = median(pose_cpu);
+    j["cost_cpu_seconds"] = cost_cpu;
+    j["speedup_vs_reference"] = cost_cpu > 0 ? ref_sim_cpu / cost_cpu : 0.0;
     j["rms_error_pct"] = null_if_not_finite(100 * e.position / e.displacement);
     j["local_error_pct"] = null_if_not_finite(100 * e.local / e.local_motion);
     // The seam of the project's loop mode with this model (rigid closed form, cine/physics/loop_seam.h).
@@ -194,8 +204,8 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
       j["seam_step_ratio"] = j["seam_accel_ratio"] = nullptr;
       j["loop_message"] = loop.message();
     }
-    std::fprintf(stderr, "lab: %s %-34s %5zu clusters  %.4f s  position %.2f%%  local %.1f%%\n", scene.name.c_str(), p.label.c_str(),
-              model->cluster_count(), cost, 100 * e.position / e.displacement, 100 * e.local / e.local_motion);
+    std::fprintf(stderr, "lab: %s %-34s %5zu clusters  %.4f CPU s  position %.2f%%  local %.1f%%\n", scene.name.c_str(), p.label.c_str(),
+              model->cluster_count(), cost_cpu, 100 * e.position / e.displacement, 100 * e.local / e.local_motion);
     out["points"].push_back(j);
   }
   return out;

@@ -46,9 +46,10 @@ def finite_everywhere(v, where):
 
 POINT = ["group", "label", "default", "voxel_size", "per_gaussian", "steps_per_frame", "integrator", "force_sampling",
          "posing", "sigma_voxels", "graph_mode", "graph_k", "clusters", "edges", "build_seconds", "diverged",
-         "simulate_seconds", "pose_seconds", "cost_seconds", "loop_seconds", "rms_error_pct", "local_error_pct",
+         "simulate_seconds", "pose_seconds", "cost_seconds", "simulate_cpu_seconds", "pose_cpu_seconds",
+         "cost_cpu_seconds", "loop_seconds", "rms_error_pct", "local_error_pct",
          "seam_step_ratio", "seam_accel_ratio", "speedup_vs_reference"]
-MEASURED = ["simulate_seconds", "pose_seconds", "cost_seconds", "rms_error_pct", "local_error_pct", "seam_step_ratio",
+MEASURED = ["simulate_seconds", "pose_seconds", "cost_seconds", "cost_cpu_seconds", "rms_error_pct", "local_error_pct", "seam_step_ratio",
             "seam_accel_ratio"]
 GROUPS = {"default", "resolution", "substeps", "integrator", "force_sampling", "posing", "graph"}
 
@@ -57,7 +58,8 @@ def check_physics(sweep, where):
     keys(sweep, ["scene", "project", "field_setup", "gaussians_in_file", "stride", "gaussians", "frames", "repeats",
                  "reference", "points"], where)
     keys(sweep.get("reference", {}), ["bodies", "steps_per_frame", "build_seconds", "simulate_seconds",
-                                      "neighbour_pairs", "rms_displacement", "local_rms_motion"], where + "/reference")
+                                      "simulate_cpu_seconds", "neighbour_pairs", "rms_displacement", "local_rms_motion"],
+         where + "/reference")
     ref = sweep.get("reference", {})
     check(ref.get("bodies") == sweep.get("gaussians"), f"{where}: the reference has one body per Gaussian")
     check(number(ref.get("rms_displacement")) and ref["rms_displacement"] > 0, f"{where}: the reference moves")
