@@ -79,10 +79,6 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
       return fail(label, ":", line_no, ": add-field: expected wind, spiral, oscillatory or noise, found '", c.args[0], "'");
     if (c.verb == "drag-handle" && !kHandleKinds.count(c.args[2]))
       return fail(label, ":", line_no, ": drag-handle: unknown handle '", c.args[2], "'");
-    const bool brush = c.verb == "brush-freeze" || c.verb == "brush-stroke";
-    if (brush && c.args.size() == (c.verb == "brush-freeze" ? 4u : 6u) && c.args.back() != "erase")
-      return fail(label, ":", line_no, ": ", c.verb, ": expected 'erase' or nothing after the radius, found '",
-                  c.args.back(), "'");
     if (c.verb == "drag-arrow" && c.args[1] != "tail" && c.args[1] != "head")
       return fail(label, ":", line_no, ": drag-arrow: expected tail or head, found '", c.args[1], "'");
     if (c.verb == "view-mode") {
@@ -98,6 +94,10 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
       if (keys != "-" && keys.find_first_not_of("wasdqe") != std::string::npos)
         return fail(label, ":", line_no, ": fly: expected keys from wasdqe (or -), found '", c.args[4], "'");
     }
+    const bool brush = c.verb == "brush-freeze" || c.verb == "brush-stroke";
+    if (brush && c.args.size() == (c.verb == "brush-freeze" ? 4u : 6u) && c.args.back() != "erase")
+      return fail(label, ":", line_no, ": ", c.verb, ": expected 'erase' or nothing after the radius, found '",
+                  c.args.back(), "'");
     for (const char* v : {"click", "drag", "fly", "brush-freeze", "brush-stroke"})
       if (c.verb == v)
         for (size_t i = 0; i < (brush ? (c.verb == "brush-freeze" ? 3u : 5u) : 4u) && i < c.args.size(); ++i) {
