@@ -1,6 +1,6 @@
 // Nothing is lost when the process dies mid-write: a child process writes a file over and over,
 // alternating between two contents, and is SIGKILLed at a random moment, 20 times per writer (more
-// until 5 kills have landed inside a write).
+// until 5 kills have landed inside a write, at most 600).
 // Afterwards the file must be exactly one of the two complete contents, never truncated or mixed,
 // and the temporary the killed writer left must be removed by the next process that writes there.
 #include <gtest/gtest.h>
@@ -64,10 +64,11 @@ void kill_during_writes(const std::string& name, const std::string& file_name, c
   ASSERT_NE(contents[0], contents[1]);
   std::mt19937 rng(20261216);
   int killed_mid_write = 0;
-  // 20 rounds, and more (up to 200) until 5 kills have landed inside a write: a small file's write
-  // is a small part of the writer's loop.
+  // 20 rounds, and more (up to 600) until 5 kills have landed inside a write: a small file's write
+  // is a small part of the writer's loop, and on a loaded machine the kills land mid-write rarely
+  // (3 of 200 once for the project file); the extra rounds run only while hits are missing.
   int round = 0;
-  for (; round < 200 && (round < 20 || killed_mid_write < 5); ++round) {
+  for (; round < 600 && (round < 20 || killed_mid_write < 5); ++round) {
     const fs::path dir = root / ("round" + std::to_string(round));
     fs::create_directories(dir);
     const fs::path path = dir / file_name;
