@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cine/camera.h"
+#include "cine/physics/affine_posing.h"
 #include "cine/physics/graph.h"
 #include "cine/physics/loop.h"
 #include "cine/physics/skinning.h"
@@ -56,10 +57,12 @@ struct LabScene {
 Result<std::vector<LabScene>> load_lab_scenes(const LabOptions& options, std::vector<std::string>& skipped);
 
 // How a trajectory's poses move a scene's Gaussians: rigidly with their cluster, or skinned (the
-// blend of neighbouring cluster transforms) when `skin` is set.
+// blend of neighbouring cluster transforms) when `skin` is set; with `affine` set the cluster poses
+// are first replaced by their affine fits (cine/physics/affine_posing.h).
 struct Posing {
   const PhysicsModel* model = nullptr;
   const SkinningWeights* skin = nullptr;
+  const AffineFit* affine = nullptr;
 };
 void pose_scene(const SplatScene& rest, const Posing& how, const std::vector<ClusterPose>& poses, float* positions,
                 float* rotations);

@@ -18,6 +18,7 @@ struct SweepPoint {
   std::string group, label;
   ModelInputs inputs;
   bool skinned = false;
+  bool affine = false;  // cluster poses replaced by their affine fits before posing
   double sigma_voxels = 0.25;
   bool is_default = false;
 };
@@ -29,10 +30,11 @@ double diagonal(const SplatScene& s) {
 
 std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
   const ModelInputs base = scene.project.model;
-  const bool base_skinned = scene.project.posing.skinned;
+  const bool base_skinned = scene.project.posing.blended();
+  const bool base_affine = scene.project.posing.mode == PosingMode::affine;
   std::vector<SweepPoint> points;
   auto add = [&](std::string group, std::string label, auto change) {
-    SweepPoint p{std::move(group), std::move(label), base, base_skinned};
+    SweepPoint p{std::move(group), std::move(label), base, base_skinned, base_affine};
     p.sigma_voxels = scene.project.posing.skinning.sigma_voxels;
     change(p);
     points.push_back(std::move(p));
@@ -61,9 +63,20 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
   for (double sigma : quick ? std::vector<double>{0.25} : std::vector<double>{0.15, 0.25, 0.5})
     add("posing", "skinned, sigma " + std::to_string(sigma).substr(0, 4) + " voxel", [&](SweepPoint& p) {
       p.skinned = true;
+      p.affine = false;
       p.sigma_voxels = sigma;
     });
-  if (base_skinned) add("posing", "rigid", [](SweepPoint& p) { p.skinned = false; });
+  if (base_skinned) add("posing", "rigid", [](SweepPoint& p) { p.skinned = p.affine = false; });
+  add("posing", "affine, unblended", [](SweepPoint& p) {
+    p.skinned = false;
+    p.affine = true;
+  });
+  for (double sigma : quick ? std::vector<double>{0.25, 0.5} : std::vector<double>{0.25, 0.5, 1.0})
+    add("posing", "affine, skinned sigma " + std::to_string(sigma).substr(0, 4) + " voxel", [&](SweepPoint& p) {
+      p.skinned = true;
+      p.affine = true;
+      p.sigma_voxels = sigma;
+    });
   add("graph", "global (all pairs)", [](SweepPoint& p) { p.inputs.graph.mode = GraphMode::global; });
   for (int k : quick ? std::vector<int>{4} : std::vector<int>{4, 12, 16})
     add("graph", "kNN k = " + std::to_string(k), [&](SweepPoint& p) { p.inputs.graph.k = k; });
@@ -126,12 +139,13 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
                         {"steps_per_frame", p.inputs.physics.steps_per_frame},
                         {"integrator", integrator_name(p.inputs.physics.integrator)},
                         {"force_sampling", sampling_name(p.inputs.physics.sampling)},
-                        {"posing", p.skinned ? "skinned" : "rigid"}, {"sigma_voxels", p.sigma_voxels},
+                        {"posing", p.affine ? "affine" : p.skinned ? "skinned" : "rigid"}, {"sigma_voxels", p.sigma_voxels},
                         {"graph_mode", p.inputs.graph.mode == GraphMode::global ? "global" : "knn"},
                         {"graph_k", p.inputs.graph.k}};
     std::vector<double> build_s, sim_s, pose_s, sim_cpu, pose_cpu;
     Result<PhysicsModel> model = fail("not built");
     SkinningWeights skin;
+    AffineFit affine;
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
       model = build_physics_model(sub, p.inputs);
@@ -141,6 +155,11 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
         auto w = skinning_weights(sub, *model, sp);
         if (!w) model = fail(w.message());
         else skin = std::move(*w);
+      }
+      if (model && p.affine) {
+        auto f = affine_fit(*model);
+        if (!f) model = fail(f.message());
+        else affine = std::move(*f);
       }
       build_s.push_back(seconds_since(t0));
       if (!model) break;
@@ -173,7 +192,7 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
       out["points"].push_back(j);
       continue;
     }
-    const Posing posing{&*model, p.skinned ? &skin : nullptr};
+    const Posing posing{&*model, p.skinned ? &skin : nullptr, p.affine ? &affine : nullptr};
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
       c0 = process_cpu_seconds();

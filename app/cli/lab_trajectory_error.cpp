@@ -8,12 +8,18 @@ namespace cine::lab {
 
 void pose_scene(const SplatScene& rest, const Posing& how, const std::vector<ClusterPose>& poses, float* positions,
                 float* rotations) {
+  std::vector<ClusterPose> fitted;
+  const ClusterPose* use = poses.data();
+  if (how.affine) {
+    fitted.resize(poses.size());
+    affine_cluster_poses(*how.affine, poses.data(), fitted.data());
+    use = fitted.data();
+  }
   if (how.skin)
-    apply_skinned_poses(rest.size(), rest.positions.data(), rest.rotations.data(), *how.skin, poses.data(), positions,
-                        rotations);
+    apply_skinned_poses(rest.size(), rest.positions.data(), rest.rotations.data(), *how.skin, use, positions, rotations);
   else
     apply_cluster_poses(rest.size(), rest.positions.data(), rest.rotations.data(), how.model->clustering.label.data(),
-                        poses.data(), positions, rotations);
+                        use, positions, rotations);
 }
 
 TrajectoryErrors trajectory_errors(const SplatScene& rest, const Graph& pairs, const Posing& how_a,

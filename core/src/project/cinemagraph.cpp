@@ -36,10 +36,16 @@ Status build_model(Cinemagraph& c) {
   c.order = order_by_cluster(c.model.clustering.label, c.model.cluster_count());
   c.playback = gathered(c.scene, c.order.source);
   c.skin = {};
-  if (c.project.posing.skinned) {
+  c.affine = {};
+  if (c.project.posing.blended()) {
     auto skin = skinning_weights(c.scene, c.model, c.project.posing.skinning);
     if (!skin) return fail(label_of(c), ": /posing: ", skin.message());
     c.skin = gathered(*skin, c.order.source);
+  }
+  if (c.project.posing.mode == PosingMode::affine) {
+    auto fit = affine_fit(c.model);
+    if (!fit) return fail(label_of(c), ": /posing: ", fit.message());
+    c.affine = std::move(*fit);
   }
   c.build_s = seconds_since(t0);
   return ok_status();
@@ -73,7 +79,13 @@ std::string describe_model(const Cinemagraph& c) {
 
 void pose_frame(const Cinemagraph& c, int frame, SplatScene& out) {
   const ClusterPose* poses = c.loop.poses[size_t(frame)].data();
-  if (c.project.posing.skinned) {
+  std::vector<ClusterPose> fitted;  // K poses: small beside the Gaussians
+  if (c.project.posing.mode == PosingMode::affine) {
+    fitted.resize(c.loop.poses[size_t(frame)].size());
+    affine_cluster_poses(c.affine, poses, fitted.data());
+    poses = fitted.data();
+  }
+  if (c.project.posing.blended()) {
     apply_skinned_poses(c.playback.size(), c.playback.positions.data(), c.playback.rotations.data(), c.skin, poses,
                         out.positions.data(), out.rotations.data());
     return;

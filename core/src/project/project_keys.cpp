@@ -215,10 +215,11 @@ const ParamTable<PosingSettings>& posing_keys() {
   static const ParamTable<PosingSettings> t = {
       {{.key = "mode",
         .doc = "each Gaussian follows its own cluster, or a blend of its own and neighbouring clusters' transforms "
-               "([physics.md](physics.md) choice 2)",
-        .names = {"rigid", "skinned"}},
-       [](PosingSettings& s) -> ParamRef { return flag_choice_ref<1>(s.skinned); }},
-      {{.key = "sigma_voxels", .doc = "the skinning blend's kernel width in voxels", .range = in(0, 100, true)},
+               "([physics.md](physics.md) choice 2), or the same blend of each cluster's affine fit to its graph "
+               "neighbours' motion (bends and stretches with them; [lab.md](lab.md) local error)",
+        .names = {"rigid", "skinned", "affine"}},
+       KEY(mode)},
+      {{.key = "sigma_voxels", .doc = "the skinned or affine blend's kernel width in voxels", .range = in(0, 100, true)},
        KEY(skinning.sigma_voxels)},
   };
   return t;

@@ -69,7 +69,7 @@ TEST(ModelUpdate, MassClusterGraphAnchorAndPosingChangesNeedARebuild) {
       [](cine::Project& p) { p.model.clustering.voxel_size = 0.1; },
       [](cine::Project& p) { p.model.graph.k = 4; },
       [](cine::Project& p) { p.model.anchors.push_back({}); },
-      [](cine::Project& p) { p.posing.skinned = true; },
+      [](cine::Project& p) { p.posing.mode = cine::PosingMode::skinned; },
       [](cine::Project& p) { p.scene = "other.ply"; },
   };
   for (size_t i = 0; i < changes.size(); ++i) {

@@ -60,7 +60,7 @@ TEST(PhysicsProject, BadValuesNameTheJsonPathAndTheExpectation) {
   EXPECT_NE(error_of(j).find("/anchors/0/max: expected max >= min"), std::string::npos) << error_of(j);
   j = minimal();
   j["posing"] = {{"mode", "smooth"}};
-  EXPECT_EQ(error_of(j), "plant.cine.json: /posing/mode: expected one of \"rigid\", \"skinned\", found \"smooth\"");
+  EXPECT_EQ(error_of(j), "plant.cine.json: /posing/mode: expected one of \"rigid\", \"skinned\", \"affine\", found \"smooth\"");
   j = minimal();
   j["posing"] = {{"mode", "skinned"}, {"sigma_voxels", 0}};
   EXPECT_NE(error_of(j).find("plant.cine.json: /posing/sigma_voxels: expected a number in (0, 100]"), std::string::npos) << error_of(j);
@@ -111,7 +111,7 @@ TEST(PhysicsProject, WriteThenReadRoundTrips) {
   p.model.anchors = {box, ball};
   p.model.pinned_clusters = {3, 5};
   p.loop = {36, 30.0, cine::LoopMode::pingpong};
-  p.posing.skinned = true;
+  p.posing.mode = cine::PosingMode::skinned;
   p.posing.skinning.sigma_voxels = 0.4;
   p.camera.automatic = false;
   p.render.width = 640;
@@ -122,7 +122,7 @@ TEST(PhysicsProject, WriteThenReadRoundTrips) {
   ASSERT_TRUE(back) << back.message();
   EXPECT_EQ(cine::project_to_json(*back), cine::project_to_json(p));
   EXPECT_EQ(back->model.fields[3].seed, 1234567890123ull);
-  EXPECT_TRUE(back->posing.skinned);
+  EXPECT_EQ(back->posing.mode, cine::PosingMode::skinned);
   EXPECT_EQ(back->posing.skinning.sigma_voxels, 0.4);
   EXPECT_EQ(back->model.fields[1].arrows.size(), 2u);
   EXPECT_EQ(cine::project_relative(dir / "p.cine.json", back->scene), dir / "scenes/plant.ply");

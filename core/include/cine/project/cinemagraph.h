@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "cine/physics/affine_posing.h"
 #include "cine/physics/cluster_order.h"
 #include "cine/physics/loop.h"
 #include "cine/physics/skinning.h"
@@ -21,7 +22,8 @@ struct Cinemagraph {
   PhysicsModel model;   // built on `scene`
   ClusterOrder order;   // playback order: the scene regrouped by cluster (cine/physics/cluster_order.h)
   SplatScene playback;  // the scene in that order, what renderers get
-  SkinningWeights skin; // in playback order; empty unless the project's posing is "skinned"
+  SkinningWeights skin; // in playback order; empty when the project's posing is "rigid"
+  AffineFit affine;     // per cluster; empty unless the project's posing is "affine"
   LoopTrajectory loop;
   double build_s = 0, simulate_s = 0;  // wall time of the last build_model / simulate
 };
@@ -29,7 +31,7 @@ struct Cinemagraph {
 // Stage 1: reads the project and its scene. `frames_override` > 0 replaces the loop length.
 Result<Cinemagraph> load_cinemagraph(const std::filesystem::path& project_path, int frames_override = 0);
 
-// Stage 2: masses, clusters, graph (cine/physics/sim.h), the playback order and skinning weights
+// Stage 2: masses, clusters, graph (cine/physics/sim.h), the playback order, skinning weights and affine fit
 // from c.scene and c.project. Errors name the project file.
 Status build_model(Cinemagraph& c);
 

@@ -49,9 +49,14 @@ struct ExportSettings {
 };
 
 // How the simulated cluster poses move the Gaussians (docs/physics.md, choice 2).
+// rigid (default): each Gaussian follows its own cluster; skinned: a blend of its own and the
+// neighbouring clusters' transforms (cine/physics/skinning.h); affine: the same blend of the
+// clusters' affine fits to their neighbours' motion (cine/physics/affine_posing.h).
+enum class PosingMode { rigid, skinned, affine };
 struct PosingSettings {
-  bool skinned = false;     // false (default): each Gaussian follows its own cluster rigidly
-  SkinningParams skinning;  // kernel width of the blend when skinned
+  PosingMode mode = PosingMode::rigid;
+  SkinningParams skinning;  // kernel width of the blend when skinned or affine
+  bool blended() const { return mode != PosingMode::rigid; }
 };
 
 struct Project {
