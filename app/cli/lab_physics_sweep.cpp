@@ -71,7 +71,7 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
     p.skinned = false;
     p.affine = true;
   });
-  for (double sigma : quick ? std::vector<double>{0.25, 0.5} : std::vector<double>{0.25, 0.5, 1.0})
+  for (double sigma : quick ? std::vector<double>{0.5, 1.0} : std::vector<double>{0.25, 0.5, 1.0, 2.0})
     add("posing", "affine, skinned sigma " + std::to_string(sigma).substr(0, 4) + " voxel", [&](SweepPoint& p) {
       p.skinned = true;
       p.affine = true;
