@@ -51,6 +51,44 @@ frame 0
 screenshot $out/editor-anchor.png
 quit!"
 
+# View modes: the SuperGaussian clusters (key 2), a colour each, with the legend.
+run "wait-preview
+frame 18
+key 2
+screenshot $out/editor-clusters.png
+quit!"
+
+# Painted arrows: three painted on the leaves, one re-aimed by its head (selected: its panel), in
+# the force-arrow view (key 7): the painted field's fit on a grid, what the simulation samples.
+run "wait-preview
+frame 18
+tool arrows
+drag 600 230 700 200
+drag 660 300 740 330
+drag 560 280 520 240
+tool none
+drag-arrow 2 head 0 -40
+wait-preview
+key 7
+wait 3
+screenshot $out/editor-arrows.png
+quit!"
+
+# The freeze brush from the keyboard and mouse: B turns it on, ] grows it twice (24 -> 37.5 px),
+# a left drag freezes the leaves under it, an Alt drag erases a band through them; the frozen
+# Gaussians show as blue dots, the brush circle at the mouse.
+run "wait-preview
+frame 0
+key b
+key ]
+key ]
+drag 520 230 760 250
+drag 520 285 760 300
+brush-stroke 540 265 740 272 24 erase
+wait-preview
+screenshot $out/editor-brush.png
+quit!"
+
 # The in-window file picker (Ctrl+O).
 run "wait-preview
 key ctrl+o

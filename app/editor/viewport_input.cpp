@@ -5,6 +5,7 @@
 
 #include "cine/ui/field_handles.h"
 #include "cine/ui/orbit_controls.h"
+#include "cine/ui/viewport_overlay.h"
 #include "editor_session.h"
 
 namespace cine::editor {
@@ -40,18 +41,28 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
   if (s.frame_view->texture())
     bg->AddImage(ImTextureID(intptr_t(s.frame_view->texture())), ImVec2(rect.x, rect.y),
                  ImVec2(rect.x + rect.w, rect.y + rect.h));
-  ui::UiState& ui = s.ui;
-  const bool on_handle = ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, bg, actions);
-  const bool in_view = rect.contains(io.MousePos);
   const ui::DepthAt depth_at = [&](const Eigen::Vector2f& w) {
     const Eigen::Vector2f px = (w - vp.origin) / vp.scale;  // continuous render coordinates
     return s.frame_view->depth_at(int(std::floor(px.x())), int(std::floor(px.y())));
   };
-  const bool painting = ui::paint_arrows(state, ui.arrow_tool && !on_handle, ui.stroke, vp, depth_at, in_view, bg, actions);
+  viewport_overlay(s, rect.x, rect.y, depth_at, bg);
+  ui::UiState& ui = s.ui;
+  const bool on_handle = ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, bg, actions);
+  const bool in_view = rect.contains(io.MousePos);
+  const bool painting = ui::paint_arrows(state, ui.arrow_tool, !on_handle, ui.stroke, ui.next_gesture, vp, depth_at,
+                                         in_view, bg, actions);
+  // The freeze brush paints on the frame shown: the playing loop's, posed (playback order).
+  const ui::ShownSceneFn shown = [&s]() -> ui::ShownScene {
+    if (!s.playing || s.playing->cinemagraph->scene.size() != s.state.scene->size()) return {s.state.scene.get(), nullptr};
+    pose_frame(*s.playing->cinemagraph, s.ui.frame, s.posed);
+    return {&s.posed, &s.playing->cinemagraph->order.source};
+  };
+  const bool brushing =
+      ui::freeze_brush(state, ui.brush, ui.brush_stroke, shown, vp, depth_at, in_view && !on_handle && !painting, bg, actions);
 
   // The camera takes the mouse no widget, handle or tool took.
   s.camera_moving = false;
-  if (!io.WantCaptureMouse && !on_handle && !painting && in_view) {
+  if (!io.WantCaptureMouse && !on_handle && !painting && !brushing && in_view) {
     ui::OrbitInput input;
     const bool pan = ImGui::IsMouseDown(ImGuiMouseButton_Middle) || (io.KeyShift && ImGui::IsMouseDown(ImGuiMouseButton_Left));
     if (pan) input.pan_dx = io.MouseDelta.x, input.pan_dy = io.MouseDelta.y, input.view_height = rect.h;
@@ -59,10 +70,17 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
     input.wheel = io.MouseWheel;
     s.camera_moving = ui::apply_orbit_input(state.view.orbit, input);
   }
+  // Right drag looks around, W/A/S/D/Q/E fly while it is held (handles and arrows take only the left button).
+  if (!io.WantCaptureMouse && in_view && !ui.drag.active && !ui.stroke.active && !ui.stroke.editing &&
+      !ui.brush_stroke.active) {
+    const float extent = state.has_document() ? state.scene->bounds().size().norm() : 1.f;
+    s.camera_moving |= ui::apply_fly_input(state.view.orbit, ui::fly_input(io, extent));
+  }
 }
 
 void end_finished_gesture(const EditorSession& s, Actions& actions) {
-  if (!ImGui::IsAnyItemActive() && !s.ui.drag.active && !s.ui.stroke.active && s.state.open_gesture != 0)
+  if (!ImGui::IsAnyItemActive() && !s.ui.drag.active && !s.ui.stroke.active && !s.ui.stroke.editing &&
+      s.state.open_gesture != 0)
     actions.push_back(ui::end_gesture());
 }
 

@@ -4,12 +4,15 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "cine/ui/arrow_paint.h"
 #include "cine/ui/document.h"
+#include "cine/ui/fly_controls.h"
 
 namespace cine::ui {
 
@@ -25,7 +28,8 @@ const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"key", {1, 1}},         {"undo", {0, 0}},       {"redo", {0, 0}},        {"wait", {1, 1}},
     {"wait-preview", {0, 1}}, {"frame", {1, 1}},     {"play", {0, 0}},        {"pause", {0, 0}},
     {"screenshot", {1, 1}},  {"tool", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
-    {"export", {1, 2}},
+    {"export", {0, 2}},      {"view-mode", {1, 1}},  {"fly", {6, 6}},         {"drag-arrow", {4, 5}},
+    {"brush-freeze", {3, 4}}, {"brush-stroke", {5, 6}},
 };
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
@@ -75,9 +79,28 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
       return fail(label, ":", line_no, ": add-field: expected wind, spiral, oscillatory or noise, found '", c.args[0], "'");
     if (c.verb == "drag-handle" && !kHandleKinds.count(c.args[2]))
       return fail(label, ":", line_no, ": drag-handle: unknown handle '", c.args[2], "'");
-    for (const char* v : {"click", "drag"})
+    if (c.verb == "drag-arrow" && c.args[1] != "tail" && c.args[1] != "head")
+      return fail(label, ":", line_no, ": drag-arrow: expected tail or head, found '", c.args[1], "'");
+    if (c.verb == "view-mode") {
+      bool known = false;
+      for (int m = 0; m < kViewModeCount; ++m) known |= c.args[0] == view_mode_key(ViewMode(m));
+      if (!known)
+        return fail(label, ":", line_no, ": view-mode: expected colour, clusters, anchored, mass, force, motion or glyphs, found '",
+                    c.args[0], "'");
+    }
+    if (c.verb == "fly") {
+      std::string keys = c.args[4];
+      if (keys.rfind("shift+", 0) == 0) keys = keys.substr(6);
+      if (keys != "-" && keys.find_first_not_of("wasdqe") != std::string::npos)
+        return fail(label, ":", line_no, ": fly: expected keys from wasdqe (or -), found '", c.args[4], "'");
+    }
+    const bool brush = c.verb == "brush-freeze" || c.verb == "brush-stroke";
+    if (brush && c.args.size() == (c.verb == "brush-freeze" ? 4u : 6u) && c.args.back() != "erase")
+      return fail(label, ":", line_no, ": ", c.verb, ": expected 'erase' or nothing after the radius, found '",
+                  c.args.back(), "'");
+    for (const char* v : {"click", "drag", "fly", "brush-freeze", "brush-stroke"})
       if (c.verb == v)
-        for (size_t i = 0; i < 4 && i < c.args.size(); ++i) {
+        for (size_t i = 0; i < (brush ? (c.verb == "brush-freeze" ? 3u : 5u) : 4u) && i < c.args.size(); ++i) {
           try {
             (void)number(c.args[i]);
           } catch (const std::exception&) {
@@ -101,8 +124,9 @@ ScriptDriver::ScriptDriver(std::vector<ScriptCommand> commands) : commands_(std:
 
 void ScriptDriver::feed_input(ImGuiIO& io) {
   if (last_.key >= 0) io.KeysDown[last_.key] = false;
+  for (int k : last_.held) io.KeysDown[k] = false;
   InputFrame f = last_;
-  f.key = -1, f.wheel = 0;
+  f.key = -1, f.wheel = 0, f.held.clear();
   if (!input_.empty()) {
     f = input_.front();
     input_.pop_front();
@@ -110,14 +134,16 @@ void ScriptDriver::feed_input(ImGuiIO& io) {
   io.MousePos = ImVec2(f.mouse.x(), f.mouse.y());
   for (int b = 0; b < 3; ++b) io.MouseDown[b] = f.buttons[b];
   io.MouseWheel += f.wheel;
-  io.KeyCtrl = f.ctrl, io.KeyShift = f.shift;
+  io.KeyCtrl = f.ctrl, io.KeyShift = f.shift, io.KeyAlt = f.alt;
   if (f.key >= 0) io.KeysDown[f.key] = true;
+  for (int k : f.held) io.KeysDown[k] = true;
   last_ = f;
 }
 
-void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps) {
+void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps, bool alt) {
   InputFrame f;
   f.mouse = from;
+  f.alt = alt;  // held from the hover to the release (the brush's erase)
   input_.push_back(f);  // move there (hover) first
   f.buttons[button] = true;
   input_.push_back(f);  // press
@@ -128,6 +154,7 @@ void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, 
   input_.push_back(f);  // hold at the end one frame
   f.buttons[button] = false;
   input_.push_back(f);  // release
+  f.alt = false;
   input_.push_back(f);
 }
 
@@ -137,6 +164,23 @@ void ScriptDriver::key(int code, bool ctrl, bool shift) {
   f.ctrl = ctrl, f.shift = shift, f.key = code;
   input_.push_back(f);
   f.key = -1, f.ctrl = f.shift = false;
+  input_.push_back(f);
+}
+
+void ScriptDriver::fly(const Eigen::Vector2f& at, const Eigen::Vector2f& look, const std::vector<int>& keys, bool shift,
+                       int frames) {
+  InputFrame f;
+  f.mouse = at;
+  input_.push_back(f);  // hover
+  f.buttons[1] = true;
+  input_.push_back(f);  // press
+  f.held = keys, f.shift = shift;
+  for (int i = 1; i <= frames; ++i) {
+    f.mouse = at + look * (float(i) / float(frames));
+    input_.push_back(f);
+  }
+  f.held.clear(), f.shift = false, f.buttons[1] = false;
+  input_.push_back(f);  // release
   input_.push_back(f);
 }
 
@@ -170,12 +214,15 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       if (!exporting_) {
         if (!frame.preview_settled) return out;
         if (!ui.export_form.filled) ui.export_form = export_form(s.doc.project);
-        ui.export_form.path = a[0];
-        auto format = gpu::parse_video_format(
-            a.size() > 1 ? a[1] : fs::path(a[0]).has_extension() ? fs::path(a[0]).extension().string().substr(1) : "png",
-            "export format");
-        if (!format) return fail(c, format.message()), out;
-        ui.export_form.format = *format;
+        if (!a.empty()) {  // a path typed into the dialog; none: the project's export path, as the dialog opens
+          ui.export_form.path = a[0];
+          ui.export_form.path_from_project = false;
+          auto format = gpu::parse_video_format(
+              a.size() > 1 ? a[1] : fs::path(a[0]).has_extension() ? fs::path(a[0]).extension().string().substr(1) : "png",
+              "export format");
+          if (!format) return fail(c, format.message()), out;
+          ui.export_form.format = *format;
+        }
         ui.export_ask = ExportAsk::start;
         exporting_ = true;
         return out;
@@ -208,6 +255,15 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
     } else if (c.verb == "drag") {
       const int button = a.size() > 4 && a[4] == "middle" ? 2 : a.size() > 4 && a[4] == "right" ? 1 : 0;
       drag({number(a[0]), number(a[1])}, {number(a[2]), number(a[3])}, button, 8);
+    } else if (c.verb == "brush-freeze" || c.verb == "brush-stroke") {
+      // The brush on at the radius (as the checkbox and the slider), then a left drag; "erase"
+      // holds Alt through it.
+      const bool dab = c.verb == "brush-freeze";
+      ui.brush.on = true, ui.arrow_tool = false;
+      ui.brush.radius = std::clamp(number(a[dab ? 2 : 4]), kBrushRadiusMin, kBrushRadiusMax);
+      const Eigen::Vector2f from(number(a[0]), number(a[1]));
+      const Eigen::Vector2f to = dab ? from : Eigen::Vector2f(number(a[2]), number(a[3]));
+      drag(from, to, 0, dab ? 1 : 8, a.size() == (dab ? 4u : 6u));
     } else if (c.verb == "drag-handle") {
       if (!frame.view || !s.has_document()) return fail(c, "no viewport"), out;
       const Selection owner{a[0] == "anchor" ? Selection::Kind::anchor : Selection::Kind::field, std::stoi(a[1])};
@@ -220,6 +276,28 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
         if (h.owner == owner && h.kind == kind) at = frame.view->to_window(h.world);
       if (!at) return fail(c, "no such handle in view"), out;
       drag(*at, *at + Eigen::Vector2f(number(a[3]), number(a[4])), 0, 8);
+    } else if (c.verb == "drag-arrow") {
+      // The first painted field's arrow N, dragged from where its tail or head is drawn.
+      if (!frame.view || !s.has_document()) return fail(c, "no viewport"), out;
+      const auto& fields = s.doc.project.model.fields;
+      const auto f = std::find_if(fields.begin(), fields.end(), [](const FieldSpec& x) { return x.type == FieldType::painted; });
+      const int n = std::stoi(a[0]);
+      if (f == fields.end() || n < 0 || n >= int(f->arrows.size())) return fail(c, "no such painted arrow"), out;
+      const ArrowGrab g{int(f - fields.begin()), n, a[1] == "tail" ? ArrowEnd::tail : ArrowEnd::head};
+      auto at = frame.view->to_window(arrow_end(s.doc.project, g));
+      if (!at) return fail(c, "the arrow is behind the camera"), out;
+      drag(*at, *at + Eigen::Vector2f(number(a[2]), number(a[3])), a.size() > 4 && a[4] == "right" ? 1 : 0, 8);
+    } else if (c.verb == "view-mode") {
+      for (int m = 0; m < kViewModeCount; ++m)
+        if (a[0] == view_mode_key(ViewMode(m))) out.push_back(set_view_mode(ViewMode(m)));
+    } else if (c.verb == "fly") {
+      std::string keys = a[4];
+      const bool shift = keys.rfind("shift+", 0) == 0;
+      if (shift) keys = keys.substr(6);
+      std::vector<int> codes;
+      for (char k : keys)
+        if (k != '-') codes.push_back(std::toupper(static_cast<unsigned char>(k)));
+      fly({number(a[0]), number(a[1])}, {number(a[2]), number(a[3])}, codes, shift, std::max(1, std::stoi(a[5])));
     } else if (c.verb == "key" || c.verb == "undo" || c.verb == "redo") {
       std::string chord = c.verb == "undo" ? "ctrl+z" : c.verb == "redo" ? "ctrl+shift+z" : a[0];
       bool ctrl = false, shift = false;
@@ -240,8 +318,9 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       ui.frame = std::stoi(a[0]);
       ui.play_time = -1;  // the editor re-derives the time from the frame
     } else if (c.verb == "tool") {
-      if (a[0] != "arrows" && a[0] != "none") return fail(c, "expected arrows or none"), out;
+      if (a[0] != "arrows" && a[0] != "brush" && a[0] != "none") return fail(c, "expected arrows, brush or none"), out;
       ui.arrow_tool = a[0] == "arrows";
+      ui.brush.on = a[0] == "brush";
     } else if (c.verb == "play") {
       ui.playing = true;
     } else if (c.verb == "pause") {

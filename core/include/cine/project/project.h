@@ -15,7 +15,8 @@
 
 namespace cine {
 
-inline constexpr int kProjectVersion = 1;
+// Version 2 adds `anchor_mask` (the freeze brush's Gaussians); version 1 files are still read.
+inline constexpr int kProjectVersion = 2;
 
 struct CameraSettings {
   bool automatic = true;                      // the default 3/4 view that frames the scene
@@ -75,6 +76,8 @@ Result<Project> project_from_json(const nlohmann::json& j, const std::string& la
 nlohmann::json project_to_json(const Project& p);
 
 Result<Project> read_project(const std::filesystem::path& path);
+// The file's text: project_to_json indented, arrays of numbers on one line (wrapped at 100 columns).
+std::string project_text(const Project& p);
 Status write_project(const std::filesystem::path& path, const Project& p);  // atomic
 
 // Scene and export paths resolved against the project file's folder.
