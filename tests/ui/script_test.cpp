@@ -34,6 +34,13 @@ TEST(Script, ErrorsNameTheLine) {
   EXPECT_NE(count.message().find("s.txt:1: drag: expected 4..5 arguments, found 3"), std::string::npos) << count.message();
   EXPECT_FALSE(cine::ui::parse_script("click a b\n", "s.txt"));
   EXPECT_FALSE(cine::ui::parse_script("add-field tornado\n", "s.txt"));
+  // drag-slider: a fraction first, then the label (the rest of the line, spaces and all).
+  auto slider = cine::ui::parse_script("drag-slider 0.2 cluster voxel size\n", "s.txt");
+  ASSERT_TRUE(slider) << slider.message();
+  EXPECT_EQ((*slider)[0].args.size(), 4u);
+  auto backwards = cine::ui::parse_script("drag-slider C_k 0.5\n", "s.txt");
+  ASSERT_FALSE(backwards);
+  EXPECT_NE(backwards.message().find("drag-slider: expected a fraction"), std::string::npos) << backwards.message();
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include "cine/ui/export_dialog.h"
 
 #include <imgui.h>
+#include <imgui_internal.h>
 
 #include <algorithm>
 #include <chrono>
@@ -29,7 +30,7 @@ const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"wait-preview", {0, 1}}, {"frame", {1, 1}},     {"play", {0, 0}},        {"pause", {0, 0}},
     {"screenshot", {1, 1}},  {"tool", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
     {"export", {0, 2}},      {"view-mode", {1, 1}},  {"fly", {6, 6}},         {"drag-arrow", {4, 5}},
-    {"brush-freeze", {3, 4}}, {"brush-stroke", {5, 6}},
+    {"brush-freeze", {3, 4}}, {"brush-stroke", {5, 6}}, {"drag-slider", {2, 16}},
 };
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
@@ -107,6 +108,13 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
             return fail(label, ":", line_no, ": ", c.verb, ": expected window coordinates, found '", c.args[i], "'");
           }
         }
+    if (c.verb == "drag-slider") {
+      try {
+        (void)number(c.args[0]);
+      } catch (const std::exception&) {
+        return fail(label, ":", line_no, ": drag-slider: expected a fraction of the slider's width, found '", c.args[0], "'");
+      }
+    }
     out.push_back(std::move(c));
   }
   return out;
@@ -287,6 +295,39 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       auto at = frame.view->to_window(arrow_end(s.doc.project, g));
       if (!at) return fail(c, "the arrow is behind the camera"), out;
       drag(*at, *at + Eigen::Vector2f(number(a[2]), number(a[3])), a.size() > 4 && a[4] == "right" ? 1 : 0, 8);
+    } else if (c.verb == "drag-slider") {
+      // A Parameters slider found by its label: focusing its id (as keyboard navigation does)
+      // makes ImGui record the slider's rectangle when the panel draws it next frame; the wheel
+      // scrolls the panel until the slider shows; then a left drag from its middle to FRACTION of
+      // its width, as a hand would.
+      ImGuiWindow* w = ImGui::FindWindowByName("Parameters");
+      if (!w) return fail(c, "no Parameters panel"), out;
+      std::string label = a[1];
+      for (size_t i = 2; i < a.size(); ++i) label += " " + a[i];
+      const ImGuiID id = ImHashStr(label.c_str(), 0, w->ID);  // the panel draws its sliders at its root id
+      const ImGuiContext& g = *ImGui::GetCurrentContext();
+      if (slider_probe_ == 0 || g.NavId != id) {
+        if (slider_probe_ > 0) return fail(c, "no slider '" + label + "' in the Parameters panel"), out;
+        ImGui::SetFocusID(id, w);
+        slider_probe_ = 1;
+        return out;
+      }
+      const ImRect r = ImGui::WindowRectRelToAbs(w, w->NavRectRel[0]);
+      const ImVec2 lo = r.Min, hi = r.Max;
+      const ImRect clip = w->InnerClipRect;
+      if (lo.y < clip.Min.y || hi.y > clip.Max.y) {  // scrolled out of the panel: one wheel notch towards it
+        if (++slider_probe_ > 60) return fail(c, "cannot scroll to the slider '" + label + "'"), out;
+        InputFrame f;
+        f.mouse = Eigen::Vector2f(clip.Min.x + 4.f, 0.5f * (clip.Min.y + clip.Max.y));
+        f.wheel = hi.y > clip.Max.y ? -1.f : 1.f;
+        input_.push_back(f);
+        f.wheel = 0;
+        input_.push_back(f);
+        return out;
+      }
+      slider_probe_ = 0;
+      const float frac = std::clamp(number(a[0]), 0.f, 1.f), y = 0.5f * (lo.y + hi.y);
+      drag({0.5f * (lo.x + hi.x), y}, {lo.x + frac * (hi.x - lo.x), y}, 0, 8);
     } else if (c.verb == "view-mode") {
       for (int m = 0; m < kViewModeCount; ++m)
         if (a[0] == view_mode_key(ViewMode(m))) out.push_back(set_view_mode(ViewMode(m)));

@@ -1,6 +1,6 @@
 #pragma once
 // The script driver (`cinesplat PROJECT --script FILE`): a list of commands run one after the
-// other, for tests and reproducible demos. Mouse and keyboard commands (click, drag, drag-handle,
+// other, for tests and reproducible demos. Mouse and keyboard commands (click, drag, drag-handle, drag-slider,
 // brush-freeze, brush-stroke, key, undo, redo) are synthesised input: the driver writes mouse position, buttons and keys into
 // ImGui's IO each frame, the same state the GLFW backend fills from the real devices, so they go
 // through the panels and the viewport exactly as a user's would. Document commands (open,
@@ -81,6 +81,7 @@ class ScriptDriver {
   int wait_frames_ = 0;
   int waited_ = 0;
   int shot_countdown_ = -1;
+  int slider_probe_ = 0;  // drag-slider: frames spent finding the slider (0: not started)
   bool exporting_ = false;  // an `export` command started its export
   std::optional<std::filesystem::path> screenshot_;
   int exit_code_ = 0;
