@@ -230,6 +230,9 @@ TEST(ArtistSession, EndToEndFromOpenToTheSavedProjectAnimatingLikeTheExport) {
     fs::create_directories(dir / (std::string(v) + "_mp4"));
     ASSERT_EQ(run("ffmpeg -v error -i " + d + v + ".mp4 " + d + v + "_mp4/%03d.png", dir / "ffmpeg.log"), 0) << slurp(dir / "ffmpeg.log");
   }
+  fs::create_directories(dir / "editor_gif");
+  ASSERT_EQ(run("ffmpeg -v error -i " + d + "editor.gif " + d + "editor_gif/%03d.png", dir / "ffmpeg.log"), 0) << slurp(dir / "ffmpeg.log");
+  EXPECT_EQ(pngs_in(dir / "editor_gif").size(), 6u) << "the GIF's frames";
   const auto editor_mp4 = pngs_in(dir / "editor_mp4"), cli_mp4 = pngs_in(dir / "cli_mp4");
   ASSERT_EQ(editor_mp4.size(), 6u);
   ASSERT_EQ(cli_mp4.size(), editor_mp4.size());
