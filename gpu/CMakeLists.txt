@@ -34,3 +34,10 @@ target_include_directories(cine_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # libEGL is loaded at run time (dlopen) so a missing libEGL is a clear error; only its headers are used here.
 target_link_libraries(cine_gpu PUBLIC cine_core cine_glad glfw ${CMAKE_DL_LIBS})
 cine_warnings(cine_gpu)
+
+# GCC 12 with -fsanitize=address at -O1 reports -Wmaybe-uninitialized inside libstdc++'s std::regex
+# (bits/std_function.h) here, a false positive the GCC manual warns of under ASan; the plain build
+# keeps the warning. Only this file uses <regex>.
+if(CINE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/video_encoder.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
