@@ -82,7 +82,7 @@ void run_animate(const AnimateArgs& args) {
   if (!report) {
     if (!sigint.interrupted()) return report_error(report.message());
     report_error("animate cancelled; nothing written to " + request.path.string());
-    return cine::cli::set_exit_code(130);
+    return cine::cli::set_exit_code(sigint.exit_code());
   }
   std::printf("wrote %s: %d frames %dx%d at %g fps, camera %s, %.2f s (%s)\n", report->path.c_str(), report->frames,
               report->width, report->height, report->fps, cine::export_camera_mode_name(request.camera.mode),

@@ -82,7 +82,7 @@ void run_orbit(const OrbitArgs& args) {
     if (sigint.interrupted()) {
       std::fprintf(stderr, "\n");
       report_error("orbit cancelled; nothing written to " + args.out);
-      cine::cli::set_exit_code(130);
+      cine::cli::set_exit_code(sigint.exit_code());
       return;
     }
     return report_error(st.message());

@@ -78,11 +78,13 @@ void run(const Options& o) {
   lo.checkpoint_path = o.checkpoint.empty() ? o.out + ".ckpt" : o.checkpoint;
   cine::Status trained = cine::ok_status();
   bool interrupted = false;
+  int interrupted_exit = 0;
   {
     const cine::cli::SigintScope sigint;
     lo.stop = sigint.flag();
     trained = r::train(t, train_views, lo);
     interrupted = sigint.interrupted();
+    interrupted_exit = sigint.exit_code();
   }
   // Whatever happened, save what we have: a usable PLY (and a checkpoint when interrupted).
   if (auto s = cine::write_splat_ply(o.out, r::exported_scene(t)); !s) return cine::cli::report_error(s.message());
@@ -91,7 +93,7 @@ void run(const Options& o) {
     std::snprintf(msg, sizeof msg, "interrupted at iteration %d: saved %s and checkpoint %s (continue with --resume)",
                   t.iteration, o.out.c_str(), lo.checkpoint_path.string().c_str());
     cine::log::info(msg);
-    return cine::cli::set_exit_code(130);  // as a shell reports Ctrl-C; no evaluation of a partial run
+    return cine::cli::set_exit_code(interrupted_exit);  // 130 / 143, as a shell reports the signal; no evaluation of a partial run
   }
   if (!trained) return cine::cli::report_error(trained.message());
   if (!test_views.empty()) {
