@@ -7,14 +7,18 @@
 namespace cine::recon {
 namespace {
 
-// Per-Gaussian block sizes shared by SplatScene and SplatGradients.
+// Per-Gaussian block sizes shared by SplatScene and SplatGradients. Ranges are taken from data():
+// `&v[n]` with n == size() (the last Gaussian's end) is out of bounds, and the checked builds stop.
 template <class S>
 void append_from(S& dst, const S& src, size_t i, size_t K) {
-  dst.positions.insert(dst.positions.end(), &src.positions[3 * i], &src.positions[3 * i + 3]);
-  dst.log_scales.insert(dst.log_scales.end(), &src.log_scales[3 * i], &src.log_scales[3 * i + 3]);
-  dst.rotations.insert(dst.rotations.end(), &src.rotations[4 * i], &src.rotations[4 * i + 4]);
+  auto append = [](std::vector<float>& to, const std::vector<float>& from, size_t first, size_t count) {
+    to.insert(to.end(), from.data() + first, from.data() + first + count);
+  };
+  append(dst.positions, src.positions, 3 * i, 3);
+  append(dst.log_scales, src.log_scales, 3 * i, 3);
+  append(dst.rotations, src.rotations, 4 * i, 4);
   dst.opacity_logits.push_back(src.opacity_logits[i]);
-  dst.sh.insert(dst.sh.end(), &src.sh[3 * K * i], &src.sh[3 * K * (i + 1)]);
+  append(dst.sh, src.sh, 3 * K * i, 3 * K);
 }
 
 template <class S>
