@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <sstream>
 
 #include "cine/atomic_file.h"
@@ -386,7 +387,13 @@ Result<Project> read_project(const std::filesystem::path& path) {
 }
 
 Status write_project(const std::filesystem::path& path, const Project& p) {
-  return write_file_atomic(path, project_to_json(p).dump(2) + "\n");
+  // Serialized straight into the temporary: no second copy of the text, and a process killed while
+  // writing leaves only that temporary (KillDuringWrite.ProjectSave* kills inside this window).
+  const json doc = project_to_json(p);
+  return write_file_atomic(path, [&doc](std::ostream& out) -> Status {
+    out << std::setw(2) << doc << '\n';
+    return ok_status();
+  });
 }
 
 std::filesystem::path project_relative(const std::filesystem::path& project_path, const std::string& rel) {
