@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds and runs the tests under sanitizers, each kind in its own build folder:
 #   scripts/sanitize.sh asan   # every test with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)
-#   scripts/sanitize.sh tsan   # the threaded tests (core: parallel_for, TrainingJob, ...) with ThreadSanitizer (build-tsan)
+#   scripts/sanitize.sh tsan   # the threaded tests with ThreadSanitizer (build-tsan): core (parallel_for,
+#                              # TrainingJob, ...) and ui (the editor's preview and export workers, autosave,
+#                              # the editor itself run end to end under Xvfb)
 # Extra arguments go to ctest (e.g. -R Ply). Any report fails the test it happens in. The only
 # suppressions are for code outside cinesplat (Mesa/llvmpipe, LLVM); see scripts/sanitizers/*.supp.
 # These builds keep assert() on (-UNDEBUG) and, for asan, libstdc++'s bounds checks.
@@ -23,8 +25,8 @@ case "$kind" in
   tsan)
     export CINE_BUILD_DIR=build-tsan
     export CINE_CMAKE_ARGS="-DCINE_SANITIZE=thread $common"
-    export CINE_TARGETS="cine_core_tests"
-    ctest_filter=(-L core)
+    export CINE_TARGETS="cine_core_tests cine_ui_tests"
+    ctest_filter=(-L '^(core|ui)$')
     ;;
   *) echo "sanitize: unknown kind '$kind' (expected asan or tsan)" >&2; exit 2 ;;
 esac
