@@ -51,10 +51,18 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
   const bool in_view = rect.contains(io.MousePos);
   const bool painting = ui::paint_arrows(state, ui.arrow_tool, !on_handle, ui.stroke, ui.next_gesture, vp, depth_at,
                                          in_view, bg, actions);
+  // The freeze brush paints on the frame shown: the playing loop's, posed (playback order).
+  const ui::ShownSceneFn shown = [&s]() -> ui::ShownScene {
+    if (!s.playing || s.playing->cinemagraph->scene.size() != s.state.scene->size()) return {s.state.scene.get(), nullptr};
+    pose_frame(*s.playing->cinemagraph, s.ui.frame, s.posed);
+    return {&s.posed, &s.playing->cinemagraph->order.source};
+  };
+  const bool brushing =
+      ui::freeze_brush(state, ui.brush, ui.brush_stroke, shown, vp, depth_at, in_view && !on_handle && !painting, bg, actions);
 
   // The camera takes the mouse no widget, handle or tool took.
   s.camera_moving = false;
-  if (!io.WantCaptureMouse && !on_handle && !painting && in_view) {
+  if (!io.WantCaptureMouse && !on_handle && !painting && !brushing && in_view) {
     ui::OrbitInput input;
     const bool pan = ImGui::IsMouseDown(ImGuiMouseButton_Middle) || (io.KeyShift && ImGui::IsMouseDown(ImGuiMouseButton_Left));
     if (pan) input.pan_dx = io.MouseDelta.x, input.pan_dy = io.MouseDelta.y, input.view_height = rect.h;
@@ -63,7 +71,8 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
     s.camera_moving = ui::apply_orbit_input(state.view.orbit, input);
   }
   // Right drag looks around, W/A/S/D/Q/E fly while it is held (handles and arrows take only the left button).
-  if (!io.WantCaptureMouse && in_view && !ui.drag.active && !ui.stroke.active && !ui.stroke.editing) {
+  if (!io.WantCaptureMouse && in_view && !ui.drag.active && !ui.stroke.active && !ui.stroke.editing &&
+      !ui.brush_stroke.active) {
     const float extent = state.has_document() ? state.scene->bounds().size().norm() : 1.f;
     s.camera_moving |= ui::apply_fly_input(state.view.orbit, ui::fly_input(io, extent));
   }
