@@ -20,6 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using cine::test::fraction;
+using cine::test::have_tool;
+using cine::test::pngs_in;
 using cine::test::slurp;
 
 // The viewport's rectangle in a 1280 x 800 window (between the 340-pixel side panels).
@@ -32,7 +34,6 @@ struct Stroke {
 constexpr Stroke kArrows[3] = {{600, 230, 690, 200}, {660, 300, 740, 330}, {560, 270, 500, 240}};
 constexpr Stroke kPot = {600, 560, 680, 560};
 
-bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " > /dev/null 2>&1").c_str()) == 0; }
 
 int run(const std::string& cmd, const fs::path& log) { return std::system((cmd + " > " + log.string() + " 2>&1").c_str()); }
 
@@ -81,15 +82,6 @@ double brush_blue(const cine::Image& im, int x0, int y0, int x1, int y1) {
   return fraction(im, x0, y0, x1, y1, [](float r, float g, float b) { return b > 0.85f && r < 0.35f && g > 0.55f && g < 0.9f; });
 }
 
-std::vector<fs::path> pngs_in(const fs::path& dir) {
-  std::vector<fs::path> out;
-  if (fs::is_directory(dir))
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".png") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 const cine::FieldSpec* field_of(const cine::Project& p, cine::FieldType t) {
   for (const cine::FieldSpec& f : p.model.fields)
     if (f.type == t) return &f;
@@ -98,7 +90,7 @@ const cine::FieldSpec* field_of(const cine::Project& p, cine::FieldType t) {
 
 TEST(ArtistSession, EndToEndFromOpenToTheSavedProjectAnimatingLikeTheExport) {
   if (!cine::test::have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed; the editor's end-to-end test needs it";
-  if (!have("ffmpeg")) GTEST_SKIP() << "ffmpeg is not installed; it decodes the exported MP4s";
+  if (!have_tool("ffmpeg")) GTEST_SKIP() << "ffmpeg is not installed; it decodes the exported MP4s";
   const fs::path dir = cine::test::plant_dir("artist_session");
   const std::string d = dir.string() + "/";
   std::string script =

@@ -13,27 +13,15 @@
 
 #include "cine/image.h"
 #include "cine/project/project.h"
-#include "test_support.h"
+#include "editor_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-std::vector<fs::path> pngs_in(const fs::path& dir) {
-  std::vector<fs::path> out;
-  if (!fs::is_directory(dir)) return out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".png") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using cine::test::have_xvfb;
+using cine::test::pngs_in;
+using cine::test::slurp;
 
 int animate(const fs::path& project, const fs::path& out, const fs::path& log) {
   const std::string cmd = std::string(CINE_CLI_BINARY) + " animate " + project.string() + " --out " + out.string() +
@@ -43,9 +31,7 @@ int animate(const fs::path& project, const fs::path& out, const fs::path& log) {
 
 TEST(EditorBrush, AStrokeFreezesIsSavedAndTheEditorsExportEqualsAnimate) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed; the editor's end-to-end test needs it";
-  const fs::path dir = cine::test::scratch_dir("editor_brush");
-  fs::copy_file(cine::test::source_path("assets/plant.cine.json"), dir / "plant.cine.json");
-  fs::create_symlink(fs::absolute(cine::test::source_path("assets/plant.ply")), dir / "plant.ply");
+  const fs::path dir = cine::test::plant_dir("editor_brush");
   const std::string d = dir.string();
   std::ofstream(dir / "session.txt") << "set /export/width 120\n"
                                         "set /export/height 120\n"
@@ -62,9 +48,8 @@ TEST(EditorBrush, AStrokeFreezesIsSavedAndTheEditorsExportEqualsAnimate) {
                                         "save " << d << "/saved.cine.json\n"
                                         "export " << d << "/editor png\n"
                                         "quit\n";
-  const std::string cmd = "xvfb-run -a -s \"-screen 0 1280x800x24\" " CINE_EDITOR_BINARY " " + d +
-                          "/plant.cine.json --script " + d + "/session.txt > " + d + "/session.log 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "session.log");
+  ASSERT_EQ(cine::test::run_editor(d + "/plant.cine.json --script " + d + "/session.txt", dir / "session.log"), 0)
+      << slurp(dir / "session.log");
 
   // The stroke froze Gaussians; one undo took all of it back, the settings before it stayed.
   auto saved = cine::read_project(dir / "saved.cine.json");

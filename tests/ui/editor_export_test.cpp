@@ -11,18 +11,14 @@
 #include <memory>
 
 #include "cine/project/project.h"
-#include "test_support.h"
+#include "editor_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " > /dev/null 2>&1").c_str()) == 0; }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using cine::test::have_tool;
+using cine::test::slurp;
 
 std::string run_output(const std::string& cmd) {
   std::string out;
@@ -33,11 +29,9 @@ std::string run_output(const std::string& cmd) {
 }
 
 TEST(EditorExport, ScriptedExportWritesTheFramesAskedForAndSavesTheCamera) {
-  if (!have("xvfb-run")) GTEST_SKIP() << "xvfb-run is not installed; the editor's export test needs it";
-  if (!have("ffprobe")) GTEST_SKIP() << "ffprobe is not installed; it counts the exported frames";
-  const fs::path dir = cine::test::scratch_dir("editor_export");
-  fs::copy_file(cine::test::source_path("assets/plant.cine.json"), dir / "plant.cine.json");
-  fs::create_symlink(fs::absolute(cine::test::source_path("assets/plant.ply")), dir / "plant.ply");
+  if (!have_tool("xvfb-run")) GTEST_SKIP() << "xvfb-run is not installed; the editor's export test needs it";
+  if (!have_tool("ffprobe")) GTEST_SKIP() << "ffprobe is not installed; it counts the exported frames";
+  const fs::path dir = cine::test::plant_dir("editor_export");
   const std::string d = dir.string();
   std::ofstream(dir / "session.txt") << "set /export/camera/mode \"orbit\"\n"
                                         "set /export/width 96\n"
@@ -48,9 +42,8 @@ TEST(EditorExport, ScriptedExportWritesTheFramesAskedForAndSavesTheCamera) {
                                         "export " << d << "/frames png\n"
                                         "save " << d << "/saved.cine.json\n"
                                         "quit\n";
-  const std::string cmd = "xvfb-run -a -s \"-screen 0 1280x800x24\" " CINE_EDITOR_BINARY " " + d +
-                          "/plant.cine.json --script " + d + "/session.txt > " + d + "/session.log 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "session.log");
+  ASSERT_EQ(cine::test::run_editor(d + "/plant.cine.json --script " + d + "/session.txt", dir / "session.log"), 0)
+      << slurp(dir / "session.log");
 
   ASSERT_TRUE(fs::exists(dir / "out.mp4")) << slurp(dir / "session.log");
   const std::string probe = run_output("ffprobe -v error -count_frames -select_streams v:0 -show_entries "

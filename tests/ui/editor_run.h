@@ -1,16 +1,21 @@
 #pragma once
 // Running the editor under Xvfb for the scripted-session tests, and reading its screenshots.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "cine/image.h"
 #include "test_support.h"
 
 namespace cine::test {
 
-inline bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
+inline bool have_tool(const std::string& tool) {
+  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
+}
+inline bool have_xvfb() { return have_tool("xvfb-run"); }
 
 inline int run_editor(const std::string& args, const std::filesystem::path& log) {
   const std::string cmd = "xvfb-run -a -s \"-screen 0 1280x800x24\" " CINE_EDITOR_BINARY " " + args + " > " +
@@ -19,8 +24,18 @@ inline int run_editor(const std::string& args, const std::filesystem::path& log)
 }
 
 inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
+  std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The PNG files in a folder (an exported sequence), sorted by name; none if it is missing.
+inline std::vector<std::filesystem::path> pngs_in(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> out;
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".png") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 // A scratch folder with the demo plant project and (a link to) its scene.
