@@ -452,6 +452,8 @@ ClusterBodies cluster_bodies(const SplatScene& scene, const std::vector<double>&
   b.count.assign(K, 0.0);
   b.offset_sum.assign(K, Eigen::Vector3d::Zero());
   b.offset_moment.assign(K, Eigen::Matrix3d::Zero());
+  b.mass_offset_sum.assign(K, Eigen::Vector3d::Zero());
+  b.mass_offset_moment.assign(K, Eigen::Matrix3d::Zero());
   b.radius.assign(K, 0.0);
   const double q = chi2_3_quantile(confidence);
   parallel_for(size_t(K), 64, [&](size_t kb, size_t ke) {
@@ -464,8 +466,8 @@ ClusterBodies cluster_bodies(const SplatScene& scene, const std::vector<double>&
         mp += masses[i] * scene.position(i).cast<double>();
       }
       const Eigen::Vector3d com = m_sum > 0 ? Eigen::Vector3d(mp / m_sum) : Eigen::Vector3d::Zero();
-      Eigen::Matrix3d I = Eigen::Matrix3d::Zero(), S = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d s = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d I = Eigen::Matrix3d::Zero(), S = Eigen::Matrix3d::Zero(), mS = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d s = Eigen::Vector3d::Zero(), ms = Eigen::Vector3d::Zero();
       double radius = 0;
       for (uint32_t j = clustering.member_start[k]; j < clustering.member_start[k + 1]; ++j) {
         const uint32_t i = clustering.members[j];
@@ -479,6 +481,8 @@ ClusterBodies cluster_bodies(const SplatScene& scene, const std::vector<double>&
         }
         s += r;
         S += rr;
+        ms += masses[i] * r;
+        mS += masses[i] * rr;
         radius = std::max(radius, r.norm() + std::sqrt(q) * sc.maxCoeff());
       }
       b.mass[k] = m_sum;
@@ -487,6 +491,8 @@ ClusterBodies cluster_bodies(const SplatScene& scene, const std::vector<double>&
       b.count[k] = double(clustering.size_of(int(k)));
       b.offset_sum[k] = s;
       b.offset_moment[k] = S;
+      b.mass_offset_sum[k] = ms;
+      b.mass_offset_moment[k] = mS;
       b.radius[k] = radius;
     }
   });

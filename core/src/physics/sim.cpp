@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "cine/parallel.h"
+#include "cine/physics/force_sums.h"
 #include "cine/physics/sim_stages.h"
 
 namespace cine {
@@ -72,35 +73,22 @@ ClusterEval evaluate_cluster(const PhysicsModel& m, const SimState& s, size_t k,
   e.R = s.rotation[k].toRotationMatrix();
   e.Iw = e.R * m.bodies.inertia[k] * e.R.transpose();
   e.omega = safe_inverse(e.Iw) * s.angular_momentum[k];
-  const double n = m.bodies.count[k];
-  const Vec3d Rs = e.R * m.bodies.offset_sum[k];
-  const Mat3& S = m.bodies.offset_moment[k];
+  const RestSums rs = rest_sums(m, k);
+  const double n = rs.n;
+  const Vec3d Rs = e.R * rs.s;
+  const Mat3& S = rs.S;
   e.J = e.R * (S.trace() * Mat3::Identity() - S) * e.R.transpose();
   // External: per-Gaussian forces summed (eq. 14) and their torque about the centre (eq. 19).
   e.f_ext.setZero();
   e.tau_ext.setZero();
   if (!m.fields.empty()) {
-    if (m.params.sampling == ForceSampling::sigma_points) {
-      const double w = m.sample_weight[k];
-      for (int j = 0; j < 6; ++j) {
-        const Vec3d r = e.R * m.sample_offset[6 * k + j];
-        const Vec3d f = w * m.fields.eval(x + r, t_field);
-        e.f_ext += f;
-        e.tau_ext += r.cross(f);
-      }
-    } else {
-      for (uint32_t j = m.clustering.member_start[k]; j < m.clustering.member_start[k + 1]; ++j) {
-        const uint32_t i = m.clustering.members[j];
-        const Vec3d r = e.R * Eigen::Map<const Eigen::Vector3f>(&m.rest_offset[3 * i]).cast<double>();
-        const Vec3d f = m.fields.eval(x + r, t_field);
-        e.f_ext += f;
-        e.tau_ext += r.cross(f);
-      }
-    }
+    const ForceTorque ft = external_sum(m, k, x, e.R, t_field);
+    e.f_ext = ft.force;
+    e.tau_ext = ft.torque;
   }
   // Pull to rest, eq. 9 summed over the members of the rigid cluster (closed form).
   const Vec3d dx = x - m.bodies.com[k];
-  e.f_rest_el = -c.k_rest * (n * dx + Rs - m.bodies.offset_sum[k]);
+  e.f_rest_el = -c.k_rest * (n * dx + Rs - rs.s);
   e.tau_rest_el = -c.k_rest * Rs.cross(dx) + c.k_rest * cross_sum(e.R * S);
   // Damping, eq. 10 summed: member velocity v + omega x r.
   e.f_rest_damp_lin = -c.zeta_rest * n * v;
@@ -133,8 +121,16 @@ const char* integrator_name(Integrator i) {
   return "?";
 }
 
-double PhysicsParams::k() const { return stiffness >= 0 ? stiffness : C_k * std::min(1.0 / (dt * dt), 1.0 / dt); }
-double PhysicsParams::zeta() const { return damping >= 0 ? damping : C_zeta * std::min(1.0 / (dt * dt), 1.0 / dt); }
+namespace {
+// min(1/dt^2, 1/dt) of eq. 24 at the coefficients' Delta t.
+double eq24_scale(const PhysicsParams& p) {
+  const double d = p.coefficient_dt > 0 ? p.coefficient_dt : p.dt;
+  return std::min(1.0 / (d * d), 1.0 / d);
+}
+}  // namespace
+
+double PhysicsParams::k() const { return stiffness >= 0 ? stiffness : C_k * eq24_scale(*this); }
+double PhysicsParams::zeta() const { return damping >= 0 ? damping : C_zeta * eq24_scale(*this); }
 
 bool AnchorRegion::contains(const Vec3d& p) const {
   if (shape == Shape::sphere) return (p - center).norm() <= radius;
@@ -146,9 +142,6 @@ Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInp
   if (auto st = check_graph_params(in.graph); !st) return st.error();
   PhysicsModel m;
   m.params = in.physics;
-  m.k = in.physics.k();
-  m.zeta = in.physics.zeta();
-  m.h = in.physics.h();
   const size_t n = scene.size();
   m.gaussian_count = n;
   const std::vector<double> masses = gaussian_masses(scene, in.physics.mass);
@@ -174,13 +167,6 @@ Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInp
     return fail("graph mode global: expected at most 4000 clusters (all pairs), found ", K,
                 "; use mode knn or a larger voxel_size");
   m.graph = cluster_graph(m.bodies, in.graph.k, in.graph.mode);
-  m.edge_k.resize(m.graph.edges.size());
-  m.edge_zeta.resize(m.graph.edges.size());
-  for (size_t e = 0; e < m.graph.edges.size(); ++e) {
-    const double share = 0.5 * (m.bodies.count[m.graph.edges[e].a] + m.bodies.count[m.graph.edges[e].b]);
-    m.edge_k[e] = in.physics.graph_elastic ? in.physics.graph_scale * m.k * share : 0.0;
-    m.edge_zeta[e] = in.physics.graph_damping ? in.physics.graph_scale * m.zeta * share : 0.0;
-  }
   m.pinned.assign(K, 0);
   for (size_t k = 0; k < K; ++k)
     if (m.clustering.size_of(int(k)) > 0 && m.anchored[m.clustering.members[m.clustering.member_start[k]]]) m.pinned[k] = 1;
@@ -223,13 +209,35 @@ Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInp
   double largest = 0;
   for (size_t k = 0; k < K; ++k) largest = std::max(largest, 2.0 * m.bodies.radius[k]);
   m.extent = std::max({1e-6, double(scene.bounds().size().norm()), largest});
+  set_coefficient_terms(m);
+  mark_nonlinear_clusters(m);
+  return m;
+}
+
+RestSums rest_sums(const PhysicsModel& m, size_t k) {
+  if (m.params.coefficients == CoefficientReading::per_mass)
+    return {m.bodies.mass[k], m.bodies.mass_offset_sum[k], m.bodies.mass_offset_moment[k]};
+  return {m.bodies.count[k], m.bodies.offset_sum[k], m.bodies.offset_moment[k]};
+}
+
+void set_coefficient_terms(PhysicsModel& m) {
+  const PhysicsParams& p = m.params;
+  m.k = p.k();
+  m.zeta = p.zeta();
+  m.h = p.h();
+  m.edge_k.resize(m.graph.edges.size());
+  m.edge_zeta.resize(m.graph.edges.size());
+  for (size_t e = 0; e < m.graph.edges.size(); ++e) {
+    const double share = 0.5 * (rest_sums(m, m.graph.edges[e].a).n + rest_sums(m, m.graph.edges[e].b).n);
+    m.edge_k[e] = p.graph_elastic ? p.graph_scale * m.k * share : 0.0;
+    m.edge_zeta[e] = p.graph_damping ? p.graph_scale * m.zeta * share : 0.0;
+  }
   const Coefficients c = coefficients(m);
   double es = 0;
-  for (size_t k = 0; k < K; ++k)
-    es += 0.5 * (c.k_rest * m.bodies.count[k] * m.extent * m.extent +
-                 m.bodies.mass[k] * (m.extent / m.params.dt) * (m.extent / m.params.dt));
+  for (size_t k = 0; k < m.cluster_count(); ++k)
+    es += 0.5 * (c.k_rest * rest_sums(m, k).n * m.extent * m.extent +
+                 m.bodies.mass[k] * (m.extent / p.dt) * (m.extent / p.dt));
   m.energy_scale = std::max(es, 1e-300);
-  return m;
 }
 
 SimState rest_state(const PhysicsModel& m) {
@@ -262,9 +270,8 @@ double cluster_energy(const PhysicsModel& m, const SimState& s, double k_rest, s
   if (k_rest > 0) {
     const Mat3 D = s.rotation[k].toRotationMatrix() - Mat3::Identity();
     const Vec3d dx = s.position[k] - m.bodies.com[k];
-    e += 0.5 * k_rest *
-         (m.bodies.count[k] * dx.squaredNorm() + 2.0 * dx.dot(D * m.bodies.offset_sum[k]) +
-          (D * m.bodies.offset_moment[k] * D.transpose()).trace());
+    const RestSums rs = rest_sums(m, k);
+    e += 0.5 * k_rest * (rs.n * dx.squaredNorm() + 2.0 * dx.dot(D * rs.s) + (D * rs.S * D.transpose()).trace());
   }
   return e;
 }
@@ -364,7 +371,7 @@ StabilityReport stability_report(const PhysicsModel& m) {
   double worst = -1;
   for (size_t k = 0; k < m.cluster_count(); ++k) {
     if (m.pinned[k]) continue;
-    const double n = m.bodies.count[k], M = m.bodies.mass[k];
+    const double n = rest_sums(m, k).n, M = m.bodies.mass[k];
     double ke = 0, ze = 0;
     for (uint32_t j = m.graph.incident_start[k]; j < m.graph.incident_start[k + 1]; ++j)
       ke += m.edge_k[m.graph.incident[j]], ze += m.edge_zeta[m.graph.incident[j]];
@@ -424,7 +431,7 @@ void solve_translation_implicit(const PhysicsModel& m, const SimState& s, const 
   for (int j = 0; j < N; ++j) {
     const size_t k = moving[j];
     const ClusterEval& e = ev[j];
-    const double n = m.bodies.count[k], M = m.bodies.mass[k];
+    const double n = rest_sums(m, k).n, M = m.bodies.mass[k];
     Mat3 d = (M + h * c.zeta_rest * n + h * h * c.k_rest * n) * Mat3::Identity();
     for (uint32_t q = m.graph.incident_start[k]; q < m.graph.incident_start[k + 1]; ++q) {
       const uint32_t ei = m.graph.incident[q];
@@ -503,7 +510,7 @@ void solve_rotation_implicit(const PhysicsModel& m, const SimState& s, const std
       Vec3d rhs3 = s.angular_momentum[k] + h * e.tau_ext;
       if (restore) {
         A3 += (h * c.zeta_rest + h * h * c.k_rest) * e.J;
-        rhs3 += h * (e.tau_rest_el - c.zeta_rest * (e.R * m.bodies.offset_sum[k]).cross(out.velocity[k]));
+        rhs3 += h * (e.tau_rest_el - c.zeta_rest * (e.R * rest_sums(m, k).s).cross(out.velocity[k]));
       }
       const Vec3d w = safe_inverse(A3) * rhs3;
       out.angular_momentum[k] = e.Iw * w;
@@ -584,7 +591,7 @@ void wake_neighbours(const PhysicsModel& m, const std::vector<uint32_t>& moving,
       pull[o] += -m.edge_k[ei] * (len - edge.rest_length) * dir - m.edge_zeta[ei] * (-out.velocity[k]).dot(dir) * dir;
     }
   for (uint32_t o : touched) {
-    double stiff = c.k_rest * m.bodies.count[o];
+    double stiff = c.k_rest * rest_sums(m, o).n;
     for (uint32_t q = m.graph.incident_start[o]; q < m.graph.incident_start[o + 1]; ++q) stiff += m.edge_k[m.graph.incident[q]];
     const double disp = stiff > 0 ? pull[o].norm() / stiff : (pull[o].norm() > 0 ? 1e300 : 0.0);
     if (disp > m.params.wake_threshold * m.extent) out.active[o] = 1;

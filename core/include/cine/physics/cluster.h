@@ -50,6 +50,8 @@ struct ClusterBodies {
   std::vector<double> count;                // (K) number of Gaussians n_k
   std::vector<Eigen::Vector3d> offset_sum;  // (K) sum_i r_i (unweighted; r_i = p_i - com)
   std::vector<Eigen::Matrix3d> offset_moment;  // (K) sum_i r_i r_i^T (unweighted)
+  std::vector<Eigen::Vector3d> mass_offset_sum;     // (K) sum_i m_i r_i (0 up to rounding: com is mass-weighted)
+  std::vector<Eigen::Matrix3d> mass_offset_moment;  // (K) sum_i m_i r_i r_i^T
   std::vector<double> radius;               // (K) max_i |r_i| + the Gaussian's confidence radius
   size_t size() const { return mass.size(); }
 };

@@ -26,6 +26,10 @@ namespace cine {
 
 enum class Integrator { explicit_euler, semi_implicit_euler, implicit_euler };
 enum class ForceSampling { sigma_points, per_gaussian };
+// How eq. 24's k and zeta (and `stiffness`, `damping`) act on a Gaussian of mass m:
+// absolute: F = -k dx - zeta v, the same for every Gaussian; per_mass: F = -m (k dx + zeta v)
+// (appendix C's Delta v = k Delta t + zeta Delta t, which drops m). docs/physics.md measures both.
+enum class CoefficientReading { per_mass, absolute };
 const char* integrator_name(Integrator i);
 
 struct PhysicsParams {
@@ -33,8 +37,11 @@ struct PhysicsParams {
   int steps_per_frame = 1;      // sub-steps; the step is h = dt / steps_per_frame (k, zeta stay by dt)
   double C_k = 0.01;            // eq. 24: k = C_k min(1/dt^2, 1/dt)
   double C_zeta = 0.01;         // eq. 24: zeta = C_zeta min(1/dt^2, 1/dt)
+  double coefficient_dt = -1.0; // the Delta t eq. 24 uses; < 0: dt (set it to change dt, the loop's
+                                // simulated duration, without changing k and zeta: the material)
   double stiffness = -1.0;      // k per Gaussian; < 0: from eq. 24
   double damping = -1.0;        // zeta per Gaussian; < 0: from eq. 24
+  CoefficientReading coefficients = CoefficientReading::absolute;  // k, zeta per Gaussian or per unit mass
   MassParams mass;              // rho, lambda of eq. 12
   bool rest_elastic = true;     // eq. 9, pull of every Gaussian to its rest position
   bool rest_damping = true;     // eq. 10
@@ -93,6 +100,7 @@ struct PhysicsModel {
   std::vector<uint8_t> influenced;    // (K) some field reaches the cluster at rest
   std::vector<Vec3d> sample_offset;   // (K x 6) sigma points of the member offsets, rest frame
   std::vector<double> sample_weight;  // (K) weight of each of the 6 points (n_k / 6)
+  std::vector<uint8_t> exact_sum;     // (K) the field is not linear across it: summed per Gaussian (force_sums.h)
   std::vector<float> rest_offset;     // (n x 3) p_i - com of its cluster, rest frame
   FieldSet fields;
   double extent = 1.0;                // scene size used for bounds, scene units
@@ -101,6 +109,21 @@ struct PhysicsModel {
 };
 
 Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInputs& inputs);
+
+// The sums over cluster k's Gaussians that the pull to rest (eqs. 9, 10) needs, each Gaussian
+// weighted by what multiplies k and zeta on it: 1 (absolute) or its mass (per_mass). n = sum w,
+// s = sum w r_i0, S = sum w r_i0 r_i0^T.
+struct RestSums {
+  double n = 0;
+  Vec3d s = Vec3d::Zero();
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+};
+RestSums rest_sums(const PhysicsModel& model, size_t k);
+
+// Sets what follows from the coefficients alone (k, zeta, h, the graph springs' stiffness and
+// damping, the runaway bound's energy scale) from model.params; build_physics_model and the
+// editor's live update (project/model_update.cpp) share it.
+void set_coefficient_terms(PhysicsModel& model);
 
 struct SimState {
   double time = 0.0;                           // simulated seconds since rest
