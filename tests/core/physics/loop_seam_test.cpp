@@ -34,6 +34,9 @@ cine::PhysicsModel small_model(const cine::SplatScene& scene, std::vector<cine::
   cine::ModelInputs in;
   in.clustering.voxel_size = 0.2;
   in.physics.mass.density = density;
+  // The winds below are tuned for k and zeta per Gaussian (a deflection of F / k); what the loop
+  // modes do does not depend on the reading.
+  in.physics.coefficients = cine::CoefficientReading::absolute;
   in.fields = std::move(fields);
   auto m = cine::build_physics_model(scene, in);
   EXPECT_TRUE(m) << m.message();

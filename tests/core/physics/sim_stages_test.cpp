@@ -23,6 +23,7 @@ cine::PhysicsModel pair_model(cine::Integrator integ, bool restore = true) {
   in.physics.integrator = integ;
   in.physics.stiffness = 4.0;
   in.physics.damping = 0.4;
+  in.physics.coefficients = cine::CoefficientReading::absolute;  // k per Gaussian: the values below by hand
   in.physics.restore_orientation = restore;
   in.physics.mass.density = 1.0 / cine::confidence_ellipsoid_volume(0.05, 0.05, 0.05, 0.95);
   auto m = cine::build_physics_model(s, in);

@@ -54,6 +54,7 @@ TEST(ValueChecks, PullToRestTorqueOpposesARotationWithItsHandComputedSize) {
   auto in = one_cluster_inputs();
   in.physics.stiffness = 2.0;
   in.physics.damping = 0.0;
+  in.physics.coefficients = cine::CoefficientReading::absolute;  // k per Gaussian (per_mass: exact_sums_test.cpp)
   auto m = cine::build_physics_model(pair_scene(-4.f, -4.f), in);
   ASSERT_TRUE(m) << m.message();
   ASSERT_EQ(m->cluster_count(), 1u);
