@@ -4,13 +4,14 @@
 // Per configuration:
 //   - step response: the project's wind without gusts switched on at t = 0, `--seconds` of it
 //     (implicit Euler); the signal is the mean displacement of all Gaussians along the wind:
-//     its final value (mean of the last 10%), peak, dominant frequency (zero crossings around the
-//     final value; "-" when it never crosses: overdamped), settling time (last time it is off
+//     its final value (mean of the last 10%), peak, dominant frequency (crossings of a 1% band around
+//     the final value; "-" when it never crosses: overdamped), settling time (last time it is off
 //     the final value by more than 5%; "> run" when that is in the last 10%);
 //   - loop change: the project's gusty loop as an eq. 16 blend (from rest, 48 frames), RMS over
 //     frames and Gaussians of its difference from the x1 loop, over the x1 loop's RMS displacement.
-// Under per_mass the pull to rest on a Gaussian is m k, not k: the wind is scaled by the plant's
-// mean moving Gaussian mass so that both readings start from a comparable deflection (printed).
+// Three settings: each reading at the paper's C_k = C_zeta = 0.01, and per_mass at the plant
+// project's own C_k, C_zeta. The wind is scaled in each so that the static deflection F / (pull to
+// rest on a mean Gaussian: k absolute, m k per_mass) is the project's (the scale is printed).
 // Usage: bench_plant_response [--json out.json] [--seconds S]
 #include <cmath>
 #include <cstdio>
@@ -67,12 +68,19 @@ Response measure(const cine::PhysicsModel& model, const cine::Project& project, 
   for (const auto& s : run.states) x.push_back(mean_displacement(steady, s, dir));
   const size_t tail = std::max<size_t>(1, x.size() / 10);
   for (size_t i = x.size() - tail; i < x.size(); ++i) r.final_value += x[i] / double(tail);
-  int crossings = 0;
+  int crossings = 0, side = 0;
   double first = -1, last = -1;
   for (size_t i = 0; i < x.size(); ++i) {
     r.peak = std::max(r.peak, std::abs(x[i]));
     if (std::abs(x[i] - r.final_value) > 0.05 * std::abs(r.final_value)) r.settling = double(i) * model.params.dt;
-    if (i > 0 && (x[i] - r.final_value) * (x[i - 1] - r.final_value) < 0) {
+    // A crossing: the signal passes from more than 1% of the final value on one side of it to
+    // more than 1% on the other (so numerical wiggles about the final value do not count).
+    const double dev = x[i] - r.final_value, band = 0.01 * std::abs(r.final_value);
+    const int side_now = dev > band ? 1 : (dev < -band ? -1 : 0);
+    if (side_now != 0 && side_now != side) {
+      const bool crossed = side != 0;
+      side = side_now;
+      if (!crossed) continue;
       ++crossings;
       const double t = double(i) * model.params.dt;
       if (first < 0) first = t;
@@ -104,7 +112,7 @@ double loop_change(const cine::PhysicsModel& model, const Response& a, const Res
 
 int main(int argc, char** argv) {
   std::string json_path;
-  double seconds = 40.0;
+  double seconds = 120.0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
     else if (!std::strcmp(argv[i], "--seconds") && i + 1 < argc) seconds = std::atof(argv[++i]);
@@ -116,24 +124,38 @@ int main(int argc, char** argv) {
   if (!scene) return std::printf("%s\n", scene.message().c_str()), 1;
   nlohmann::json out;
   const double factors[] = {0.1, 0.3, 1.0, 3.0, 10.0};
-  for (auto reading : {cine::CoefficientReading::absolute, cine::CoefficientReading::per_mass}) {
-    const char* name = reading == cine::CoefficientReading::absolute ? "absolute" : "per_mass";
-    cine::Project p = *project;
-    p.model.physics.coefficients = reading;
-    p.model.physics.integrator = cine::Integrator::implicit_euler;
-    // The wind scale that gives both readings the same static deflection at x1: per_mass pulls a
-    // Gaussian back with m k instead of k, so its wind is the absolute one times the mean mass.
-    auto probe = cine::build_physics_model(*scene, p.model);
+  // Mean mass of the moving Gaussians (it does not depend on the reading).
+  double mean_mass = 0;
+  {
+    auto probe = cine::build_physics_model(*scene, project->model);
     if (!probe) return std::printf("%s\n", probe.message().c_str()), 1;
     double mass = 0, count = 0;
     for (size_t k = 0; k < probe->cluster_count(); ++k)
       if (!probe->pinned[k]) mass += probe->bodies.mass[k], count += probe->bodies.count[k];
-    const double mean_mass = mass / count;
-    const double wind_scale = reading == project->model.physics.coefficients ? 1.0
-                              : reading == cine::CoefficientReading::per_mass ? mean_mass : 1.0 / mean_mass;
+    mean_mass = mass / count;
+  }
+  // Stiffness of the pull to rest on a mean Gaussian: k (absolute) or m k (per_mass).
+  auto gaussian_stiffness = [&](const cine::PhysicsParams& q) {
+    return q.k() * (q.coefficients == cine::CoefficientReading::per_mass ? mean_mass : 1.0);
+  };
+  std::printf("mean moving Gaussian mass %.4g (rho %g)\n", mean_mass, project->model.physics.mass.density);
+  struct Setting {
+    const char* name;
+    cine::CoefficientReading reading;
+    bool papers;  // C_k = C_zeta = 0.01 (appendix C); else the project's
+  };
+  for (const Setting& set : {Setting{"absolute, paper's C", cine::CoefficientReading::absolute, true},
+                             Setting{"per_mass, paper's C", cine::CoefficientReading::per_mass, true},
+                             Setting{"per_mass, plant's C", cine::CoefficientReading::per_mass, false}}) {
+    const char* name = set.name;
+    cine::Project p = *project;
+    p.model.physics.coefficients = set.reading;
+    p.model.physics.integrator = cine::Integrator::implicit_euler;
+    if (set.papers) p.model.physics.C_k = p.model.physics.C_zeta = 0.01;
+    // The wind scaled to give the project's static deflection (F / Gaussian stiffness) at x1.
+    const double wind_scale = gaussian_stiffness(p.model.physics) / gaussian_stiffness(project->model.physics);
     for (auto& f : p.model.fields) f.strength *= wind_scale;
-    if (reading == cine::CoefficientReading::absolute) std::printf("mean moving Gaussian mass %.4g\n", mean_mass);
-    // Explicit Euler at the paper's defaults (the project's values are the paper's).
+    // Explicit Euler at these coefficients.
     {
       cine::ModelInputs in = p.model;
       in.physics.integrator = cine::Integrator::explicit_euler;
@@ -141,7 +163,7 @@ int main(int argc, char** argv) {
       if (!m) return std::printf("%s\n", m.message().c_str()), 1;
       const cine::StabilityReport rep = cine::stability_report(*m);
       const cine::RunResult run = cine::run_frames(*m, cine::rest_state(*m), project->loop.frames);
-      std::printf("%-8s: explicit Euler at dt %.2g, C_k %.3g, C_zeta %.3g, rho %.4g: spectral radius %.4g (%s), 48 frames %s%s; wind x %.3g\n",
+      std::printf("%s: explicit Euler at dt %.2g, C_k %.3g, C_zeta %.3g, rho %.4g: spectral radius %.4g (%s), 48 frames %s%s; wind x %.3g\n",
                   name, in.physics.dt, in.physics.C_k, in.physics.C_zeta, in.physics.mass.density, rep.explicit_radius,
                   rep.explicit_stable ? "stable" : "unstable", run.ok ? "ran" : "diverged at step ",
                   run.ok ? "" : std::to_string(run.states.size()).c_str(), wind_scale);
@@ -165,14 +187,14 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i < rs.size(); ++i) {
         Response& r = rs[i];
         if (!r.ok) {
-          std::printf("%-8s %-7s x%-4g: %s\n", name, param, factors[i], r.message.c_str());
+          std::printf("%s %-7s x%-4g: %s\n", name, param, factors[i], r.message.c_str());
           continue;
         }
         r.loop_change = loop_change(*base_model, r, base);
         char freq[32], settle[32];
         std::snprintf(freq, sizeof freq, r.frequency > 0 ? "%.3g Hz" : "-", r.frequency);
         std::snprintf(settle, sizeof settle, r.settled ? "%.3g s" : "> %.0f s", r.settled ? r.settling : seconds * 0.9);
-        std::printf("%-8s %-7s x%-4g: final %.4g (%.3gx x1), peak %.4g, frequency %s, settling %s; loop RMS %.4g, change vs x1 %.1f%%\n",
+        std::printf("%s %-7s x%-4g: final %.4g (%.3gx x1), peak %.4g, frequency %s, settling %s; loop RMS %.4g, change vs x1 %.1f%%\n",
                     name, param, factors[i], r.final_value, r.final_value / base.final_value, r.peak, freq, settle,
                     r.loop_rms, 100 * r.loop_change);
         out[name][param].push_back({{"factor", factors[i]}, {"final", r.final_value}, {"peak", r.peak},

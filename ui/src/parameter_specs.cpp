@@ -12,7 +12,7 @@ namespace {
 using K = ParameterSpec::Kind;
 // Reader ranges (core/src/project/project.cpp) in comments where the slider shows less.
 constexpr ParameterSpec kSpecs[] = {
-    {"/physics/dt", "dt (s)", K::real, 0.01, 1.0, true, nullptr, "simulated time per frame; reader: (0, 10]", "Physics"},
+    {"/physics/dt", "dt (s)", K::real, 0.01, 1.0, true, nullptr, "simulated s per frame: the loop lasts frames x dt, and k, zeta = C / dt (eq. 24): larger = longer, softer; keep the material with coefficient_dt; reader: (0, 10]", "Physics"},
     {"/physics/steps_per_frame", "sub-steps", K::integer, 1, 32, false, nullptr, "steps per frame; reader: 1..10000", "Physics"},
     {"/physics/C_k", "C_k", K::real, 1e-4, 1.0, true, nullptr, "stiffness k = C_k min(1/dt^2, 1/dt) (eq. 24)", "Physics"},
     {"/physics/C_zeta", "C_zeta", K::real, 1e-4, 1.0, true, nullptr, "damping zeta = C_zeta min(1/dt^2, 1/dt)", "Physics"},

@@ -1,0 +1,184 @@
+// External force sums (cine/physics/force_sums.h, issue 11 §3): sigma points alone, sigma points
+// with the per-Gaussian fallback on clusters where the field is not linear (the default), and
+// per-Gaussian sums everywhere. Per scene and field: the clusters the fallback marks, the worst
+// force and torque error over every moving cluster a field reaches at the check times and at
+// other times (force_sum_error: |dF| / sum |f_i|, |dtau| / sum |r_i| |f_i|), and the cost of one
+// force pass over those clusters (median of --runs), of marking (once per model) and of 48
+// simulated frames from rest with and without the fallback.
+// Scenes: the demo plant (its project's gusty wind; a spiral about the stem) and the shared-data
+// donut (45,624 Gaussians of a real capture, skipped when absent) under a spiral about its axis,
+// a wind whose region's falloff edge crosses it, and noise with cells of about a cluster.
+// Usage: bench_force_sums [--json out.json] [--runs N]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cine/io/splat_io.h"
+#include "cine/physics/force_sums.h"
+#include "cine/physics/sim.h"
+#include "cine/project/project.h"
+#include "test_support.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Case {
+  std::string name;
+  const cine::SplatScene* scene;
+  cine::ModelInputs inputs;
+};
+
+enum class Sum { sigma, adaptive, per_gaussian };
+
+double force_pass_seconds(const cine::PhysicsModel& m, const std::vector<size_t>& clusters, Sum how, int runs) {
+  std::vector<double> t;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  volatile double sink = 0;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = Clock::now();
+    double acc = 0;
+    for (size_t k : clusters) {
+      const auto s = how == Sum::sigma ? cine::sigma_point_sum(m, k, m.bodies.com[k], I, 0.3)
+                     : how == Sum::adaptive ? cine::external_sum(m, k, m.bodies.com[k], I, 0.3)
+                                            : cine::per_gaussian_sum(m, k, m.bodies.com[k], I, 0.3);
+      acc += s.force.x() + s.torque.y();
+    }
+    sink = sink + acc;
+    t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  return cine::test::median(t);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string json_path;
+  int runs = 9;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
+    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+  }
+  const auto project_path = cine::test::source_path("assets/plant.cine.json");
+  auto project = cine::read_project(project_path);
+  if (!project) return std::printf("%s\n", project.message().c_str()), 1;
+  auto plant = cine::read_splat_file(cine::project_relative(project_path, project->scene));
+  if (!plant) return std::printf("%s\n", plant.message().c_str()), 1;
+  std::vector<Case> cases;
+  cases.push_back({"plant, project wind", &*plant, project->model});
+  {
+    cine::ModelInputs in = project->model;
+    cine::FieldSpec spiral;
+    spiral.type = cine::FieldType::spiral;
+    spiral.center = cine::Vec3d(0, 0, 0.3);
+    spiral.axis = cine::Vec3d(0, 0, 1);
+    spiral.tangential = 1.0;
+    spiral.strength = 4e-5;
+    in.fields = {spiral};
+    cases.push_back({"plant, spiral about the stem", &*plant, in});
+  }
+  cine::SplatScene donut;
+  const auto donut_path = cine::test::shared_data("ply/donut-sh0.ply");
+  if (std::filesystem::exists(donut_path)) {
+    auto d = cine::read_splat_file(donut_path);
+    if (!d) return std::printf("%s\n", d.message().c_str()), 1;
+    donut = std::move(*d);
+    const cine::Vec3d c = donut.bounds().center().cast<double>();
+    const double size = donut.bounds().size().norm();
+    cine::ModelInputs in;
+    in.physics.active_set = false;
+    cine::FieldSpec spiral;
+    spiral.type = cine::FieldType::spiral;
+    spiral.center = c;
+    spiral.axis = cine::Vec3d(0, 0, 1);
+    spiral.tangential = 1.0;
+    spiral.radial = 0.3;
+    spiral.strength = 1e-5;
+    cine::FieldSpec edge;
+    edge.type = cine::FieldType::wind;
+    edge.direction = cine::Vec3d(0, 1, 0);
+    edge.strength = 1e-5;
+    edge.region.global = false;
+    edge.region.center = c + cine::Vec3d(0.25 * size, 0, 0);
+    edge.region.radius = 0.15 * size;
+    edge.region.falloff = 0.1 * size;
+    cine::FieldSpec noise;
+    noise.type = cine::FieldType::noise;
+    noise.strength = 1e-5;
+    noise.frequency = 1.0;
+    noise.noise_scale = size / 20;  // about one cluster (voxel = diagonal / 20)
+    for (auto [name, f] : {std::pair{"donut, spiral about its axis", spiral}, std::pair{"donut, wind region edge", edge},
+                           std::pair{"donut, noise (cells ~ a cluster)", noise}}) {
+      in.fields = {f};
+      cases.push_back({name, &donut, in});
+    }
+  } else {
+    std::printf("donut: %s absent, skipped\n", donut_path.c_str());
+  }
+  nlohmann::json out;
+  const std::vector<double> other_times = {0.3, 2.2, 3.7, 5.1, 7.3, 9.9};
+  for (const Case& c : cases) {
+    auto m = cine::build_physics_model(*c.scene, c.inputs);
+    if (!m) return std::printf("%s: %s\n", c.name.c_str(), m.message().c_str()), 1;
+    std::vector<size_t> clusters;
+    for (size_t k = 0; k < m->cluster_count(); ++k)
+      if (!m->pinned[k] && m->influenced[k]) clusters.push_back(k);
+    const auto t0 = Clock::now();
+    cine::mark_nonlinear_clusters(*m);
+    const double mark_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    size_t marked = 0, gaussians = 0, marked_gaussians = 0;
+    for (size_t k : clusters) {
+      marked += m->exact_sum[k];
+      gaussians += m->clustering.size_of(int(k));
+      if (m->exact_sum[k]) marked_gaussians += m->clustering.size_of(int(k));
+    }
+    // Worst errors: sigma points alone and with the fallback, at the check times and at others.
+    double sigma_worst = 0, adaptive_check = 0, adaptive_other = 0;
+    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+    for (size_t k : clusters) {
+      auto worst = [](const cine::ForceSumError& e) { return std::max(e.force, e.torque); };
+      for (double t : cine::nonlinearity_check_times()) {
+        sigma_worst = std::max(sigma_worst, worst(cine::force_sum_error(*m, k, t, cine::sigma_point_sum(*m, k, m->bodies.com[k], I, t))));
+        adaptive_check = std::max(adaptive_check, worst(cine::force_sum_error(*m, k, t, cine::external_sum(*m, k, m->bodies.com[k], I, t))));
+      }
+      for (double t : other_times)
+        adaptive_other = std::max(adaptive_other, worst(cine::force_sum_error(*m, k, t, cine::external_sum(*m, k, m->bodies.com[k], I, t))));
+    }
+    const double ts = force_pass_seconds(*m, clusters, Sum::sigma, runs);
+    const double ta = force_pass_seconds(*m, clusters, Sum::adaptive, runs);
+    const double tp = force_pass_seconds(*m, clusters, Sum::per_gaussian, runs);
+    // What a simulation pays: 48 frames from rest (implicit Euler), sigma points alone vs fallback.
+    auto loop_seconds = [&](const cine::PhysicsModel& model) {
+      std::vector<double> v;
+      for (int r = 0; r < std::max(1, runs / 3); ++r) {
+        const auto l0 = Clock::now();
+        const auto run = cine::run_frames(model, cine::rest_state(model), 48);
+        v.push_back(std::chrono::duration<double>(Clock::now() - l0).count());
+        if (!run.ok) std::printf("%s: %s\n", c.name.c_str(), run.message.c_str());
+      }
+      return cine::test::median(v);
+    };
+    cine::PhysicsModel sigma_only = *m;
+    sigma_only.exact_sum.assign(m->cluster_count(), 0);
+    const double ls = loop_seconds(sigma_only), la = loop_seconds(*m);
+    std::printf("%-34s %5zu clusters (%zu Gaussians): %zu marked (%.1f%% of the Gaussians); worst error sigma points %.2f%%, "
+                "with fallback %.3f%% (check times) / %.3f%% (other times) [target <= 1%%: %s]; force pass sigma %.3g ms, "
+                "fallback %.3g ms (%.2fx) [target <= 1.5x: %s], per-Gaussian %.3g ms (%.1fx); marking %.3g ms; 48 frames %.3g s vs %.3g s sigma only (%.2fx)\n",
+                c.name.c_str(), clusters.size(), gaussians, marked, 100.0 * double(marked_gaussians) / double(std::max<size_t>(1, gaussians)),
+                100 * sigma_worst, 100 * adaptive_check, 100 * adaptive_other,
+                std::max(adaptive_check, adaptive_other) <= 0.01 ? "met" : "MISSED", 1e3 * ts, 1e3 * ta, ta / ts,
+                ta <= 1.5 * ts ? "met" : "MISSED", 1e3 * tp, tp / ts, 1e3 * mark_s, la, ls, la / ls);
+    out[c.name] = {{"clusters", clusters.size()}, {"marked", marked}, {"sigma_worst", sigma_worst},
+                   {"fallback_worst_check_times", adaptive_check}, {"fallback_worst_other_times", adaptive_other},
+                   {"sigma_s", ts}, {"fallback_s", ta}, {"per_gaussian_s", tp}, {"mark_s", mark_s},
+                   {"frames48_fallback_s", la}, {"frames48_sigma_s", ls}};
+  }
+  if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
+  return 0;
+}
