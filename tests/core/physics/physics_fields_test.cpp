@@ -115,7 +115,8 @@ TEST(PhysicsFields, PaintedMlpFitsTheArrowsDeterministically) {
   p.mlp_iterations = 500;
   p.arrows = arrows();
   const auto f = compile_one(p);
-  EXPECT_LT(f.fit_error, 0.01) << "max |force| is 0.11";
+  // Within the bake's tolerance, 5% of the largest arrow force (0.11): measured 0.0036.
+  EXPECT_LT(f.fit_error, 0.05 * 0.11);
   const auto g = compile_one(p);
   EXPECT_EQ(f.eval(Vec3d(0.3, 0.4, 0.5), 0), g.eval(Vec3d(0.3, 0.4, 0.5), 0));
   // The baked grid follows the net closely inside the arrows' box.
@@ -123,7 +124,7 @@ TEST(PhysicsFields, PaintedMlpFitsTheArrowsDeterministically) {
   for (double x = 0; x <= 1; x += 0.1)
     for (double y = 0; y <= 1; y += 0.1)
       worst = std::max(worst, (f.eval(Vec3d(x, y, 0.5), 0) - f.eval_unbaked(Vec3d(x, y, 0.5), 0)).norm());
-  EXPECT_LT(worst, 0.02);
+  EXPECT_LT(worst, 0.05 * 0.11);  // the bake's tolerance (measured 0.0043; a 20^3 bake misses by 9%)
   EXPECT_EQ(cine::Mlp::hidden1, 128);
   EXPECT_EQ(cine::Mlp::hidden2, 64);
 }

@@ -103,11 +103,18 @@ TEST(PhysicsSim, TorqueFreeRotationConservesAngularMomentumAndEnergy) {
     s.angular_momentum[0] = cine::world_inertia(m, s.rotation[0], 0) * w0;
     const Vec3d L0 = s.angular_momentum[0];
     const double E0 = cine::total_energy(m, s);
-    double max_dE = 0;
+    double max_dE = 0, max_dw = 0;
     for (int i = 0; i < 2000; ++i) {
       s = *cine::step(m, s);
       max_dE = std::max(max_dE, std::abs(cine::total_energy(m, s) - E0) / E0);
+      max_dw = std::max(max_dw, (cine::angular_velocity(m, s, 0) - w0).norm() / w0.norm());
+      // omega = (R I R^T)^-1 L with R the current orientation: the inertia turns with the body.
+      const Eigen::Matrix3d R = s.rotation[0].toRotationMatrix();
+      EXPECT_LT((cine::angular_velocity(m, s, 0) - (R * m.bodies.inertia[0] * R.transpose()).inverse() * s.angular_momentum[0]).norm(),
+                1e-9 * w0.norm());
     }
+    // An asymmetric body's angular velocity wanders while L stays (a constant inertia would keep it).
+    EXPECT_GT(max_dw, 0.1) << cine::integrator_name(integ);
     std::printf("%s: |dL|/|L| = %.2e, max |dE|/E = %.2e over 2000 steps of 1 ms\n", cine::integrator_name(integ),
                 (s.angular_momentum[0] - L0).norm() / L0.norm(), max_dE);
     // Angular momentum is the integrated quantity: exact up to rounding.
@@ -158,11 +165,38 @@ TEST(PhysicsSim, GraphForcesSumToZeroAndAreTorqueNeutral) {
     sum += f.internal_graph[k];
     torque += s.position[k].cross(f.internal_graph[k]);
     scale += f.internal_graph[k].norm();
-    EXPECT_EQ(f.torque_internal[k], Vec3d::Zero());  // applied at the centres: no torque on any cluster
   }
   ASSERT_GT(scale, 0);
   EXPECT_LT(sum.norm(), 1e-12 * scale);
   EXPECT_LT(torque.norm(), 1e-12 * scale * 2.0);
+  // Each cluster's graph force is the sum of its springs and dampers, by hand.
+  for (size_t k = 0; k < m.cluster_count(); ++k) {
+    Vec3d want = Vec3d::Zero();
+    for (size_t e = 0; e < m.graph.edges.size(); ++e) {
+      const auto& edge = m.graph.edges[e];
+      if (edge.a != k && edge.b != k) continue;
+      const size_t o = edge.a == k ? edge.b : edge.a;
+      const Vec3d d = s.position[k] - s.position[o];
+      const Vec3d dir = d.normalized();
+      want += -m.edge_k[e] * (d.norm() - edge.rest_length) * dir - m.edge_zeta[e] * (s.velocity[k] - s.velocity[o]).dot(dir) * dir;
+    }
+    EXPECT_LT((f.internal_graph[k] - want).norm(), 1e-12 * (1 + want.norm())) << k;
+  }
+  // With the restoring torque on, the graph adds no torque to any cluster: the internal torque is
+  // the pull to rest's alone, the same with the springs switched off.
+  const auto with_rest = blob_model(cine::Integrator::implicit_euler, true, true);
+  auto no_graph_inputs = with_rest;
+  no_graph_inputs.edge_k.assign(no_graph_inputs.edge_k.size(), 0.0);
+  no_graph_inputs.edge_zeta.assign(no_graph_inputs.edge_zeta.size(), 0.0);
+  const auto s2 = perturbed(with_rest, 3, 0.05);
+  const auto fa = cine::cluster_forces(with_rest, s2), fb = cine::cluster_forces(no_graph_inputs, s2);
+  double torque_scale = 0;
+  for (size_t k = 0; k < with_rest.cluster_count(); ++k) {
+    EXPECT_EQ(fa.torque_internal[k], fb.torque_internal[k]) << k;
+    EXPECT_NE(fa.internal_graph[k], fb.internal_graph[k]) << k;  // while the springs do act
+    torque_scale += fa.torque_internal[k].norm();
+  }
+  EXPECT_GT(torque_scale, 0.0);  // and there is a restoring torque to compare
 }
 
 TEST(PhysicsSim, WithDampingAndNoExternalForceEnergyNeverRises) {
@@ -215,6 +249,15 @@ TEST(PhysicsSim, LoopClosesExactlyAndFrameZeroIsTheRestScene) {
     double moved = 0;
     for (size_t i = 0; i < 3 * n; ++i) moved = std::max(moved, double(std::abs(pm[i] - p0[i])));
     EXPECT_GT(moved, 1e-3) << cine::loop_mode_name(mode) << ": the middle of the loop should move";
+    if (mode == cine::LoopMode::pingpong) {
+      // Interior frames: the forward run up to T/2, then the same frames played back.
+      const auto fwd = cine::run_frames(*m, cine::rest_state(*m), 6);
+      ASSERT_TRUE(fwd.ok);
+      for (int f = 1; f < 12; ++f) {
+        const auto want = cine::poses_of_state(*m, fwd.states[size_t(std::min(f, 12 - f))]);
+        EXPECT_EQ(std::memcmp(loop->poses[f].data(), want.data(), want.size() * sizeof(cine::ClusterPose)), 0) << f;
+      }
+    }
   }
 }
 
@@ -245,7 +288,7 @@ TEST(PhysicsSim, ImplicitStaysStableWhereExplicitBlowsUpAndTheBlowUpIsReported) 
   const auto scene = blob_scene(1500, 13, {0, 0, 0}, {1, 1, 0.4f});
   cine::ModelInputs in;
   in.clustering.voxel_size = 0.25;
-  in.physics.C_k = 5.0;  // k = 50 per Gaussian: omega^2 h >> gamma for these masses
+  in.physics.C_k = 5.0;  // k = 50: omega^2 h^2 = 0.5 for the pull to rest, several times that with the springs
   in.fields = {wind(0.05)};
   in.physics.integrator = cine::Integrator::explicit_euler;
   auto exp_model = cine::build_physics_model(scene, in);
@@ -265,10 +308,19 @@ TEST(PhysicsSim, ImplicitStaysStableWhereExplicitBlowsUpAndTheBlowUpIsReported) 
   ASSERT_TRUE(imp_model);
   auto ok = cine::run_frames(*imp_model, cine::rest_state(*imp_model), 200);
   ASSERT_TRUE(ok.ok) << ok.message;
-  double max_disp = 0;
-  for (size_t k = 0; k < imp_model->cluster_count(); ++k)
-    max_disp = std::max(max_disp, (ok.last_good.position[k] - imp_model->bodies.com[k]).norm());
-  EXPECT_LT(max_disp, 0.1);  // static deflection F / k is tiny; nothing flies off
+  // Every cluster stays within twice the static deflection of its own pull to rest under the
+  // strongest gust, F n / (k n_rest), and the largest moves at least a fifth of it.
+  double max_ratio = 0;
+  for (size_t k = 0; k < imp_model->cluster_count(); ++k) {
+    if (imp_model->pinned[k]) continue;
+    const double force = 0.05 * (1 + 0.5) * Vec3d(1, 0, 0.3).norm() * imp_model->bodies.count[k];
+    const double deflection = force / (imp_model->k * cine::rest_sums(*imp_model, k).n);
+    double disp = 0;
+    for (const auto& st : ok.states) disp = std::max(disp, (st.position[k] - imp_model->bodies.com[k]).norm());
+    max_ratio = std::max(max_ratio, disp / deflection);
+  }
+  EXPECT_LT(max_ratio, 2.0);
+  EXPECT_GT(max_ratio, 0.2);
 }
 
 TEST(PhysicsSim, ClustersNoFieldReachesStayFrozenAndAtRest) {
