@@ -2,11 +2,15 @@
 // (cine/gpu/export_loop.h, the editor's too) renders every frame from the export camera and
 // encodes it (mp4 / gif / webm, or a PNG folder). Options override the project's export section;
 // the renderer is chosen by --renderer (auto: the CPU reference where GL is a software
-// rasterizer). Ctrl-C cancels and leaves no file.
+// rasterizer). Ctrl-C cancels and leaves no file. --flow FILE.png writes the loop's average 2D
+// motion from the export camera's first view as a flow colour wheel (cine/physics/loop_flow.h)
+// instead of the video.
 #include <cstdio>
 
 #include "cine/app/arg_parse.h"
 #include "cine/gpu/export_loop.h"
+#include "cine/physics/loop_flow.h"
+#include "cine/project/export_camera.h"
 #include "cine/project/output_path.h"
 #include "cinemagraph_run.h"
 #include "command.h"
@@ -17,7 +21,7 @@
 namespace {
 
 struct AnimateArgs {
-  std::string project, out, size, format, camera, view;
+  std::string project, out, size, format, camera, view, flow;
   int frames = 0, video_frames = 0, crf = -1;
   double orbit_degrees = 0, dolly = 0;
   float fov = 0;
@@ -73,6 +77,15 @@ void run_animate(const AnimateArgs& args) {
     if (!from_project) return report_error(from_project.message());
   }
   if (auto st = apply_overrides(args, request); !st) return report_error(st.message());
+  if (!args.flow.empty()) {
+    const cine::Camera camera = cine::export_camera_path(request.camera, run->project.camera, run->scene)
+                                    .camera(0, std::max(1, request.frames), request.width, request.height);
+    const cine::LoopFlow flow = cine::loop_flow(run->scene, run->model, run->loop, camera);
+    if (auto st = cine::write_png(args.flow, cine::flow_colour_image(flow)); !st) return report_error(st.message());
+    std::printf("wrote %s: average 2D motion over the loop, %dx%d, largest %.3g pixels (hue = direction, saturation = magnitude)\n",
+                args.flow.c_str(), flow.width, flow.height, flow.max_magnitude);
+    return;
+  }
 
   const cine::cli::SigintScope sigint;
   cine::cli::ProgressLine progress("render + encode");
@@ -105,6 +118,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--fov", args->fov, "Vertical field of view of --view in degrees");
   cmd->add_option("--orbit-degrees", args->orbit_degrees, "Orbit: degrees over the video (360 turns; less swings back and forth)");
   cmd->add_option("--dolly", args->dolly, "Dolly: fraction of the distance moved in and back, (0, 0.9]");
+  cmd->add_option("--flow", args->flow, "Write the loop's average 2D motion as a flow colour wheel PNG (hue = direction, saturation = magnitude) instead of the video");
   cine::cli::add_renderer_option(cmd, args->renderer);
   cmd->callback([args] { run_animate(*args); });
 });
