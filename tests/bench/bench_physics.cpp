@@ -60,6 +60,8 @@ cine::ModelInputs plant_inputs(double voxel) {
   cine::ModelInputs in;
   in.clustering.voxel_size = voxel;
   in.fields = {plant_wind(3e-4)};
+  // The wind above is tuned for k per Gaussian; the tables in docs/physics.md were measured so.
+  in.physics.coefficients = cine::CoefficientReading::absolute;
   cine::AnchorRegion pot;
   pot.min = cine::Vec3d(-0.14, -0.14, -0.05);
   pot.max = cine::Vec3d(0.14, 0.14, 0.21);
