@@ -71,7 +71,7 @@ TEST(EditorSession, ScriptedSessionSavesWhatWasDoneAndUndone) {
                                         "tool none\n"
                                         "add-field spiral\n"
                                         "drag-handle field 2 region_center 60 -40\n"
-                                        "set /physics/C_k 0.03\n"
+                                        "set /physics/C_k 0.3\n"
                                         "wait-preview\n"
                                         "screenshot " << d << "/spiral.png\n"
                                         "save " << d << "/edited.cine.json\n"
@@ -99,11 +99,14 @@ TEST(EditorSession, ScriptedSessionSavesWhatWasDoneAndUndone) {
   EXPECT_EQ(edited->model.fields[1].type, cine::FieldType::painted);
   EXPECT_EQ(edited->model.fields[1].arrows.size(), 3u);  // the stroke off the scene added nothing
   EXPECT_EQ(edited->model.fields[2].type, cine::FieldType::spiral);
-  EXPECT_EQ(edited->model.physics.C_k, 0.03);
+  EXPECT_EQ(edited->model.physics.C_k, 0.3);
   auto undone = cine::read_project(dir / "undone.cine.json");
   ASSERT_TRUE(undone) << undone.message();
   ASSERT_EQ(undone->model.fields.size(), 3u);  // two undos: the key and the drag, not the spiral
-  EXPECT_EQ(undone->model.physics.C_k, 0.01);
+  const auto original = cine::read_project(cine::test::source_path("assets/plant.cine.json"));
+  ASSERT_TRUE(original) << original.message();
+  EXPECT_NE(original->model.physics.C_k, 0.3);
+  EXPECT_EQ(undone->model.physics.C_k, original->model.physics.C_k);  // back to the demo project's
   EXPECT_GT((edited->model.fields[2].region.center - undone->model.fields[2].region.center).norm(), 1e-3)
       << "the region handle drag moved the centre, and undo moved it back";
   EXPECT_EQ(undone->scene, "plant.ply");
