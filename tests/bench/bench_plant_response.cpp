@@ -9,8 +9,8 @@
 //     the final value by more than 5%; "> run" when that is in the last 10%);
 //   - loop change: the project's gusty loop as an eq. 16 blend (from rest, 48 frames), RMS over
 //     frames and Gaussians of its difference from the x1 loop, over the x1 loop's RMS displacement.
-// Three settings: each reading at the paper's C_k = C_zeta = 0.01, and per_mass at the plant
-// project's own C_k, C_zeta. The wind is scaled in each so that the static deflection F / (pull to
+// Three settings: each reading at the paper's C_k = C_zeta = 0.01, and per_mass at C_k 0.5,
+// C_zeta 0.3 (a tuning for the plant). The wind is scaled in each so that the static deflection F / (pull to
 // rest on a mean Gaussian: k absolute, m k per_mass) is the project's (the scale is printed).
 // Usage: bench_plant_response [--json out.json] [--seconds S]
 #include <cmath>
@@ -142,16 +142,19 @@ int main(int argc, char** argv) {
   struct Setting {
     const char* name;
     cine::CoefficientReading reading;
-    bool papers;  // C_k = C_zeta = 0.01 (appendix C); else the project's
+    double C_k, C_zeta;
   };
-  for (const Setting& set : {Setting{"absolute, paper's C", cine::CoefficientReading::absolute, true},
-                             Setting{"per_mass, paper's C", cine::CoefficientReading::per_mass, true},
-                             Setting{"per_mass, plant's C", cine::CoefficientReading::per_mass, false}}) {
+  // The paper's C_k = C_zeta = 0.01 (appendix C) in both readings, and a per_mass tuning that
+  // gives the plant a ~0.45 Hz sway settling within the loop (docs/physics.md).
+  for (const Setting& set : {Setting{"absolute, paper's C", cine::CoefficientReading::absolute, 0.01, 0.01},
+                             Setting{"per_mass, paper's C", cine::CoefficientReading::per_mass, 0.01, 0.01},
+                             Setting{"per_mass, C_k 0.5, C_zeta 0.3", cine::CoefficientReading::per_mass, 0.5, 0.3}}) {
     const char* name = set.name;
     cine::Project p = *project;
     p.model.physics.coefficients = set.reading;
     p.model.physics.integrator = cine::Integrator::implicit_euler;
-    if (set.papers) p.model.physics.C_k = p.model.physics.C_zeta = 0.01;
+    p.model.physics.C_k = set.C_k;
+    p.model.physics.C_zeta = set.C_zeta;
     // The wind scaled to give the project's static deflection (F / Gaussian stiffness) at x1.
     const double wind_scale = gaussian_stiffness(p.model.physics) / gaussian_stiffness(project->model.physics);
     for (auto& f : p.model.fields) f.strength *= wind_scale;

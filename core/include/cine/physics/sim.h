@@ -42,7 +42,7 @@ struct PhysicsParams {
                                 // simulated duration, without changing k and zeta: the material)
   double stiffness = -1.0;      // k per Gaussian; < 0: from eq. 24
   double damping = -1.0;        // zeta per Gaussian; < 0: from eq. 24
-  CoefficientReading coefficients = CoefficientReading::per_mass;  // k, zeta per Gaussian or per unit mass
+  CoefficientReading coefficients = CoefficientReading::absolute;  // k, zeta per Gaussian or per unit mass
   MassParams mass;              // rho, lambda of eq. 12
   bool rest_elastic = true;     // eq. 9, pull of every Gaussian to its rest position
   bool rest_damping = true;     // eq. 10
