@@ -67,19 +67,26 @@ void radix_sort(std::vector<uint64_t>& keys, std::vector<uint64_t>& tmp) {
   }
 }
 
+// Taylor polynomial of exp(r) for |r| <= ln2/2 (degree 6), shared by the scalar and the 4-lane
+// path so both do the same operation sequence.
+template <class T>
+inline T exp_poly(T r) {
+  T p = T{} + 1.f / 720.f;
+  p = p * r + 1.f / 120.f;
+  p = p * r + 1.f / 24.f;
+  p = p * r + 1.f / 6.f;
+  p = p * r + 0.5f;
+  p = p * r + 1.f;
+  return p * r + 1.f;
+}
+
 // exp for x <= 0 with ~1 ulp error, written so loops over pixels vectorise (no libm call).
 inline float fast_exp(float x) {
   x = std::min(std::max(x, -87.f), 0.f);
   const float t = x * 1.44269504088896341f;
   const float n = (t + 12582912.f) - 12582912.f;  // round to nearest integer
   const float r = (x - n * 0.693145751953125f) - n * 1.428606765330187045e-06f;
-  float p = 1.f / 720.f;
-  p = p * r + 1.f / 120.f;
-  p = p * r + 1.f / 24.f;
-  p = p * r + 1.f / 6.f;
-  p = p * r + 0.5f;
-  p = p * r + 1.f;
-  p = p * r + 1.f;
+  const float p = exp_poly(r);
   const int32_t bits = (int32_t(n) + 127) << 23;
   return p * std::bit_cast<float>(bits);
 }
@@ -104,13 +111,7 @@ inline f8 fast_exp8(f8 x) {
   const f8 t = x * 1.44269504088896341f;
   const f8 n = (t + 12582912.f) - 12582912.f;
   const f8 r = (x - n * 0.693145751953125f) - n * 1.428606765330187045e-06f;
-  f8 p = splat8(1.f / 720.f);
-  p = p * r + 1.f / 120.f;
-  p = p * r + 1.f / 24.f;
-  p = p * r + 1.f / 6.f;
-  p = p * r + 0.5f;
-  p = p * r + 1.f;
-  p = p * r + 1.f;
+  const f8 p = exp_poly(r);
   const i8 bits = (__builtin_convertvector(n, i8) + 127) << 23;
   return p * std::bit_cast<f8>(bits);
 }
