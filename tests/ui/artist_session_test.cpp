@@ -98,7 +98,8 @@ TEST(ArtistSession, EndToEndFromOpenToTheSavedProjectAnimatingLikeTheExport) {
       "set /export/camera/mode \"orbit\"\nset /export/camera/degrees 30\n"  // a slow orbit: +-15 degrees
       "wait-preview\nframe 24\n"
       "screenshot " + d + "s0_open.png\n"
-      "add-field spiral strength=0.004 tangential=1\nwait-preview\n"
+      // (the editor's own strength: it follows the project's coefficient reading, force_scale.h)
+      "add-field spiral tangential=1\nwait-preview\n"
       "screenshot " + d + "s1_spiral.png\n"
       "drag-handle field 1 spiral_center 40 -30\n"
       "drag-handle field 1 axis 50 0\n"
@@ -113,7 +114,7 @@ TEST(ArtistSession, EndToEndFromOpenToTheSavedProjectAnimatingLikeTheExport) {
             "wait-preview\nscreenshot " + d + "s4_brush.png\ntool none\nscreenshot " + d + "s4_still.png\n" +
             "save " + d + "before_sliders.cine.json\n"
             // (a click on the panel's empty foot after each drag takes the mouse and its tooltip off the slider)
-            "drag-slider 0.75 C_k\nclick 170 650\nwait-preview\nscreenshot " + d + "s5_stiffness.png\n" +
+            "drag-slider 0.9 C_k\nclick 170 650\nwait-preview\nscreenshot " + d + "s5_stiffness.png\n" +
             // (the clusters view shows the resolution: the colour view's motion barely changes with it)
             "view-mode clusters\nwait 2\nscreenshot " + d + "s6_clusters.png\n" +
             "drag-slider 0.2 cluster voxel size\nclick 170 650\nwait-preview\nscreenshot " + d + "s6_resolution.png\n" +

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <string>
 
+#include "cine/physics/force_scale.h"
+
 namespace cine::ui {
 
 namespace {
@@ -38,21 +40,29 @@ float segment_distance(const Eigen::Vector2f& p, const Eigen::Vector2f& a, const
 }  // namespace
 
 Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& head, double extent) {
-  return edit("Paint arrow", [tail, head, extent](Project& p) {
-    auto& fields = p.model.fields;
-    auto it = std::find_if(fields.begin(), fields.end(), [](const FieldSpec& f) { return f.type == FieldType::painted; });
-    if (it == fields.end()) {
-      FieldSpec f;
-      f.type = FieldType::painted;
-      f.fit = PaintedFit::rbf;       // fits in microseconds: the live preview stays live
-      f.strength = 0.02;             // force per world unit of arrow (the demo wind is ~0.003)
-      f.rbf_radius = 0.12 * extent;
-      fields.push_back(f);
-      it = fields.end() - 1;
-    }
-    it->arrows.push_back({tail.cast<double>(), (head - tail).cast<double>()});
-    fit_region(*it, extent);
-  });
+  return {"Paint arrow", [tail, head, extent](EditorState& s) {
+            // Force per world unit of arrow, following the project's reading and density
+            // (cine/physics/force_scale.h): an arrow deflects the scene by a fifth of its length.
+            const PhysicsParams& physics = s.doc.project.model.physics;
+            const double strength =
+                painted_arrow_strength(physics, s.scene ? mean_gaussian_mass(*s.scene, physics.mass) : 0.0);
+            edit("Paint arrow", [tail, head, extent, strength](Project& p) {
+              auto& fields = p.model.fields;
+              auto it = std::find_if(fields.begin(), fields.end(),
+                                     [](const FieldSpec& f) { return f.type == FieldType::painted; });
+              if (it == fields.end()) {
+                FieldSpec f;
+                f.type = FieldType::painted;
+                f.fit = PaintedFit::rbf;  // fits in microseconds: the live preview stays live
+                f.strength = strength;
+                f.rbf_radius = 0.12 * extent;
+                fields.push_back(f);
+                it = fields.end() - 1;
+              }
+              it->arrows.push_back({tail.cast<double>(), (head - tail).cast<double>()});
+              fit_region(*it, extent);
+            }).apply(s);
+          }};
 }
 
 std::optional<ArrowGrab> grab_arrow(const Project& p, const ViewProjection& view, const Eigen::Vector2f& mouse,

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "cine/physics/force_scale.h"
 #include "cine/ui/document.h"
 #include "cine/ui/fly_controls.h"
 #include "cine/ui/parameter_specs.h"
@@ -118,8 +119,10 @@ Action add_field(FieldType type, const Aabb& bounds) {
             f.region.center = centre;
             f.region.radius = 0.35 * extent;
             f.region.falloff = 0.15 * extent;
-            // Strengths of the order of the demo plant's wind (force per Gaussian, scene units).
-            f.strength = 0.003;
+            // Deflects the scene by a few % of its size under the project's reading, coefficients
+            // and density (cine/physics/force_scale.h: a fixed force is right for one reading only).
+            const PhysicsParams& physics = s.doc.project.model.physics;
+            f.strength = new_field_strength(physics, s.scene ? mean_gaussian_mass(*s.scene, physics.mass) : 0.0, extent);
             switch (type) {
               case FieldType::wind: f.direction = Vec3d(1, 0, 0), f.gust = 0.5; break;
               case FieldType::spiral: f.center = centre, f.axis = Vec3d(0, 0, 1); break;

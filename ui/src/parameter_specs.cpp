@@ -14,8 +14,9 @@ using K = ParameterSpec::Kind;
 constexpr ParameterSpec kSpecs[] = {
     {"/physics/dt", "dt (s)", K::real, 0.01, 1.0, true, nullptr, "simulated s per frame: the loop lasts frames x dt, and k, zeta = C / dt (eq. 24): larger = longer, softer; keep the material with coefficient_dt; reader: (0, 10]", "Physics"},
     {"/physics/steps_per_frame", "sub-steps", K::integer, 1, 32, false, nullptr, "steps per frame; reader: 1..10000", "Physics"},
-    {"/physics/C_k", "C_k", K::real, 1e-4, 1.0, true, nullptr, "stiffness k = C_k min(1/dt^2, 1/dt) (eq. 24)", "Physics"},
-    {"/physics/C_zeta", "C_zeta", K::real, 1e-4, 1.0, true, nullptr, "damping zeta = C_zeta min(1/dt^2, 1/dt)", "Physics"},
+    // Up to 10: per unit mass (the default reading) the demo plant's C_k is 0.5 (0.45 Hz); 10 is ~2 Hz.
+    {"/physics/C_k", "C_k", K::real, 1e-4, 10.0, true, nullptr, "stiffness k = C_k min(1/dt^2, 1/dt) (eq. 24)", "Physics"},
+    {"/physics/C_zeta", "C_zeta", K::real, 1e-4, 10.0, true, nullptr, "damping zeta = C_zeta min(1/dt^2, 1/dt)", "Physics"},
     {"/physics/density", "density rho", K::real, 1.0, 1e5, true, nullptr, "mass per unit volume (eq. 12)", "Physics"},
     {"/physics/confidence", "confidence lambda", K::real, 0.5, 0.999, false, nullptr, "ellipsoid confidence (eq. 12); reader: (0, 1)", "Physics"},
     {"/physics/integrator", "integrator", K::choice, 0, 0, false, "explicit_euler|semi_implicit_euler|implicit_euler", "", "Physics"},

@@ -346,6 +346,10 @@ Result<Project> project_from_json(const json& j, const std::string& label) {
   if (version < 2 && top.has("anchor_mask"))
     return top.error("/anchor_mask", "expected no anchor_mask in a version 1 file (new in version 2)", json(version));
   CINE_TRY(top.string("scene", p.scene, true));
+  // Files written before `physics.coefficients` existed (versions 1 and 2 without the key) were
+  // simulated with k and zeta per Gaussian: they keep that reading. Every file written now names
+  // the key, so nothing needed a version bump.
+  p.model.physics.coefficients = CoefficientReading::absolute;
   CINE_TRY(read_section(label, j, "physics", physics_keys(), p.model.physics));
   CINE_TRY(read_section(label, j, "clustering", clustering_keys(), p.model));
   CINE_TRY(read_section(label, j, "graph", graph_keys(), p.model.graph));

@@ -49,7 +49,8 @@ const ParamTable<PhysicsParams>& physics_keys() {
          KEY(coefficient_dt)},
         {{.key = "coefficients",
           .doc = "how k and zeta act on a Gaussian of mass m: `per_mass` F = -m (k dx + zeta v) (appendix C), "
-                 "`absolute` F = -k dx - zeta v (physics.md measures both)",
+                 "`absolute` F = -k dx - zeta v (physics.md measures both); a file without the key reads `absolute`, "
+                 "what files meant before the key existed (every file written names it)",
           .names = {"per_mass", "absolute"}},
          KEY(coefficients)},
         {{.key = "stiffness", .doc = "k overriding eq. 24, read as `coefficients` says (null: use eq. 24)",

@@ -128,6 +128,32 @@ TEST(PhysicsProject, WriteThenReadRoundTrips) {
   EXPECT_EQ(cine::project_relative(dir / "p.cine.json", back->scene), dir / "scenes/plant.ply");
 }
 
+TEST(PhysicsProject, AFileWithoutTheCoefficientReadingKeepsAbsolute) {
+  // Files written before physics.coefficients existed were simulated with k per Gaussian: they
+  // read `absolute`, with or without a physics section, and say so when written back; a new
+  // project (and a file naming the key) gets what it names, per_mass by default.
+  auto old = cine::project_from_json(minimal(), "old.cine.json");
+  ASSERT_TRUE(old) << old.message();
+  EXPECT_EQ(old->model.physics.coefficients, cine::CoefficientReading::absolute);
+  json j = minimal();
+  j["physics"] = {{"C_k", 0.02}};
+  auto old2 = cine::project_from_json(j, "old.cine.json");
+  ASSERT_TRUE(old2) << old2.message();
+  EXPECT_EQ(old2->model.physics.coefficients, cine::CoefficientReading::absolute);
+  EXPECT_EQ(cine::project_to_json(*old2)["physics"]["coefficients"], "absolute");
+  j["physics"]["coefficients"] = "per_mass";
+  auto named = cine::project_from_json(j, "new.cine.json");
+  ASSERT_TRUE(named) << named.message();
+  EXPECT_EQ(named->model.physics.coefficients, cine::CoefficientReading::per_mass);
+  const cine::Project fresh;
+  EXPECT_EQ(fresh.model.physics.coefficients, cine::CoefficientReading::per_mass);
+  EXPECT_EQ(cine::project_to_json(fresh)["physics"]["coefficients"], "per_mass");
+  // Written and read back, a new project stays per_mass (the key is in the file).
+  auto back = cine::project_from_json(cine::project_to_json(fresh), "fresh.cine.json");
+  ASSERT_TRUE(back) << back.message();
+  EXPECT_EQ(back->model.physics.coefficients, cine::CoefficientReading::per_mass);
+}
+
 TEST(PhysicsProject, DefaultPlantProjectIsValid) {
   const auto path = cine::test::source_path("assets/plant.cine.json");
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "assets/plant.cine.json is absent";

@@ -42,7 +42,9 @@ struct PhysicsParams {
                                 // simulated duration, without changing k and zeta: the material)
   double stiffness = -1.0;      // k per Gaussian; < 0: from eq. 24
   double damping = -1.0;        // zeta per Gaussian; < 0: from eq. 24
-  CoefficientReading coefficients = CoefficientReading::absolute;  // k, zeta per Gaussian or per unit mass
+  // k, zeta per unit mass (issue 11's rule picks it, docs/physics.md); a project file without the
+  // key reads `absolute`, what it meant when written (project.cpp)
+  CoefficientReading coefficients = CoefficientReading::per_mass;
   MassParams mass;              // rho, lambda of eq. 12
   bool rest_elastic = true;     // eq. 9, pull of every Gaussian to its rest position
   bool rest_damping = true;     // eq. 10
@@ -102,7 +104,13 @@ struct PhysicsModel {
   std::vector<uint8_t> influenced;    // (K) some field reaches the cluster at rest
   std::vector<Vec3d> sample_offset;   // (K x 6) sigma points of the member offsets, rest frame
   std::vector<double> sample_weight;  // (K) weight of each of the 6 points (n_k / 6)
-  std::vector<uint8_t> exact_sum;     // (K) the field is not linear across it: summed per Gaussian (force_sums.h)
+  // (K) how the field is summed over the cluster (force_sums.h): 0 its 6 sigma points, 1 per
+  // Gaussian (the field is not linear across it), 2 the sigma points of its 8 octants (not linear
+  // across the cluster, linear enough across each octant)
+  std::vector<uint8_t> exact_sum;
+  std::vector<uint32_t> octant_start;  // (K + 1) cluster k's octant sigma points: octant_offset[6 * j], j in [start[k], start[k+1])
+  std::vector<Vec3d> octant_offset;    // 6 per octant, rest frame
+  std::vector<double> octant_weight;   // per octant, n_octant / 6
   std::vector<float> rest_offset;     // (n x 3) p_i - com of its cluster, rest frame
   FieldSet fields;
   double extent = 1.0;                // scene size used for bounds, scene units
