@@ -4,8 +4,11 @@
 // the renderer is chosen by --renderer (auto: the CPU reference where GL is a software
 // rasterizer). Ctrl-C cancels and leaves no file. --flow FILE.png writes the loop's average 2D
 // motion from the export camera's first view as a flow colour wheel (cine/physics/loop_flow.h)
-// instead of the video.
+// instead of the video; --flow-frames OUT (a video or a PNG folder) the per-frame motion, one
+// image per loop frame on one colour scale (the paper's Figs. 2-3).
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "cine/app/arg_parse.h"
 #include "cine/gpu/export_loop.h"
@@ -21,7 +24,7 @@
 namespace {
 
 struct AnimateArgs {
-  std::string project, out, size, format, camera, view, flow;
+  std::string project, out, size, format, camera, view, flow, flow_frames;
   int frames = 0, video_frames = 0, crf = -1;
   double orbit_degrees = 0, dolly = 0;
   float fov = 0;
@@ -77,13 +80,30 @@ void run_animate(const AnimateArgs& args) {
     if (!from_project) return report_error(from_project.message());
   }
   if (auto st = apply_overrides(args, request); !st) return report_error(st.message());
-  if (!args.flow.empty()) {
+  if (!args.flow.empty() || !args.flow_frames.empty()) {
+    // Both from the export camera's first view: the motion of the scene, not of the camera.
     const cine::Camera camera = cine::export_camera_path(request.camera, run->project.camera, run->scene)
                                     .camera(0, std::max(1, request.frames), request.width, request.height);
-    const cine::LoopFlow flow = cine::loop_flow(run->scene, run->model, run->loop, camera);
-    if (auto st = cine::write_png(args.flow, cine::flow_colour_image(flow)); !st) return report_error(st.message());
-    std::printf("wrote %s: average 2D motion over the loop, %dx%d, largest %.3g pixels (hue = direction, saturation = magnitude)\n",
-                args.flow.c_str(), flow.width, flow.height, flow.max_magnitude);
+    if (!args.flow.empty()) {
+      const cine::LoopFlow flow = cine::loop_flow(run->scene, run->model, run->loop, camera);
+      if (auto st = cine::write_png(args.flow, cine::flow_colour_image(flow)); !st) return report_error(st.message());
+      std::printf("wrote %s: average 2D motion over the loop, %dx%d, largest %.3g pixels (hue = direction, saturation = magnitude)\n",
+                  args.flow.c_str(), flow.width, flow.height, flow.max_magnitude);
+    }
+    if (!args.flow_frames.empty()) {
+      auto format = cine::gpu::video_format_for_path(args.flow_frames);
+      if (!format) return report_error(format.message());
+      const std::vector<cine::LoopFlow> flows = cine::loop_frame_flows(run->scene, run->model, run->loop, camera);
+      float largest = 0;
+      for (const auto& f : flows) largest = std::max(largest, f.max_magnitude);
+      cine::gpu::VideoOptions options;
+      options.crf = request.crf;
+      if (auto st = cine::gpu::encode_video(args.flow_frames, *format, cine::flow_colour_images(flows), run->loop.fps, options);
+          !st)
+        return report_error(st.message());
+      std::printf("wrote %s: per-frame 2D motion, %zu frames %dx%d, largest %.3g pixels a frame (one colour scale)\n",
+                  args.flow_frames.c_str(), flows.size(), camera.width, camera.height, largest);
+    }
     return;
   }
 
@@ -119,6 +139,8 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--orbit-degrees", args->orbit_degrees, "Orbit: degrees over the video (360 turns; less swings back and forth)");
   cmd->add_option("--dolly", args->dolly, "Dolly: fraction of the distance moved in and back, (0, 0.9]");
   cmd->add_option("--flow", args->flow, "Write the loop's average 2D motion as a flow colour wheel PNG (hue = direction, saturation = magnitude) instead of the video");
+  cmd->add_option("--flow-frames", args->flow_frames,
+                  "Write the per-frame 2D motion (frame f to f + 1) as a flow colour wheel video (.mp4 .gif .webm) or PNG folder, instead of the video");
   cine::cli::add_renderer_option(cmd, args->renderer);
   cmd->callback([args] { run_animate(*args); });
 });

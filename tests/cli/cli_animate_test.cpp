@@ -7,6 +7,9 @@
 // overdamped plant follows).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "cine/gpu/child_process.h"
 #include "cine/gpu/export_loop.h"
 #include "cine/image.h"
@@ -124,6 +127,48 @@ TEST(CliAnimate, RepeatsTheExportSavedInTheProject) {
   auto run = cine::gpu::run_and_capture({cli_binary().string(), "-q", "animate", project.string(), "--renderer", "cpu"});
   ASSERT_TRUE(run.ok()) << run.message();
   expect_engine_frames(project, 5, dir / "frames", [](cine::gpu::ExportRequest&) {});
+}
+
+}  // namespace
+
+namespace {
+
+// The saturation-weighted mean direction of a flow colour wheel image (hue = direction).
+Eigen::Vector2d mean_flow_direction(const cine::Image& im) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const float r = im.at(x, y, 0), g = im.at(x, y, 1), b = im.at(x, y, 2);
+      const float hi = std::max({r, g, b}), lo = std::min({r, g, b}), c = hi - lo;
+      if (c < 0.05f) continue;
+      float h = hi == r ? std::fmod((g - b) / c + 6.f, 6.f) : hi == g ? (b - r) / c + 2.f : (r - g) / c + 4.f;
+      const double angle = double(h) / 6.0 * 2.0 * M_PI;
+      sum += double(c) * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    }
+  return sum;
+}
+
+TEST(CliAnimate, FlowFramesWriteThePerFrameMotionOneImageAFrame) {
+  // The blend loop starts and ends at rest and swings out and back: its per-frame flow points one
+  // way in the first half and the other way in the second, and moves more mid-swing than at rest.
+  if (!fs::exists(cli_binary())) GTEST_SKIP() << cli_binary() << " is not built";
+  const fs::path out = cine::test::scratch_dir("cli_animate_flow") / "flow";
+  auto run = cine::gpu::run_and_capture({cli_binary().string(), "-q", "animate", blend_project("cli_animate_flow").string(),
+                                         "--size", "64x64", "--frames", "8", "--flow-frames", out.string()});
+  ASSERT_TRUE(run.ok()) << run.message();
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(out)) count += e.path().extension() == ".png";
+  ASSERT_EQ(count, 8);
+  std::vector<Eigen::Vector2d> dir;
+  for (int f = 0; f < 8; ++f) dir.push_back(mean_flow_direction(frame(out, f)));
+  EXPECT_GT(dir[2].norm(), 0.0);
+  EXPECT_LT(dir[2].dot(dir[6]), 0.0) << "out (frame 2) and back (frame 6)";
+  EXPECT_GT(dir[2].dot(dir[1]), 0.0) << "frames 1 and 2 both swing out";
+  // A wrong path is refused with its name.
+  auto bad = cine::gpu::run_and_capture({cli_binary().string(), "-q", "animate", blend_project("cli_animate_flow").string(),
+                                         "--frames", "4", "--flow-frames", (out.parent_path() / "x.avi").string()});
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("x.avi"), std::string::npos) << bad.message();
 }
 
 }  // namespace

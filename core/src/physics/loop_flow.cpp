@@ -47,20 +47,17 @@ Eigen::Vector3f hsv_to_rgb(float h, float s, float v) {
   return rgb + Eigen::Vector3f::Constant(v - c);
 }
 
-}  // namespace
 
-LoopFlow loop_flow(const SplatScene& scene, const PhysicsModel& model, const LoopTrajectory& loop, const Camera& camera) {
+// The flow of every Gaussian seen from `camera` as it moves from `from` (n x 3 positions) to `to`,
+// splatted at `from`.
+LoopFlow splat_flow(const SplatScene& scene, const float* from, const float* to, const Camera& camera) {
   LoopFlow out;
   out.width = camera.width, out.height = camera.height;
   const size_t pixels = size_t(out.width) * size_t(out.height);
   out.flow.assign(pixels, Eigen::Vector2f::Zero());
   out.coverage.assign(pixels, 0.f);
   const size_t n = scene.size();
-  if (n == 0 || loop.poses.empty()) return out;
-  const std::vector<ClusterPose> mean = mean_pose(loop, model.cluster_count());
-  std::vector<float> moved(3 * n), rot(4 * n);
-  apply_cluster_poses_reference(n, scene.positions.data(), scene.rotations.data(), model.clustering.label.data(), mean.data(),
-                                moved.data(), rot.data());
+  if (n == 0) return out;
   struct Splat {
     Eigen::Vector2f at, flow;
     float depth, radius, weight;
@@ -70,7 +67,9 @@ LoopFlow loop_flow(const SplatScene& scene, const PhysicsModel& model, const Loo
   for (size_t i = 0; i < n; ++i) {
     Eigen::Vector2f a, b;
     float da = 0, db = 0;
-    if (!project(camera, scene.position(i), a, da) || !project(camera, Eigen::Map<const Eigen::Vector3f>(&moved[3 * i]), b, db)) continue;
+    if (!project(camera, Eigen::Map<const Eigen::Vector3f>(&from[3 * i]), a, da) ||
+        !project(camera, Eigen::Map<const Eigen::Vector3f>(&to[3 * i]), b, db))
+      continue;
     const float sigma = std::exp(scene.log_scale(i).maxCoeff());
     const float radius = std::min(8.f, std::max(0.5f, 2.f * camera.fy * sigma / da));
     const float opacity = 1.f / (1.f + std::exp(-scene.opacity_logits[i]));
@@ -100,21 +99,56 @@ LoopFlow loop_flow(const SplatScene& scene, const PhysicsModel& model, const Loo
   return out;
 }
 
+std::vector<float> posed_positions(const SplatScene& scene, const PhysicsModel& model, const std::vector<ClusterPose>& poses) {
+  const size_t n = scene.size();
+  std::vector<float> moved(3 * n), rot(4 * n);
+  apply_cluster_poses_reference(n, scene.positions.data(), scene.rotations.data(), model.clustering.label.data(), poses.data(),
+                                moved.data(), rot.data());
+  return moved;
+}
+
+// The 98th percentile of the magnitudes over the pixels the flows see.
+float percentile_98(const std::vector<const LoopFlow*>& flows) {
+  std::vector<float> mags;
+  for (const LoopFlow* f : flows)
+    for (size_t p = 0; p < f->flow.size(); ++p)
+      if (f->coverage[p] > 0) mags.push_back(f->flow[p].norm());
+  if (mags.empty()) return 0;
+  const size_t q = std::min(mags.size() - 1, size_t(0.98 * double(mags.size())));
+  std::nth_element(mags.begin(), mags.begin() + std::ptrdiff_t(q), mags.end());
+  return mags[q];
+}
+
+}  // namespace
+
+LoopFlow loop_flow(const SplatScene& scene, const PhysicsModel& model, const LoopTrajectory& loop, const Camera& camera) {
+  if (scene.size() == 0 || loop.poses.empty()) return splat_flow(SplatScene{}, nullptr, nullptr, camera);
+  const std::vector<float> moved = posed_positions(scene, model, mean_pose(loop, model.cluster_count()));
+  return splat_flow(scene, scene.positions.data(), moved.data(), camera);
+}
+
+std::vector<LoopFlow> loop_frame_flows(const SplatScene& scene, const PhysicsModel& model, const LoopTrajectory& loop,
+                                       const Camera& camera) {
+  std::vector<LoopFlow> out;
+  const int frames = std::min(loop.frames, int(loop.poses.size()));
+  if (scene.size() == 0 || frames <= 0) return out;
+  out.resize(size_t(frames));
+  // Frame f's positions are frame f - 1's next: each frame is posed once (the loop wraps to frame 0).
+  std::vector<float> from = posed_positions(scene, model, loop.poses[0]), first = from;
+  for (int f = 0; f < frames; ++f) {
+    std::vector<float> to = f + 1 < frames ? posed_positions(scene, model, loop.poses[size_t(f + 1)]) : first;
+    out[size_t(f)] = splat_flow(scene, from.data(), to.data(), camera);
+    from = std::move(to);
+  }
+  return out;
+}
+
 Image flow_colour_image(const LoopFlow& f, float max_magnitude) {
   Image img(f.width, f.height, 3, 1.f);
   // Default scale: the 98th percentile of the seen pixels' magnitudes, so that a few far-flung
   // leaves do not wash out the rest (the largest saturate).
   float top = max_magnitude;
-  if (!(top > 0)) {
-    std::vector<float> mags;
-    for (size_t p = 0; p < f.flow.size(); ++p)
-      if (f.coverage[p] > 0) mags.push_back(f.flow[p].norm());
-    if (!mags.empty()) {
-      const size_t q = std::min(mags.size() - 1, size_t(0.98 * double(mags.size())));
-      std::nth_element(mags.begin(), mags.begin() + std::ptrdiff_t(q), mags.end());
-      top = mags[q];
-    }
-  }
+  if (!(top > 0)) top = percentile_98({&f});
   if (!(top > 0)) return img;
   for (int y = 0; y < f.height; ++y)
     for (int x = 0; x < f.width; ++x) {
@@ -128,6 +162,16 @@ Image flow_colour_image(const LoopFlow& f, float max_magnitude) {
       for (int c = 0; c < 3; ++c) img.at(x, y, c) = rgb[c];
     }
   return img;
+}
+
+std::vector<Image> flow_colour_images(const std::vector<LoopFlow>& flows) {
+  std::vector<const LoopFlow*> all;
+  for (const LoopFlow& f : flows) all.push_back(&f);
+  // One scale for every frame, so that a frame's colours compare with the next's (no flicker).
+  const float top = percentile_98(all);
+  std::vector<Image> out;
+  for (const LoopFlow& f : flows) out.push_back(top > 0 ? flow_colour_image(f, top) : Image(f.width, f.height, 3, 1.f));
+  return out;
 }
 
 }  // namespace cine

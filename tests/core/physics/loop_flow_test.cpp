@@ -3,6 +3,7 @@
 // maps directions and magnitudes as documented.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cine/physics/loop_flow.h"
@@ -49,6 +50,56 @@ TEST(LoopFlow, AKnownMeanDisplacementProjectsWithItsDirectionAndSize) {
   // A rest loop has no flow.
   for (auto& frame : loop.poses) frame.assign(m->cluster_count(), cine::ClusterPose{});
   EXPECT_EQ(cine::loop_flow(scene, *m, loop, cam).max_magnitude, 0.f);
+}
+
+TEST(LoopFlow, PerFrameFlowIsEachFramesStepToTheNextAndWrapsAtTheSeam) {
+  const auto scene = cine::test::blob_scene(1500, 4, {0, 0, 0}, {1, 1, 0.1f}, -4.5f);
+  cine::ModelInputs in;
+  in.clustering.voxel_size = 0.25;
+  auto m = cine::build_physics_model(scene, in);
+  ASSERT_TRUE(m) << m.message();
+  // Frame f is displaced by f^2 / 2 * a along x (an accelerating push), so frame f's step to the
+  // next is (f + 1/2) a, and the last frame's step back to frame 0 is -(N-1)^2/2 a (the wrap).
+  const int N = 6;
+  const float a = 0.004f;
+  auto x_of = [&](int f) { return 0.5f * float(f * f) * a; };
+  cine::LoopTrajectory loop;
+  loop.frames = N;
+  loop.poses.assign(N + 1, std::vector<cine::ClusterPose>(m->cluster_count()));
+  for (int f = 1; f < N; ++f)
+    for (auto& p : loop.poses[f]) p.t[0] = x_of(f);
+  const cine::Camera cam = cine::Camera::look_at({0.5f, 0.5f, 3.f}, {0.5f, 0.5f, 0.f}, {0.f, 1.f, 0.f}, 40.f, 96, 96);
+  const std::vector<cine::LoopFlow> flows = cine::loop_frame_flows(scene, *m, loop, cam);
+  ASSERT_EQ(flows.size(), size_t(N));
+  const Eigen::Vector3f c(0.5f, 0.5f, 0.05f);
+  auto px = [&](const Eigen::Vector3f& p) {
+    const Eigen::Vector3f x = cam.to_camera(p);
+    return Eigen::Vector2f(cam.fx * x.x() / x.z() + cam.cx, cam.fy * x.y() / x.z() + cam.cy);
+  };
+  for (int f = 0; f < N; ++f) {
+    const float step = (f + 1 < N ? x_of(f + 1) : 0.f) - x_of(f);
+    const Eigen::Vector3f at = c + Eigen::Vector3f(x_of(f), 0, 0);
+    const Eigen::Vector2f want = px(at + Eigen::Vector3f(step, 0, 0)) - px(at);
+    // The median over the covered pixels (the slab's edge pixels see partly covered splats).
+    std::vector<float> along;
+    for (size_t p = 0; p < flows[size_t(f)].flow.size(); ++p)
+      if (flows[size_t(f)].coverage[p] > 0) along.push_back(flows[size_t(f)].flow[p].dot(want.normalized()));
+    ASSERT_GT(along.size(), 96u * 96u / 10) << f;
+    std::nth_element(along.begin(), along.begin() + std::ptrdiff_t(along.size() / 2), along.end());
+    EXPECT_NEAR(along[along.size() / 2], want.norm(), 0.03 * want.norm()) << "frame " << f;
+  }
+  // The wrap (frame N-1 -> 0) goes back, against the other frames' direction.
+  EXPECT_LT(flows[N - 1].flow[48 * 96 + 48].x() * flows[1].flow[48 * 96 + 48].x(), 0.f);
+  // One colour scale for every frame: the fastest frame (the wrap) saturates, the first is paler.
+  const std::vector<cine::Image> images = cine::flow_colour_images(flows);
+  ASSERT_EQ(images.size(), size_t(N));
+  auto saturation = [&](const cine::Image& im) {
+    const float r = im.at(48, 48, 0), g = im.at(48, 48, 1), b = im.at(48, 48, 2);
+    return std::max({r, g, b}) - std::min({r, g, b});
+  };
+  EXPECT_GT(saturation(images[N - 1]), 0.9f);
+  EXPECT_LT(saturation(images[0]), 0.25f * saturation(images[N - 1]));
+  EXPECT_NE(images[0].pixels, cine::flow_colour_image(flows[0]).pixels);  // not each frame's own scale
 }
 
 TEST(LoopFlow, ColourWheelHueIsDirectionAndSaturationMagnitude) {

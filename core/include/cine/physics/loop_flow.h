@@ -28,8 +28,17 @@ struct LoopFlow {
 // size behind the nearest Gaussian there (so the front surface is what colours a pixel).
 LoopFlow loop_flow(const SplatScene& scene, const PhysicsModel& model, const LoopTrajectory& loop, const Camera& camera);
 
+// The per-frame motion (the paper's flow videos): entry f is the flow from frame f to frame f + 1
+// (the last wraps to frame 0), splatted at frame f's positions, as loop_flow does. `loop.frames`
+// entries.
+std::vector<LoopFlow> loop_frame_flows(const SplatScene& scene, const PhysicsModel& model, const LoopTrajectory& loop,
+                                       const Camera& camera);
+
 // The colour wheel image (RGB, [0, 1]); `max_magnitude` <= 0: the 98th percentile of the flow's
 // magnitudes over the pixels it sees (larger ones saturate).
 Image flow_colour_image(const LoopFlow& flow, float max_magnitude = 0);
+// One image per flow on one shared scale (the 98th percentile over every frame's seen pixels), so
+// the colours of a flow video do not flicker from frame to frame.
+std::vector<Image> flow_colour_images(const std::vector<LoopFlow>& flows);
 
 }  // namespace cine
