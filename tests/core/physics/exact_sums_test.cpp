@@ -183,7 +183,7 @@ TEST(ExactSums, SigmaPointsMatchPerGaussianSumsWhereTheFieldIsLinear) {
   ASSERT_TRUE(m) << m.message();
   ASSERT_GT(m->cluster_count(), 50u);
   EXPECT_LT(worst_error(*m, 0.0, true), 1e-6);
-  EXPECT_EQ(std::count(m->exact_sum.begin(), m->exact_sum.end(), 1), 0);  // nothing to fall back on
+  EXPECT_EQ(size_t(std::count(m->exact_sum.begin(), m->exact_sum.end(), cine::kSumSigmaPoints)), m->cluster_count());  // nothing to fall back on
 }
 
 TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
@@ -208,7 +208,7 @@ TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
   for (const auto& fields : {std::vector<cine::FieldSpec>{spiral}, {edge}, {noise}}) {
     auto m = slab_model(fields, cine::ForceSampling::sigma_points);
     ASSERT_TRUE(m) << m.message();
-    const auto marked = size_t(std::count(m->exact_sum.begin(), m->exact_sum.end(), 1));
+    const auto marked = size_t(m->cluster_count() - size_t(std::count(m->exact_sum.begin(), m->exact_sum.end(), 0)));
     EXPECT_GT(worst_error(*m, 0.0, true), 0.01) << int(fields[0].type);  // sigma points alone miss by more than 1%
     for (double t : {0.0, 0.55, 3.3})
       EXPECT_LE(worst_error(*m, t, false), 0.01) << int(fields[0].type) << " t " << t;
@@ -220,8 +220,11 @@ TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
     const auto f = cine::cluster_forces(*m, cine::rest_state(*m));
     for (size_t k = 0; k < m->cluster_count(); ++k) {
       const auto exact = cine::per_gaussian_sum(*m, k, m->bodies.com[k], Mat3::Identity(), 0.0);
-      if (m->exact_sum[k]) {
+      if (m->exact_sum[k] == cine::kSumPerGaussian) {
         EXPECT_LT((f.external[k] - exact.force).norm(), 1e-12 + 1e-9 * exact.force.norm());
+      }
+      if (m->exact_sum[k] == cine::kSumOctants) {  // the octants' 48 points
+        EXPECT_EQ(f.external[k], cine::octant_sum(*m, k, m->bodies.com[k], Mat3::Identity(), 0.0).force);
       }
     }
   }
