@@ -14,17 +14,24 @@ namespace {
 
 constexpr std::string_view kTempMarker = ".tmp-";
 
-// The pid in "<name>.tmp-<pid>", or 0 when the name is not one of our temporaries.
+constexpr std::string_view kLogSuffix = ".log";  // the video encoder's ffmpeg log beside its temporary
+
+// The pid in "<name>.tmp-<pid>" or "<name>.tmp-<pid>.log", or 0 when the name is not one of ours.
 pid_t temporary_owner(const std::string& name) {
   const size_t at = name.rfind(kTempMarker);
   if (at == std::string::npos || at == 0 || at + kTempMarker.size() == name.size()) return 0;
+  size_t end = name.size();
+  if (std::string_view(name).ends_with(kLogSuffix)) end -= kLogSuffix.size();
+  if (end <= at + kTempMarker.size()) return 0;
   pid_t pid = 0;
-  for (size_t i = at + kTempMarker.size(); i < name.size(); ++i) {
+  for (size_t i = at + kTempMarker.size(); i < end; ++i) {
     if (name[i] < '0' || name[i] > '9' || pid > 100000000) return 0;
     pid = pid * 10 + (name[i] - '0');
   }
   return pid;
 }
+
+}  // namespace
 
 // A process killed mid-write (SIGKILL, a crash) leaves its temporary behind. Readers never open
 // temporaries, so they are harmless, and the first write into a folder by a later process removes
@@ -43,11 +50,9 @@ void remove_stale_temporaries(const std::filesystem::path& target) {
     if (pid <= 0 || pid == ::getpid()) continue;
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask): keep
     std::error_code ignored;
-    std::filesystem::remove(it->path(), ignored);
+    std::filesystem::remove_all(it->path(), ignored);  // a PNG sequence's temporary is a folder
   }
 }
-
-}  // namespace
 
 std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
   std::filesystem::path tmp = path;

@@ -116,6 +116,7 @@ Status VideoEncoder::open(const fs::path& path, VideoFormat format, int width, i
   std::error_code ec;
   if (target.has_parent_path() && !fs::is_directory(target.parent_path(), ec))
     return fail(target.string(), ": folder ", target.parent_path().string(), " does not exist");
+  remove_stale_temporaries(target);  // those of a killed export (an ffmpeg still finishing one writes to no name)
   fs::remove_all(s.tmp, ec);
   if (format == VideoFormat::png_sequence) {
     if (!fs::create_directory(s.tmp, ec)) return fail(target.string(), ": cannot create ", s.tmp.string(), ": ", ec.message());

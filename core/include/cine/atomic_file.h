@@ -21,4 +21,9 @@ Status write_file_atomic(const std::filesystem::path& path, std::string_view byt
 // into their folder by a later process removes them.
 std::filesystem::path temporary_path_for(const std::filesystem::path& path);
 
+// Removes the temporaries in path's folder ("<name>.tmp-<pid>", a file or a folder of PNG frames,
+// and the video encoder's "<name>.tmp-<pid>.log") whose process no longer exists. Once per folder
+// per process; write_file_atomic calls it, and so does every writer that makes its own temporary.
+void remove_stale_temporaries(const std::filesystem::path& path);
+
 }  // namespace cine

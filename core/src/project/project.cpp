@@ -1,5 +1,6 @@
 #include "cine/project/project.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -508,7 +509,15 @@ std::string project_text(const Project& p) {
 }
 
 Status write_project(const std::filesystem::path& path, const Project& p) {
-  return write_file_atomic(path, project_text(p));
+  // The text is made and written while the temporary is open, in chunks: a kill at any moment of a
+  // save finds the temporary (empty or partial) beside the untouched old file, never a mixed file.
+  return write_file_atomic(path, [&](std::ostream& out) -> Status {
+    const std::string text = project_text(p);
+    constexpr size_t kChunk = 4096;
+    for (size_t at = 0; at < text.size() && out; at += kChunk)
+      out.write(text.data() + at, std::streamsize(std::min(kChunk, text.size() - at)));
+    return ok_status();
+  });
 }
 
 std::filesystem::path project_relative(const std::filesystem::path& project_path, const std::string& rel) {
