@@ -7,6 +7,8 @@
 
 namespace cine::cli {
 
-Result<Cinemagraph> run_project_verbose(const std::filesystem::path& project_path, int frames_override);
+// A set `cancel` flag (Ctrl-C) stops the simulation with an error ending in "cancelled".
+Result<Cinemagraph> run_project_verbose(const std::filesystem::path& project_path, int frames_override,
+                                        const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace cine::cli

@@ -1,6 +1,7 @@
 // cinesplat-cli simulate PROJECT --out traj.bin [--ply-dir DIR] [--frames N]: runs the project's
 // physics and loop, writes every loop frame's Gaussian positions and rotations (docs/cli.md has the
-// binary layout) and/or a PLY per frame.
+// binary layout) and/or a PLY per frame. Ctrl-C or SIGTERM stops it cleanly (exit 130 / 143): the
+// trajectory file that was there is kept and the temporary removed; PLY frames already written stay.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "cine/project/trajectory_file.h"
 #include "cinemagraph_run.h"
 #include "command.h"
+#include "interrupt.h"
 #include "progress_line.h"
 
 namespace {
@@ -23,8 +25,14 @@ struct SimulateArgs {
 void run_simulate(const SimulateArgs& args) {
   using cine::cli::report_error;
   if (args.out.empty() && args.ply_dir.empty()) return report_error("simulate: give --out FILE and/or --ply-dir DIR");
-  auto run = cine::cli::run_project_verbose(args.project, args.frames);
-  if (!run) return report_error(run.message());
+  const cine::cli::SigintScope sigint;
+  auto stopped = [&] {
+    report_error("simulate cancelled; " + (args.out.empty() ? std::string("no trajectory written")
+                                                            : args.out + " left as it was"));
+    return cine::cli::set_exit_code(sigint.exit_code());
+  };
+  auto run = cine::cli::run_project_verbose(args.project, args.frames, sigint.flag());
+  if (!run) return sigint.interrupted() ? stopped() : report_error(run.message());
   const int N = run->loop.frames;
   cine::SplatScene posed = run->playback;  // playback order
   cine::SplatScene out = run->scene;        // file order, what is written
@@ -46,8 +54,8 @@ void run_simulate(const SimulateArgs& args) {
           positions = out.positions;
           rotations = out.rotations;
         },
-        [&](int d, int t) { progress.update(d, t); });
-    if (!st) return report_error(st.message());
+        [&](int d, int t) { progress.update(d, t); }, sigint.flag());
+    if (!st) return sigint.interrupted() ? stopped() : report_error(st.message());
   }
   if (!args.ply_dir.empty()) {
     std::error_code ec;
@@ -55,6 +63,7 @@ void run_simulate(const SimulateArgs& args) {
     if (ec) return report_error(args.ply_dir + ": cannot create the folder: " + ec.message());
     cine::cli::ProgressLine progress("write " + args.ply_dir);
     for (int f = 0; f < N; ++f) {
+      if (sigint.interrupted()) return stopped();
       pose_in_file_order(f);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04d.ply", f);

@@ -90,6 +90,7 @@ struct EditorSession {
 
   Clock::time_point last_autosave = Clock::now();
   uint64_t autosaved_change = 0;
+  bool keep_autosave = false;  // stopped by a signal: the side file holds the unsaved changes
   std::string title;
   int frame_count = 0;
 
@@ -129,6 +130,14 @@ void autosave_if_due(EditorSession& s);
 // After the frame is drawn: the script's screenshots and end, or --screenshot. Returns the exit
 // code when the editor should stop.
 std::optional<int> finish_frame(EditorSession& s, int window_w, int window_h);
+
+// SIGINT / SIGTERM (Ctrl-C in the terminal, `kill`, a logout): from then on the next frame stops
+// the editor cleanly (stop_if_signalled) instead of the process dying mid-export.
+void install_stop_signals();
+// At the start of a frame, once a stop signal has come: cancels a running export (its temporary is
+// removed, the old file kept), keeps unsaved changes in the autosave side file, and returns the
+// exit code 128 + the signal (130, 143).
+std::optional<int> stop_if_signalled(EditorSession& s);
 
 // At exit with --stats: the playback frame rate.
 void print_playback_stats(const EditorSession& s);

@@ -21,6 +21,7 @@ namespace {
 
 // One frame: input, panels, the actions they asked for, then what follows from the changes.
 std::optional<int> run_frame(EditorSession& s, cine::gpu::WindowGlContext& ctx) {
+  if (auto code = stop_if_signalled(s)) return code;
   glfwPollEvents();
   if (ctx.should_close()) {  // the window's close button: ask when there are unsaved changes
     glfwSetWindowShouldClose(ctx.window(), GLFW_FALSE);
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
   if (!args) return exit_code;
   s.args = std::move(*args);
   if (auto error = open_session(s)) return error_exit(*error);
+  install_stop_signals();
 
   cine::gpu::WindowOptions wo;
   wo.width = s.args.width, wo.height = s.args.height;
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
     }
   }
   print_playback_stats(s);
-  cine::ui::remove_autosave(s.state);  // only a crash leaves an autosave to recover
+  if (!s.keep_autosave) cine::ui::remove_autosave(s.state);  // only a crash or a signal leaves one to recover
   s.preview.reset();
   s.export_job.reset();
   s.job.reset();         // cancels and waits; the scene so far is saved

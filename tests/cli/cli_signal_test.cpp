@@ -1,6 +1,7 @@
 // A polite kill (SIGTERM, what `kill PID`, systemd and CI runners send) stops a long cinesplat-cli
-// job the way Ctrl-C does: the built `animate`, killed mid-export, exits with 143, leaves the video
-// that was there before untouched and removes its temporary file. Skips if the CLI is not built.
+// job the way Ctrl-C (SIGINT) does: the built `animate`, killed mid-export, and `simulate`, killed
+// mid-simulation, exit with 128 + the signal (143, 130), leave the file that was there before
+// untouched and remove their temporary files. Skips if the CLI is not built.
 #include <signal.h>
 
 #include <gtest/gtest.h>
@@ -52,6 +53,44 @@ TEST(CliSignal, SigtermDuringAnimateKeepsTheOldVideoAndRemovesTheTemporary) {
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
   EXPECT_NE(cine::gpu::tail_of_file(dir / "cli.log").find("cancelled"), std::string::npos);
+}
+
+bool log_has(const fs::path& log, const std::string& text) { return contents(log).find(text) != std::string::npos; }
+
+// `simulate` of a 100,000-frame loop, sent `signal_number` once its model is built and the
+// simulation runs: it stops at the next frame, keeps the old trajectory and leaves no temporary.
+void signal_during_simulate(int signal_number, const std::string& name) {
+  if (!fs::exists(cli_binary())) GTEST_SKIP() << cli_binary() << " is not built";
+  const fs::path dir = cine::test::scratch_dir(name);
+  const fs::path out = dir / "loop.traj";
+  const std::string old_trajectory = "the trajectory of an earlier run";
+  std::ofstream(out, std::ios::binary) << old_trajectory;
+  const fs::path log = dir / "cli.log";
+  cine::gpu::ChildProcess cli;
+  ASSERT_TRUE(cli.start({cli_binary().string(), "simulate", cine::test::source_path("assets/plant.cine.json").string(),
+                         "--frames", "100000", "--out", out.string()},
+                        log)
+                  .ok());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (!log_has(log, "model built") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(log_has(log, "model built")) << "the simulation never started: " << cine::gpu::tail_of_file(log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // some frames into the simulation
+  cli.send_signal(signal_number);
+  EXPECT_EQ(cli.close_and_wait(), 128 + signal_number) << cine::gpu::tail_of_file(log);
+  EXPECT_EQ(contents(out), old_trajectory);
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  EXPECT_TRUE(log_has(log, "simulate cancelled")) << cine::gpu::tail_of_file(log);
+  EXPECT_FALSE(log_has(log, "simulated ")) << "it went on after the signal: " << cine::gpu::tail_of_file(log);
+}
+
+TEST(CliSignal, SigtermDuringSimulateKeepsTheOldTrajectoryAndRemovesTheTemporary) {
+  signal_during_simulate(SIGTERM, "cli_sigterm_simulate");
+}
+
+TEST(CliSignal, SigintDuringSimulateKeepsTheOldTrajectoryAndRemovesTheTemporary) {
+  signal_during_simulate(SIGINT, "cli_sigint_simulate");
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ void put_floats(std::ostream& os, const std::vector<float>& v) {
 }  // namespace
 
 Status write_trajectory(const std::filesystem::path& path, const TrajectoryHeader& h,
-                        const TrajectoryFrameSource& frame_source, const std::function<void(int, int)>& progress) {
+                        const TrajectoryFrameSource& frame_source, const std::function<void(int, int)>& progress,
+                        const std::atomic<bool>* cancel) {
   return write_file_atomic(path, [&](std::ostream& os) -> Status {
     os.write(kMagic, sizeof kMagic);
     put<uint32_t>(os, kVersion);
@@ -44,6 +45,7 @@ Status write_trajectory(const std::filesystem::path& path, const TrajectoryHeade
     put<uint32_t>(os, 0);  // reserved
     std::vector<float> positions(3 * h.gaussians), rotations(4 * h.gaussians);
     for (uint32_t f = 0; f < h.frames; ++f) {
+      if (cancel && cancel->load()) return fail(path.string(), ": cancelled at frame ", f, " of ", h.frames);
       frame_source(f, positions, rotations);
       if (positions.size() != 3 * h.gaussians || rotations.size() != 4 * h.gaussians)
         return fail(path.string(), ": frame ", f, ": the frame source gave the wrong number of values");

@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <fstream>
+#include <iterator>
 
 #include "cine/io/ply.h"
 #include "cine/project/trajectory_file.h"
@@ -120,6 +123,28 @@ TEST(TrajectoryFile, RoundTripsAndRefusesAWrongSize) {
   auto bad = cine::read_trajectory(dir / "bad.bin");
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.message().find("CINETRAJ"), std::string::npos) << bad.message();
+}
+
+TEST(TrajectoryFile, CancelledWriteKeepsTheOldFileAndRemovesTheTemporary) {
+  const auto dir = cine::test::scratch_dir("trajectory_cancel");
+  std::ofstream(dir / "t.bin") << "the old trajectory";
+  cine::TrajectoryHeader h;
+  h.gaussians = 5;
+  h.frames = 10;
+  std::atomic<bool> cancel{false};
+  int frames_made = 0;
+  auto source = [&](uint32_t f, std::vector<float>& pos, std::vector<float>& rot) {
+    std::fill(pos.begin(), pos.end(), float(f));
+    std::fill(rot.begin(), rot.end(), 1.f);
+    if (++frames_made == 4) cancel = true;  // Ctrl-C while frame 3 is made
+  };
+  auto st = cine::write_trajectory(dir / "t.bin", h, source, {}, &cancel);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.message().find("cancelled at frame 4 of 10"), std::string::npos) << st.message();
+  EXPECT_EQ(frames_made, 4);
+  std::ifstream in(dir / "t.bin");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "the old trajectory");
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "t.bin");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 //   char[8] "CINETRAJ" | u32 version = 1 | u32 flags (bit 0 = rotations) | u64 n | u32 frames F |
 //   f32 fps | f32 dt | u32 reserved | F x (n x 3 f32 positions, n x 4 f32 rotations w x y z)
 // Little-endian, as every machine we build for.
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -24,9 +25,12 @@ struct TrajectoryHeader {
 using TrajectoryFrameSource = std::function<void(uint32_t frame, std::vector<float>& positions, std::vector<float>& rotations)>;
 
 // Writes the file atomically; `frame_source` fills each frame in turn; `progress(done, total)` after each.
+// A set `cancel` flag (Ctrl-C) stops it between frames with an error ending in "cancelled": the
+// temporary is removed and the file that was at `path` is left as it was.
 Status write_trajectory(const std::filesystem::path& path, const TrajectoryHeader& header,
                         const TrajectoryFrameSource& frame_source,
-                        const std::function<void(int, int)>& progress = {});
+                        const std::function<void(int, int)>& progress = {},
+                        const std::atomic<bool>* cancel = nullptr);
 
 struct Trajectory {
   TrajectoryHeader header;
