@@ -84,3 +84,8 @@ endif()
 add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layering.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME layering_self_test COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layering.sh --self-test)
 set_tests_properties(layering layering_self_test PROPERTIES LABELS "core")
+
+# Invariants stay checked in the builds CI tests: CINE_ASSERT, never <cassert>'s assert() (off in Release).
+add_test(NAME no_bare_assert COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_asserts.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME no_bare_assert_self_test COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_asserts.sh --self-test)
+set_tests_properties(no_bare_assert no_bare_assert_self_test PROPERTIES LABELS "core")
