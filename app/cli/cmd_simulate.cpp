@@ -26,9 +26,11 @@ void run_simulate(const SimulateArgs& args) {
   using cine::cli::report_error;
   if (args.out.empty() && args.ply_dir.empty()) return report_error("simulate: give --out FILE and/or --ply-dir DIR");
   const cine::cli::SigintScope sigint;
+  bool trajectory_written = false;
   auto stopped = [&] {
-    report_error("simulate cancelled; " + (args.out.empty() ? std::string("no trajectory written")
-                                                            : args.out + " left as it was"));
+    report_error("simulate cancelled; " + (args.out.empty()    ? std::string("no trajectory written")
+                                           : trajectory_written ? args.out + " written, PLY frames incomplete"
+                                                                : args.out + " left as it was"));
     return cine::cli::set_exit_code(sigint.exit_code());
   };
   auto run = cine::cli::run_project_verbose(args.project, args.frames, sigint.flag());
@@ -56,6 +58,7 @@ void run_simulate(const SimulateArgs& args) {
         },
         [&](int d, int t) { progress.update(d, t); }, sigint.flag());
     if (!st) return sigint.interrupted() ? stopped() : report_error(st.message());
+    trajectory_written = true;
   }
   if (!args.ply_dir.empty()) {
     std::error_code ec;
