@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Interop check: the third-party converter @playcanvas/splat-transform (npm) must read our PLY
 # without complaint. Installs it (once) into a cache folder outside the repository, converts our
-# PLY of ../shared/data/ply/train-1000.ply to .ply and .compressed.ply with it, and reads both back
-# with cinesplat-cli.
+# PLY of ../shared/data/ply/train-1000.ply to .ply, .compressed.ply and .spz with it, reads them back
+# with cinesplat-cli, and has it convert our .spz back to PLY.
 #
 # usage: scripts/check_splat_transform.sh [CLI] [SHARED_DATA_DIR] [SCRATCH_DIR]
 # env:   CINE_NPM_CACHE (default ~/.cache/cinesplat/npm)
@@ -50,10 +50,23 @@ for out in theirs.ply theirs.compressed.ply; do
   grep -q '"sh_degree": 3,' <<<"$json" || die "$out lost SH degree 3"
   echo "ok: splat-transform read our PLY and wrote $out ($(stat -c %s "$tmp/$out") bytes); we read it back: 1000 Gaussians, SH degree 3"
 done
-# Their quantised compressed PLY, decoded by our reader, must describe the same scene as ours:
-# bounds and mean activated attributes agree to within the format's quantisation.
-"$cli" -q info --json "$tmp/ours.ply" >"$tmp/ours.json" && "$cli" -q info --json "$tmp/theirs.compressed.ply" >"$tmp/theirs.json" ||
-  die "cinesplat-cli info failed"
+# .spz both ways: their version 3 file of our PLY read by us, and our .spz read by them (back to PLY).
+timeout 120 "$tool" --no-tty -w --spz-version 3 "$tmp/ours.ply" "$tmp/theirs.spz" >"$tmp/theirs.spz.log" 2>&1 ||
+  die "splat-transform could not write .spz: $(tail -5 "$tmp/theirs.spz.log")"
+"$cli" -q convert "$tmp/ours.ply" "$tmp/ours.spz" || die "cinesplat-cli convert to .spz failed"
+timeout 120 "$tool" --no-tty -w "$tmp/ours.spz" "$tmp/ours-via-theirs.ply" >"$tmp/ours.spz.log" 2>&1 ||
+  die "splat-transform could not read our .spz: $(tail -5 "$tmp/ours.spz.log")"
+complaints="$(grep -v '^▸ \[' "$tmp/ours.spz.log" | grep -iwE 'warn(ing)?|error|invalid|unsupported' | head -3)"
+[[ -z "$complaints" ]] || die "splat-transform complained reading our .spz: $complaints"
+cmp -s <(gzip -dc "$tmp/ours.spz") <(gzip -dc "$tmp/theirs.spz") ||
+  die "our .spz and splat-transform's .spz of the same PLY differ once inflated (same layout and quantisation expected)"
+echo "ok: splat-transform wrote theirs.spz ($(stat -c %s "$tmp/theirs.spz") bytes) and read ours.spz ($(stat -c %s "$tmp/ours.spz") bytes); inflated, the two are byte-identical"
+# Their quantised files, decoded by our reader, and ours decoded by theirs must describe the same
+# scene as the PLY: bounds and mean activated attributes agree to within the formats' quantisation.
+"$cli" -q info --json "$tmp/ours.ply" >"$tmp/ours.json" && "$cli" -q info --json "$tmp/theirs.compressed.ply" >"$tmp/theirs.json" &&
+  "$cli" -q info --json "$tmp/theirs.spz" >"$tmp/theirs.spz.json" &&
+  "$cli" -q info --json "$tmp/ours-via-theirs.ply" >"$tmp/ours-via-theirs.json" || die "cinesplat-cli info failed"
+for other in theirs.json theirs.spz.json ours-via-theirs.json; do
 node -e '
   const fs = require("fs");
   const a = JSON.parse(fs.readFileSync(process.argv[1])), b = JSON.parse(fs.readFileSync(process.argv[2]));
@@ -62,9 +75,10 @@ node -e '
     ["color_dc.mean", ["r","g","b"].map(c => a.color_dc[c].mean), ["r","g","b"].map(c => b.color_dc[c].mean), 2e-3]];
   for (const [name, x, y, tol] of checks)
     for (let i = 0; i < x.length; ++i)
-      if (Math.abs(x[i] - y[i]) > tol) { console.log(`FAIL: ${name}[${i}]: ours ${x[i]}, via compressed PLY ${y[i]}`); process.exit(1); }
-  console.log("ok: splat-transform compressed PLY decodes (with our reader) to the same bounds and mean attributes");
-' "$tmp/ours.json" "$tmp/theirs.json" || exit 1
+      if (Math.abs(x[i] - y[i]) > tol) { console.log(`FAIL: ${name}[${i}]: ours ${x[i]}, via ${process.argv[2]} ${y[i]}`); process.exit(1); }
+  console.log(`ok: ${process.argv[2]} describes the same bounds and mean attributes as our PLY`);
+' "$tmp/ours.json" "$tmp/$other" || exit 1
+done
 if cmp -s "$tmp/ours.ply" "$tmp/theirs.ply"; then
   echo "ok: splat-transform's .ply output is byte-identical to ours"
 else

@@ -11,7 +11,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
-targets_all=(ply splat colmap_bin colmap_txt transforms project trajectory image)
+targets_all=(ply splat spz colmap_bin colmap_txt transforms project trajectory image)
 clang_args="-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCINE_BUILD_BENCH=OFF"
 
 if [[ "${1:-}" == "--coverage" ]]; then

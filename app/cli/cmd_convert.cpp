@@ -1,5 +1,6 @@
 // cinesplat-cli convert IN OUT: splat format conversion, the output format chosen by OUT's extension
-// (.ply: standard 3DGS layout; .splat: 32-byte records). Compressed PLY can be read, not written.
+// (.ply: standard 3DGS layout; .spz: Niantic's version 3; .splat: 32-byte records). Compressed PLY
+// can be read, not written.
 #include <cstdio>
 
 #include "cine/log.h"
@@ -25,11 +26,11 @@ void run_convert(const std::string& in, const std::string& out) {
 }
 
 const bool registered = cine::cli::register_command([](CLI::App& app) {
-  auto* cmd = app.add_subcommand("convert", "Convert a splat file: .ply / compressed .ply / .splat in, .ply or .splat out");
+  auto* cmd = app.add_subcommand("convert", "Convert a splat file: .ply / compressed .ply / .spz / .splat in, .ply, .spz or .splat out");
   auto in = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  cmd->add_option("input", *in, "Input splat file (.ply, compressed .ply, .splat)")->required();
-  cmd->add_option("output", *out, "Output file; its extension picks the format (.ply or .splat)")->required();
+  cmd->add_option("input", *in, "Input splat file (.ply, compressed .ply, .spz, .splat)")->required();
+  cmd->add_option("output", *out, "Output file; its extension picks the format (.ply, .spz or .splat)")->required();
   cmd->callback([in, out] { run_convert(*in, *out); });
 });
 

@@ -93,7 +93,7 @@ void run_orbit(const OrbitArgs& args) {
 const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<OrbitArgs>();
   auto* cmd = app.add_subcommand("orbit", "Render a looping turntable video around a splat scene");
-  cmd->add_option("file", args->file, "Splat file (.ply, .splat, compressed .ply)")->required();
+  cmd->add_option("file", args->file, "Splat file (.ply, .spz, .splat, compressed .ply)")->required();
   cmd->add_option("--out,-o", args->out, "Output: .mp4 (H.264), .gif, .webm (VP9), or a folder for PNG frames")->required();
   cmd->add_option("--frames", args->frames, "Frames in one turn (default 48)");
   cmd->add_option("--size", args->size, "Frame size WxH (default 900x900)");

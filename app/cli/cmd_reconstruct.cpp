@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "cine/log.h"
-#include "cine/io/ply.h"
+#include "cine/io/splat_io.h"
 #include "cine/recon/checkpoint.h"
 #include "cine/recon/evaluate.h"
 #include "cine/recon/reconstruction.h"
@@ -87,7 +87,7 @@ void run(const Options& o) {
     interrupted_exit = sigint.exit_code();
   }
   // Whatever happened, save what we have: a usable PLY (and a checkpoint when interrupted).
-  if (auto s = cine::write_splat_ply(o.out, r::exported_scene(t)); !s) return cine::cli::report_error(s.message());
+  if (auto s = cine::write_splat_file(o.out, r::exported_scene(t)); !s) return cine::cli::report_error(s.message());
   if (interrupted) {
     if (auto s = r::save_checkpoint(lo.checkpoint_path, t); !s) return cine::cli::report_error(s.message());
     std::snprintf(msg, sizeof msg, "interrupted at iteration %d: saved %s and checkpoint %s (continue with --resume)",
@@ -112,7 +112,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("reconstruct", "Train a 3DGS scene from posed images (NeRF-synthetic or COLMAP) on the CPU");
   auto o = std::make_shared<Options>();
   cmd->add_option("dataset", o->dataset, "Dataset folder or transforms*.json")->required();
-  cmd->add_option("--out", o->out, "Output PLY")->required();
+  cmd->add_option("--out", o->out, "Output splat file (.ply; .spz or .splat by extension)")->required();
   auto* iterations = cmd->add_option("--iterations", o->iterations, "Training iterations")->check(CLI::PositiveNumber);
   cmd->add_option("--time", o->time, "Wall-clock budget (90s, 10m, 1.5h): the schedule is fitted to it and the run ends on time")
       ->excludes(iterations);

@@ -123,7 +123,7 @@ void run_render(const RenderArgs& args) {
 const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand("render", "Render one view of a splat file to a PNG (GPU or CPU renderer, --renderer)");
-  cmd->add_option("file", args->file, "Splat file (.ply, .splat, compressed .ply)")->required();
+  cmd->add_option("file", args->file, "Splat file (.ply, .spz, .splat, compressed .ply)")->required();
   cmd->add_option("--out,-o", args->out, "Output PNG (RGB)")->required();
   cmd->add_option("--transforms", args->transforms, "NeRF-synthetic or instant-ngp camera file (transforms*.json)");
   cmd->add_option("--frame", args->frame, "Frame index in --transforms (default 0)");

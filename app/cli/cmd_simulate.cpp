@@ -1,11 +1,12 @@
-// cinesplat-cli simulate PROJECT --out traj.bin [--ply-dir DIR] [--frames N]: runs the project's
-// physics and loop, writes every loop frame's Gaussian positions and rotations (docs/cli.md has the
-// binary layout) and/or a PLY per frame.
+// cinesplat-cli simulate PROJECT --out traj.bin [--ply-dir DIR] [--frames-dir DIR --frame-format
+// ply|spz|splat] [--frames N]: runs the project's physics and loop, writes every loop frame's
+// Gaussian positions and rotations (docs/cli.md has the binary layout) and/or one splat file per
+// frame (for other tools; docs/formats.md has the sizes per frame).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "cine/io/ply.h"
+#include "cine/io/splat_io.h"
 #include "cine/log.h"
 #include "cine/physics/loop_seam.h"
 #include "cine/project/trajectory_file.h"
@@ -16,13 +17,14 @@
 namespace {
 
 struct SimulateArgs {
-  std::string project, out, ply_dir;
+  std::string project, out, ply_dir, frames_dir, frame_format = "ply";
   int frames = 0;
 };
 
 void run_simulate(const SimulateArgs& args) {
   using cine::cli::report_error;
-  if (args.out.empty() && args.ply_dir.empty()) return report_error("simulate: give --out FILE and/or --ply-dir DIR");
+  if (args.out.empty() && args.ply_dir.empty() && args.frames_dir.empty())
+    return report_error("simulate: give --out FILE and/or --frames-dir DIR (or --ply-dir DIR)");
   auto run = cine::cli::run_project_verbose(args.project, args.frames);
   if (!run) return report_error(run.message());
   const int N = run->loop.frames;
@@ -49,17 +51,23 @@ void run_simulate(const SimulateArgs& args) {
         [&](int d, int t) { progress.update(d, t); });
     if (!st) return report_error(st.message());
   }
-  if (!args.ply_dir.empty()) {
+  // One splat file per frame: --ply-dir is --frames-dir with PLY.
+  std::vector<std::pair<std::string, std::string>> frame_sets;  // folder, extension
+  if (!args.ply_dir.empty()) frame_sets.emplace_back(args.ply_dir, "ply");
+  if (!args.frames_dir.empty()) frame_sets.emplace_back(args.frames_dir, args.frame_format);
+  for (const auto& [dir, ext] : frame_sets) {
     std::error_code ec;
-    std::filesystem::create_directories(args.ply_dir, ec);
-    if (ec) return report_error(args.ply_dir + ": cannot create the folder: " + ec.message());
-    cine::cli::ProgressLine progress("write " + args.ply_dir);
+    std::filesystem::create_directories(dir, ec);
+    if (ec) return report_error(dir + ": cannot create the folder: " + ec.message());
+    if (ext == "splat" && out.sh_degree > 0)
+      cine::log::warning(".splat holds SH degree 0 only: the frames in " + dir + " drop the degree-" +
+                         std::to_string(out.sh_degree) + " coefficients");
+    cine::cli::ProgressLine progress("write " + dir);
     for (int f = 0; f < N; ++f) {
       pose_in_file_order(f);
       char name[32];
-      std::snprintf(name, sizeof name, "frame_%04d.ply", f);
-      if (auto st = cine::write_splat_ply(std::filesystem::path(args.ply_dir) / name, out); !st)
-        return report_error(st.message());
+      std::snprintf(name, sizeof name, "frame_%04d.%s", f, ext.c_str());
+      if (auto st = cine::write_splat_file(std::filesystem::path(dir) / name, out); !st) return report_error(st.message());
       progress.update(f + 1, N);
     }
   }
@@ -85,11 +93,14 @@ void run_simulate(const SimulateArgs& args) {
 }
 
 const bool registered = cine::cli::register_command([](CLI::App& app) {
-  auto* cmd = app.add_subcommand("simulate", "Simulate a project's loop; write per-frame positions+rotations and/or PLYs");
+  auto* cmd = app.add_subcommand("simulate", "Simulate a project's loop; write per-frame positions+rotations and/or a splat file per frame");
   auto args = std::make_shared<SimulateArgs>();
   cmd->add_option("project", args->project, "Project file (*.cine.json)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Trajectory file (binary, layout in docs/cli.md)");
   cmd->add_option("--ply-dir", args->ply_dir, "Folder for one 3DGS PLY per frame (frame_0000.ply ...)");
+  cmd->add_option("--frames-dir", args->frames_dir, "Folder for one splat file per frame (frame_0000.EXT ...), see --frame-format");
+  cmd->add_option("--frame-format", args->frame_format, "Format of --frames-dir's files: ply (default), spz or splat (SH degree 0)")
+      ->check(CLI::IsMember({"ply", "spz", "splat"}));
   cmd->add_option("--frames", args->frames, "Override the loop length (frames)")->check(CLI::Range(2, 100000));
   cmd->callback([args] { run_simulate(*args); });
 });

@@ -58,6 +58,7 @@ struct SplatRenderer::Impl {
   Buffer projected, keys, values, command;
   size_t n = 0;
   int sh_degree = 0;
+  size_t max_buffer_bytes = 0;  // set_max_buffer_bytes: 0 = the driver's limit only
   bool splats_moved = true;
   bool have_camera = false;
   Camera last_camera;
@@ -208,6 +209,8 @@ Result<std::unique_ptr<SplatRenderer>> SplatRenderer::create() {
   return r;
 }
 
+void SplatRenderer::set_max_buffer_bytes(size_t bytes) { d_->max_buffer_bytes = bytes; }
+
 Status SplatRenderer::set_scene(const SplatScene& scene) {
   if (!scene.consistent()) return fail("splat renderer: scene arrays do not match its size and SH degree");
   Impl& d = *d_;
@@ -215,11 +218,21 @@ Status SplatRenderer::set_scene(const SplatScene& scene) {
   const int k = scene.sh_per_channel();
   GLint64 max_block = 0;
   glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_block);
+  size_t limit = size_t(std::max<GLint64>(max_block, 0));
+  const char* limit_name = "this driver's GL_MAX_SHADER_STORAGE_BLOCK_SIZE";
+  if (d.max_buffer_bytes && d.max_buffer_bytes < limit) {
+    limit = d.max_buffer_bytes;
+    limit_name = "the renderer's buffer cap";
+  }
   const size_t largest = std::max(n * size_t(k) * 4, n * size_t(kProjectedBytes));
-  if (largest > size_t(max_block))
-    return fail("splat renderer: ", n, " splats at SH degree ", scene.sh_degree, " need a ", largest >> 20,
-                " MiB buffer, over this driver's GL_MAX_SHADER_STORAGE_BLOCK_SIZE of ", size_t(max_block) >> 20, " MiB");
+  auto mib = [](size_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; };
+  if (largest > limit)
+    return fail("splat renderer: ", n, " splats at SH degree ", scene.sh_degree, " need a ", mib(largest),
+                " buffer, over ", limit_name, " of ", mib(limit), " (at most ", limit / std::max<size_t>(size_t(k) * 4, kProjectedBytes),
+                " splats at this degree); render on the CPU (--renderer cpu) or use fewer splats");
   if (n > size_t(UINT32_MAX / 2)) return fail("splat renderer: too many splats (", n, ")");
+  while (glGetError() != GL_NO_ERROR) {
+  }
   d.n = n;
   d.sh_degree = scene.sh_degree;
   d.positions.reserve(n * 12);
@@ -230,6 +243,14 @@ Status SplatRenderer::set_scene(const SplatScene& scene) {
   d.projected.reserve(n * kProjectedBytes);
   d.keys.reserve(n * 4);
   d.values.reserve(n * 4);
+  if (glGetError() == GL_OUT_OF_MEMORY) {
+    for (Buffer* b : {&d.positions, &d.rotations, &d.log_scales, &d.opacity, &d.sh_r, &d.sh_g, &d.sh_b, &d.projected,
+                      &d.keys, &d.values})
+      b->release();
+    d.n = 0;
+    return fail("splat renderer: the GPU ran out of memory allocating buffers for ", n, " splats at SH degree ",
+                scene.sh_degree, " (", mib(n * (size_t(k) * 12 + 16 + 28 + kProjectedBytes + 8)), ")");
+  }
   size_t bytes = 0;
   auto upload = [&bytes](Buffer& b, const void* data, size_t size) {
     if (size) glNamedBufferSubData(b.name, 0, GLsizeiptr(size), data);

@@ -1,6 +1,6 @@
 # libFuzzer targets (clang only; scripts/fuzz.sh configures build-fuzz with -DCINE_BUILD_FUZZ=ON).
 # One binary per reader, fuzz_<name>, built from fuzz_entry.cpp with that reader's function.
-set(CINE_FUZZ_TARGETS ply splat colmap_bin colmap_txt transforms project trajectory image)
+set(CINE_FUZZ_TARGETS ply splat spz colmap_bin colmap_txt transforms project trajectory image)
 # The readers and what they use, not the whole of cine_core: the fuzz build then compiles half of
 # the core (no renderer, clustering or trainer), which keeps CI's fuzz step short (the project
 # reader needs the physics' parameter names and checks). A reader that comes to
@@ -14,7 +14,7 @@ list(APPEND CINE_FUZZ_CORE_SOURCES ${core}/project/project.cpp ${core}/project/p
 add_library(cine_fuzz_core STATIC ${CINE_FUZZ_CORE_SOURCES})
 target_include_directories(cine_fuzz_core PUBLIC ${CMAKE_SOURCE_DIR}/core/include PRIVATE ${core})
 target_include_directories(cine_fuzz_core SYSTEM PUBLIC ${NANOFLANN_INCLUDE_DIR} ${STB_INCLUDE_DIR})
-target_link_libraries(cine_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads ${STB_LIBRARY})
+target_link_libraries(cine_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads ${STB_LIBRARY} ZLIB::ZLIB)
 target_compile_options(cine_fuzz_core PUBLIC -ffp-contract=off)
 cine_warnings(cine_fuzz_core)
 add_library(cine_fuzz_targets STATIC fuzz_targets.cpp fuzz_input.cpp)

@@ -2,11 +2,14 @@
 
 #include <string_view>
 
+#include <zlib.h>
+
 #include "cine/dataset/colmap.h"
 #include "cine/dataset/dataset.h"
 #include "cine/image.h"
 #include "cine/io/dot_splat.h"
 #include "cine/io/ply.h"
+#include "cine/io/spz.h"
 #include "cine/project/project.h"
 #include "cine/project/trajectory_file.h"
 #include "fuzz_input.h"
@@ -29,6 +32,20 @@ int colmap(const uint8_t* data, size_t size, const std::string& ext) {
   return 0;
 }
 
+std::string gzip(std::string_view raw) {
+  z_stream zs{};
+  if (deflateInit2(&zs, 1, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK) __builtin_trap();
+  std::string out(deflateBound(&zs, uLong(raw.size())) + 64, '\0');
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(raw.data()));
+  zs.avail_in = uInt(raw.size());
+  zs.next_out = reinterpret_cast<Bytef*>(out.data());
+  zs.avail_out = uInt(out.size());
+  if (deflate(&zs, Z_FINISH) != Z_STREAM_END) __builtin_trap();
+  out.resize(zs.total_out);
+  deflateEnd(&zs);
+  return out;
+}
+
 }  // namespace
 
 int ply(const uint8_t* data, size_t size) {
@@ -40,6 +57,15 @@ int ply(const uint8_t* data, size_t size) {
 
 int splat(const uint8_t* data, size_t size) {
   auto scene = read_dot_splat(write_file("in.splat", bytes(data, size)));
+  if (scene && !scene->consistent()) __builtin_trap();
+  return 0;
+}
+
+int spz(const uint8_t* data, size_t size) {
+  // A gzip file goes in as it is; anything else is the inflated stream, gzipped here, so mutations
+  // reach the .spz decoder itself and not only zlib's checks of the compressed bytes.
+  const bool gzipped = size >= 2 && data[0] == 0x1f && data[1] == 0x8b;
+  auto scene = read_spz(write_file("in.spz", gzipped ? std::string(bytes(data, size)) : gzip(bytes(data, size))));
   if (scene && !scene->consistent()) __builtin_trap();
   return 0;
 }
@@ -91,7 +117,7 @@ int image(const uint8_t* data, size_t size) {
 
 const std::vector<NamedTarget>& targets() {
   static const std::vector<NamedTarget> all = {
-      {"ply", ply},         {"splat", splat},     {"colmap_bin", colmap_bin}, {"colmap_txt", colmap_txt},
+      {"ply", ply},         {"splat", splat},     {"spz", spz},     {"colmap_bin", colmap_bin}, {"colmap_txt", colmap_txt},
       {"transforms", transforms}, {"project", project}, {"trajectory", trajectory}, {"image", image}};
   return all;
 }

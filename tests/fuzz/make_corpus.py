@@ -99,6 +99,46 @@ def splat_seeds():
     write("splat", "empty.splat", b"")
 
 
+def spz_seeds():
+    """.spz: inflated streams (the fuzz target gzips what is not gzip already, so mutations reach the
+    decoder) and real gzip files: versions 2 and 3, SH degrees 0, 1, 3, 4, the extensions flag, and
+    the first splats of splat-transform's file of train-1000 (tests/data/spz)."""
+    def head(version, n, degree, flags=0):
+        return struct.pack("<IIIBBBB", 0x5053474E, version, n, degree, 12, flags, 0)
+
+    def body(n, version, degree):
+        dim = {0: 0, 1: 3, 2: 8, 3: 15, 4: 24}[degree]
+        pos = b"".join(struct.pack("<i", (i * 1000 - 2000) & 0xFFFFFF)[:3] * 3 for i in range(n))
+        rot = bytes([0x40, 0x00, 0x20, 0x40] if version >= 3 else [0x90, 0x70, 0x80]) * n
+        return pos + bytes([200] * n) + bytes([120, 130, 140] * n) + bytes([100, 90, 80] * n) + rot + \
+            bytes((128 + 16 * k) & 0xFF for k in range(3 * dim)) * n
+
+    def gz(raw):
+        c = zlib.compressobj(9, zlib.DEFLATED, 31)
+        return c.compress(raw) + c.flush()
+
+    write("spz", "v3_sh0.raw", head(3, 3, 0) + body(3, 3, 0))
+    write("spz", "v3_sh1.raw", head(3, 2, 1) + body(2, 3, 1))
+    write("spz", "v2_sh1.raw", head(2, 2, 1) + body(2, 2, 1))
+    write("spz", "v3_sh3.raw", head(3, 1, 3) + body(1, 3, 3))
+    write("spz", "v3_sh4.raw", head(3, 1, 4) + body(1, 3, 4))
+    write("spz", "v3_extensions.raw", head(3, 1, 0, flags=3) + body(1, 3, 0) + b"\x01\x00\x00\x00" * 4)
+    write("spz", "v3_sh1.spz", gz(head(3, 2, 1) + body(2, 3, 1)))
+    write("spz", "v2_sh0.spz", gz(head(2, 3, 0) + body(3, 2, 0)))
+    real = os.path.join(ROOT, "tests", "data", "spz", "train-1000.splat-transform-v3.spz")
+    if os.path.exists(real):  # its first 4 splats, each attribute cut to them
+        raw = zlib.decompress(open(real, "rb").read(), 31)
+        _, version, n, degree, bits, flags, _ = struct.unpack("<IIIBBBB", raw[:16])
+        dim = {0: 0, 1: 3, 2: 8, 3: 15, 4: 24}[degree]
+        sizes = [9, 1, 3, 3, 4 if version >= 3 else 3, 3 * dim]
+        at, parts, k = 16, [], 4
+        for size in sizes:
+            parts.append(raw[at:at + k * size])
+            at += n * size
+        cut = struct.pack("<IIIBBBB", 0x5053474E, version, k, degree, bits, flags, 0) + b"".join(parts)
+        write("spz", "train_head.spz", gz(cut))
+
+
 def colmap_bin_seeds():
     cams = struct.pack("<Q", 2)
     cams += struct.pack("<IiQQ", 1, 1, 64, 48) + struct.pack("<4d", 50, 52, 32, 24)   # PINHOLE
@@ -191,6 +231,7 @@ def main():
     shutil.rmtree(os.path.join(HERE, "corpus"), ignore_errors=True)
     ply_seeds()
     splat_seeds()
+    spz_seeds()
     colmap_bin_seeds()
     colmap_txt_seeds()
     transforms_seeds()

@@ -195,3 +195,30 @@ TEST_F(Gl, EmptySceneIsBackground) {
 }
 
 }  // namespace
+
+namespace {
+
+// A scene over the largest buffer the renderer may use is refused with a message before anything is
+// uploaded, and the renderer goes on drawing the scene it had (no crash, no black frame). The limit
+// is forced small here; the real one (GL_MAX_SHADER_STORAGE_BLOCK_SIZE) is checked the same way.
+TEST_F(Gl, SceneOverTheBufferLimitIsRefusedWithAMessageAndTheOldSceneStays) {
+  ASSERT_TRUE(renderer->set_scene(two_splats()).ok());
+  renderer->set_max_buffer_bytes(1 << 20);
+  SplatScene big;
+  big.resize(30000, 3);  // 30000 x 48 bytes projected = 1.4 MiB
+  const cine::Status st = renderer->set_scene(big);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("30000 splats at SH degree 3 need a 2 MiB buffer, over the renderer's buffer cap of 1 MiB"),
+            std::string::npos)
+      << st.message();
+  EXPECT_NE(st.message().find("--renderer cpu"), std::string::npos) << st.message();
+  ASSERT_TRUE(renderer->render(front_camera(64, 48)).ok());
+  const cine::Image img = renderer->read_image(3);
+  EXPECT_GT(img.at(32, 24, 0), 0.95f);  // still the red splat in front
+  // Under the cap, the same renderer takes a scene again.
+  SplatScene fits;
+  fits.resize(1000, 3);
+  EXPECT_TRUE(renderer->set_scene(fits).ok());
+}
+
+}  // namespace

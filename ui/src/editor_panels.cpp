@@ -20,7 +20,7 @@ using json = nlohmann::json;
 namespace {
 
 constexpr float kSideWidth = 340.f;
-const std::vector<std::string> kOpenSuffixes = {".cine.json", ".ply", ".splat", ".json"};
+const std::vector<std::string> kOpenSuffixes = {".cine.json", ".ply", ".spz", ".splat", ".json"};
 
 void error_text(const std::string& text) {
   ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.f, 0.45f, 0.45f, 1.f));
@@ -171,7 +171,7 @@ std::vector<Action> main_menu(const EditorState& s, UiState& ui) {
   if (ImGui::BeginMenu("File")) {
     if (ImGui::MenuItem("New project from scene...")) {
       ui.picker.show("New project from scene", s.scene_path.empty() ? fs::current_path() : s.scene_path.parent_path(),
-                     {".ply", ".splat"}, true);
+                     {".ply", ".spz", ".splat"}, true);
       ui.pick = UiState::Pick::open;
     }
     if (ImGui::MenuItem("Open...", "Ctrl+O")) {
@@ -340,7 +340,7 @@ std::vector<Action> parameter_panel(const EditorState& s, const PreviewInfo& inf
   ImGui::SetNextWindowSize(ImVec2(kSideWidth, vp->Size.y - ImGui::GetFrameHeight() - bottom_strip_height()), ImGuiCond_Always);
   ImGui::Begin("Parameters", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   if (!s.has_document()) {
-    ImGui::TextWrapped("No document: File > Open a scene (.ply, .splat) or a project (.cine.json).");
+    ImGui::TextWrapped("No document: File > Open a scene (.ply, .spz, .splat) or a project (.cine.json).");
     ImGui::End();
     return out;
   }

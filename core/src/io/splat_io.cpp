@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <fstream>
 
 #include "cine/io/dot_splat.h"
 #include "cine/io/ply.h"
+#include "cine/io/spz.h"
 
 namespace cine {
 namespace {
@@ -38,21 +40,29 @@ Result<SplatScene> read_splat_file(const std::filesystem::path& path, SplatFileI
                             ply.ignored_properties, ply.skipped_elements};
     return scene;
   }
+  const bool looks_spz = (uint8_t(magic[0]) == 0x1f && uint8_t(magic[1]) == 0x8b) || std::string(magic, 4) == "NGSP";
+  if (looks_spz || ends_with(name, ".spz")) {
+    SpzReadInfo spz;
+    auto scene = read_spz(path, &spz);
+    if (scene && info) *info = SplatFileInfo{"spz", "gzip, version " + std::to_string(spz.version), false, {}, {}};
+    return scene;
+  }
   if (ends_with(name, ".splat")) {
     auto scene = read_dot_splat(path);
     if (scene && info) *info = SplatFileInfo{"splat", "binary", false, {}, {}};
     return scene;
   }
-  return fail(file, ": unknown splat file format (not a PLY, and the extension is not .ply or .splat)");
+  return fail(file, ": unknown splat file format (not a PLY or a gzip stream, and the extension is not .ply, .spz or .splat)");
 }
 
 Status write_splat_file(const std::filesystem::path& path, const SplatScene& scene) {
   const std::string name = lower(path.filename().string());
   if (ends_with(name, ".compressed.ply"))
-    return fail(path.string(), ": writing compressed PLY is not supported (it is read-only); write .ply or .splat");
+    return fail(path.string(), ": writing compressed PLY is not supported (it is read-only); write .ply, .spz or .splat");
   if (ends_with(name, ".ply")) return write_splat_ply(path, scene);
+  if (ends_with(name, ".spz")) return write_spz(path, scene);
   if (ends_with(name, ".splat")) return write_dot_splat(path, scene);
-  return fail(path.string(), ": cannot tell the output format from the extension; use .ply or .splat");
+  return fail(path.string(), ": cannot tell the output format from the extension; use .ply, .spz or .splat");
 }
 
 }  // namespace cine

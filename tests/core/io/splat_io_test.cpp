@@ -105,7 +105,7 @@ TEST(SplatIo, DispatchesByContentAndExtension) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.compressed.ply"));
   st = write_splat_file(dir / "x.txt", s);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("use .ply or .splat"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("use .ply, .spz or .splat"), std::string::npos) << st.message();
 
   test::write_bytes(dir / "x.bin", "hello");
   r = read_splat_file(dir / "x.bin");

@@ -3,7 +3,9 @@
 //   3DGS PLY (.ply: ASCII / binary, any property order)        read + write
 //   PlayCanvas/SuperSplat compressed PLY (.ply, .compressed.ply) read only
 //   antimatter15 .splat (32-byte records)                       read + write
-// Reading picks the format by content (a PLY starts with "ply"), then by extension; writing by extension.
+//   Niantic .spz (gzip, versions 2 and 3; cine/io/spz.h)        read + write (version 3)
+// Reading picks the format by content (a PLY starts with "ply", a .spz is a gzip stream), then by
+// extension; writing by extension.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -14,8 +16,8 @@
 namespace cine {
 
 struct SplatFileInfo {
-  std::string format;                           // "ply", "compressed-ply" or "splat"
-  std::string encoding;                         // PLY: "ascii", "binary_little_endian", ...; .splat: "binary"
+  std::string format;                           // "ply", "compressed-ply", "spz" or "splat"
+  std::string encoding;                         // PLY: "ascii", "binary_little_endian", ...; .splat: "binary"; .spz: "gzip, version 3"
   bool has_normals = false;
   std::vector<std::string> ignored_properties;  // dropped vertex properties (PLY)
   std::vector<std::string> skipped_elements;    // other PLY elements, not read
@@ -23,7 +25,7 @@ struct SplatFileInfo {
 
 Result<SplatScene> read_splat_file(const std::filesystem::path& path, SplatFileInfo* info = nullptr);
 
-// .ply -> the standard 3DGS layout, .splat -> 32-byte records (SH degree 0 only). A name ending in
+// .ply -> the standard 3DGS layout, .spz -> version 3, .splat -> 32-byte records (SH degree 0 only). A name ending in
 // .compressed.ply or another extension is refused with a message saying what can be written.
 Status write_splat_file(const std::filesystem::path& path, const SplatScene& scene);
 

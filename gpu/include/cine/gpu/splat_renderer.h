@@ -55,8 +55,13 @@ class SplatRenderer {
   SplatRenderer(const SplatRenderer&) = delete;
   SplatRenderer& operator=(const SplatRenderer&) = delete;
 
-  // Uploads a whole scene (static: log-scales, opacity, SH; dynamic: positions, rotations).
+  // Uploads a whole scene (static: log-scales, opacity, SH; dynamic: positions, rotations). A scene
+  // whose largest buffer is over GL_MAX_SHADER_STORAGE_BLOCK_SIZE (or the cap below), or that the
+  // driver cannot allocate (GL_OUT_OF_MEMORY), is refused with a message before anything is
+  // uploaded (the renderer keeps the scene it had; after GL_OUT_OF_MEMORY it holds none).
   Status set_scene(const SplatScene& scene);
+  // Caps the size of one buffer below the driver's limit (tests force a small one; 0 = no cap).
+  void set_max_buffer_bytes(size_t bytes);
   // Per-frame motion: new positions (n x 3) and rotations (n x 4, w x y z, unit) for the scene last
   // given to set_scene. Uploads only these two arrays.
   Status update_dynamic(std::span<const float> positions, std::span<const float> rotations);
