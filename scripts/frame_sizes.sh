@@ -8,13 +8,14 @@ cli="$root/build/app/cinesplat-cli"
 project="${1:-$root/assets/plant.cine.json}"
 tmp="${2:-$root/build/frame-sizes}"
 rm -rf "$tmp" && mkdir -p "$tmp"
-echo "| format | frames | bytes per frame (mean) | whole loop | vs PLY | simulate + write, s |"
+echo "| format | frames | bytes per frame (mean) | whole loop | vs PLY | simulate + write, CPU s |"
 echo "| --- | --- | --- | --- | --- | --- |"
 ply_mean=0
 for fmt in ply spz splat; do
-  start=$(date +%s.%N)
-  "$cli" -q simulate "$project" --frames-dir "$tmp/$fmt" --frame-format "$fmt" >/dev/null
-  secs=$(echo "$(date +%s.%N) - $start" | bc)
+  # CPU seconds (user + system), not wall time: the latter depends on what else the machine runs.
+  /usr/bin/time -f "%U %S" -o "$tmp/$fmt.time" "$cli" -q simulate "$project" --frames-dir "$tmp/$fmt" \
+    --frame-format "$fmt" >"$tmp/$fmt.log" 2>&1 || { cat "$tmp/$fmt.log"; exit 1; }
+  secs=$(awk '{ print $1 + $2 }' "$tmp/$fmt.time")
   files=("$tmp/$fmt"/frame_*."$fmt")
   total=$(cat "${files[@]}" | wc -c)
   mean=$((total / ${#files[@]}))

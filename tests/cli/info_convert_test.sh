@@ -25,6 +25,26 @@ check "convert ply -> splat writes 32-byte records" '[[ $(stat -c %s "$tmp/a.spl
 "$cli" -q convert "$tmp/a.splat" "$tmp/c.ply"
 check "convert splat -> ply keeps the count" '"$cli" info "$tmp/c.ply" | grep -q "gaussians: *1000"'
 
+"$cli" -q convert "$ply" "$tmp/a.spz"
+check "convert ply -> spz writes a gzip stream" '[[ "$(head -c 2 "$tmp/a.spz" | od -An -tx1 | tr -d " ")" == 1f8b ]]'
+json="$("$cli" info --json "$tmp/a.spz")"
+check "info reads .spz" 'grep -q "\"format\": \"spz\"" <<<"$json" && grep -q "\"count\": 1000," <<<"$json" && grep -q "\"sh_degree\": 3," <<<"$json"'
+"$cli" -q convert "$tmp/a.spz" "$tmp/d.spz"
+# Positions sit on the format's grid: a second trip keeps them (and so the bounds) exactly.
+check "convert spz -> spz keeps the bounds exactly" \
+  '[[ "$("$cli" info "$tmp/a.spz" | grep bounds)" == "$("$cli" info "$tmp/d.spz" | grep bounds)" ]]'
+"$cli" -q render "$tmp/a.spz" --cpu --size 64x48 --out "$tmp/a.png"
+check "render takes .spz" '[[ -s "$tmp/a.png" ]]'
+# The loop as one file per frame, in each format, from a project whose scene is the .spz.
+printf '{"format": "cinesplat-project", "version": 1, "scene": "a.spz"}\n' >"$tmp/p.cine.json"
+for fmt in spz splat ply; do
+  "$cli" -q simulate "$tmp/p.cine.json" --frames 3 --frames-dir "$tmp/frames-$fmt" --frame-format "$fmt" >/dev/null 2>&1
+  check "simulate --frames-dir --frame-format $fmt writes 3 readable frames" \
+    '[[ $(ls "$tmp/frames-$fmt" | wc -l) -eq 3 ]] && "$cli" info "$tmp/frames-$fmt/frame_0002.$fmt" | grep -q "gaussians: *1000"'
+done
+err="$("$cli" simulate "$tmp/p.cine.json" --frames-dir "$tmp/f" --frame-format jpg 2>&1)"; rc=$?
+check "an unknown --frame-format is refused" '[[ $rc -ne 0 ]] && grep -q "jpg" <<<"$err"'
+
 err="$("$cli" convert "$ply" "$tmp/x.compressed.ply" 2>&1)"; rc=$?
 check "compressed PLY output refused" '[[ $rc -eq 1 ]] && grep -q "read-only" <<<"$err"'
 err="$("$cli" info "$src/tests/data/bad/truncated.ply" 2>&1)"; rc=$?
