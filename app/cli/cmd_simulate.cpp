@@ -28,8 +28,13 @@ void run_simulate(const SimulateArgs& args) {
   auto run = cine::cli::run_project_verbose(args.project, args.frames);
   if (!run) return report_error(run.message());
   const int N = run->loop.frames;
-  cine::SplatScene posed = run->playback;  // playback order
-  cine::SplatScene out = run->scene;        // file order, what is written
+  // Only positions and rotations move: `posed` holds just those (playback order), and the file-order
+  // scene is posed in place, so no further copy of the whole scene is made (peak memory, see
+  // docs/reliability.md). Nothing below reads run->scene's rest pose.
+  cine::SplatScene posed;
+  posed.positions = run->playback.positions;
+  posed.rotations = run->playback.rotations;
+  cine::SplatScene& out = run->scene;  // file order, what is written
   auto pose_in_file_order = [&](int f) {
     cine::pose_frame(*run, f, posed);
     cine::scatter_pose(run->order.source, posed, out);
@@ -76,7 +81,7 @@ void run_simulate(const SimulateArgs& args) {
   for (int f = 0; f < N; f += std::max(1, N / 12)) {
     cine::pose_frame(*run, f, posed);
     const auto& rest = run->playback.positions;
-    for (size_t i = 0; i < 3 * posed.size(); i += 3) {
+    for (size_t i = 0; i < posed.positions.size(); i += 3) {
       const double dx = posed.positions[i] - rest[i], dy = posed.positions[i + 1] - rest[i + 1], dz = posed.positions[i + 2] - rest[i + 2];
       max_disp = std::max(max_disp, std::sqrt(dx * dx + dy * dy + dz * dz));
     }

@@ -258,13 +258,20 @@ Status SplatRenderer::set_scene(const SplatScene& scene) {
   };
   upload(d.log_scales, scene.log_scales.data(), n * 12);
   upload(d.opacity, scene.opacity_logits.data(), n * 4);
-  // Channel-major per Gaussian in the scene -> one (n x K) array per channel on the GPU.
-  std::vector<float> channel(n * size_t(k));
+  // Channel-major per Gaussian in the scene -> one (n x K) array per channel on the GPU, regrouped
+  // 64k Gaussians at a time (a whole channel's copy would add 4·K·n bytes to the peak).
+  constexpr size_t kPiece = 65536;
+  std::vector<float> channel(std::min(n, kPiece) * size_t(k));
   Buffer* sh_buffers[3] = {&d.sh_r, &d.sh_g, &d.sh_b};
   for (int c = 0; c < 3; ++c) {
-    for (size_t i = 0; i < n; ++i)
-      std::copy_n(&scene.sh[(i * 3 + size_t(c)) * size_t(k)], k, &channel[i * size_t(k)]);
-    upload(*sh_buffers[c], channel.data(), channel.size() * 4);
+    for (size_t first = 0; first < n; first += kPiece) {
+      const size_t m = std::min(kPiece, n - first);
+      for (size_t j = 0; j < m; ++j)
+        std::copy_n(&scene.sh[((first + j) * 3 + size_t(c)) * size_t(k)], k, &channel[j * size_t(k)]);
+      glNamedBufferSubData(sh_buffers[c]->name, GLintptr(first * size_t(k) * 4), GLsizeiptr(m * size_t(k) * 4),
+                           channel.data());
+    }
+    bytes += n * size_t(k) * 4;
   }
   d.stats.static_upload_bytes = bytes;
   return update_dynamic(scene.positions, scene.rotations);
