@@ -109,6 +109,8 @@ void run_render(const RenderArgs& args) {
   if (!choice) return report_error(choice.message());
   auto renderer = cine::gpu::FrameRenderer::create(*choice);
   if (auto st = renderer->set_scene(*scene); !st) return report_error(st.message());
+  const size_t gaussians = scene->size();
+  if (renderer->is_gpu()) *scene = cine::SplatScene{};  // uploaded: its host copy would only add to the peak
   auto frame = renderer->render(camera, *background);
   if (!frame) return report_error(frame.message());
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -116,7 +118,7 @@ void run_render(const RenderArgs& args) {
   if (!args.alpha_out.empty())
     if (auto st = cine::write_png(args.alpha_out, frame->alpha); !st) return report_error("--alpha: " + st.message());
   cine::log::info(args.out + ": " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + ", " +
-                  std::to_string(scene->size()) + " Gaussians, " + std::to_string(int(std::lround(ms))) + " ms (" +
+                  std::to_string(gaussians) + " Gaussians, " + std::to_string(int(std::lround(ms))) + " ms (" +
                   renderer->name() + ")");
 }
 
