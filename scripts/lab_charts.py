@@ -22,7 +22,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 GROUP_COLOURS = {
     "default": "black", "resolution": "tab:blue", "substeps": "tab:green", "integrator": "tab:red",
     "force_sampling": "tab:purple", "posing": "tab:orange", "graph": "tab:brown",
+    "grid": "tab:cyan", "adaptive": "tab:pink", "auto": "magenta",
 }
+SCENE_COLOURS = ["tab:green", "tab:blue", "tab:red", "tab:purple", "tab:orange"]
 STATE_COLOURS = {"stable": "#4daf4a", "inaccurate": "#ff9f1c", "diverged": "#e41a1c"}
 
 
@@ -198,6 +200,72 @@ def render_scaling_chart(lab, render, path):
     plt.close(fig)
 
 
+def estimate_chart(lab, path):
+    """The estimate (cine/physics/model_estimate.h) against the measured RMS error, every scene."""
+    fig, ax = plt.subplots(figsize=(8, 6.4))
+    lo, hi = float("inf"), 0.0
+    markers = {"default": "*", "resolution": "o", "substeps": "s", "grid": ".", "adaptive": "^", "auto": "P"}
+    for i, sweep in enumerate(lab["physics"]):
+        colour = SCENE_COLOURS[i % len(SCENE_COLOURS)]
+        for p in sweep["points"]:
+            if not (finite(p.get("estimate_pct")) and finite(p.get("rms_error_pct"))):
+                continue
+            e, m = p["estimate_pct"], p["rms_error_pct"]
+            lo, hi = min(lo, e, m), max(hi, e, m)
+            big = p["group"] in ("auto", "default")
+            ax.scatter(e, m, s=140 if big else 22, marker=markers.get(p["group"], "o"), color=colour,
+                       edgecolor="black" if big else "none", zorder=4 if big else 3)
+        ax.scatter([], [], color=colour, label=sweep["scene"])
+    for g, mk in markers.items():
+        ax.scatter([], [], marker=mk, color="0.4", label=g)
+    if hi > 0:
+        xs = [lo * 0.8, hi * 1.25]
+        ax.plot(xs, xs, color="0.3", linestyle="--", linewidth=1, label="estimate = measured")
+        tol = 100 * lab["physics"][0]["estimate"]["tolerance"]
+        ax.axhline(tol, color="magenta", linestyle=":", linewidth=1, label=f"auto tolerance {tol:g}%")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("estimated RMS position error, % of the motion (pilot of ~600 Gaussians)")
+    ax.set_ylabel("measured against the per-Gaussian reference, %")
+    ax.set_title("The error estimate against the measured error (P: voxel_size auto)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left", ncol=2)
+    footer(fig, lab)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def adaptive_pairs(sweep):
+    """(uniform, adaptive) points of the same voxel size."""
+    uniform = {p["voxel_size"]: p for p in sweep["points"] if p["group"] == "resolution" and not p["per_gaussian"]}
+    return [(uniform[p["voxel_size"]], p) for p in sweep["points"]
+            if p["group"] == "adaptive" and p["voxel_size"] in uniform and not p.get("diverged")]
+
+
+def adaptive_chart(lab, path):
+    sweeps = lab["physics"]
+    fig, axes = plt.subplots(2, len(sweeps), figsize=(4.2 * len(sweeps), 7.2), squeeze=False)
+    for c, sweep in enumerate(sweeps):
+        pairs = adaptive_pairs(sweep)
+        for r, (key, title) in enumerate((("rms_error_pct", "RMS position error %"), ("local_error_pct", "local error %"))):
+            ax = axes[r][c]
+            for which, colour, name in ((0, "tab:blue", "uniform"), (1, "tab:pink", "adaptive")):
+                pts = sorted((pr[which] for pr in pairs if finite(pr[which].get(key))), key=lambda p: p["clusters"])
+                ax.plot([p["clusters"] for p in pts], [p[key] for p in pts], marker="o", color=colour, label=name)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("clusters")
+            ax.set_ylabel(title)
+            ax.set_title(f"{sweep['scene']}: {title}", fontsize=9)
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=7)
+    footer(fig, lab, "adaptive: clusters finer where the pilot's strain is high, at the uniform grid's count")
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def fmt(v, spec):
     return format(v, spec) if finite(v) else "—"
 
@@ -244,6 +312,37 @@ def summary_table(lab):
                      f"{default['rms_error_pct']:.2f}, {default['local_error_pct']:.1f} | {best['label']}: "
                      f"{best['clusters']} clusters, {best['cost_cpu_seconds']:.3f} CPU s, {best['rms_error_pct']:.2f}% | "
                      f"{per_g_text} | {len(pareto(sweep['points'], 'rms_error_pct'))} of {len(sweep['points'])} |")
+    return "\n".join(lines)
+
+
+def estimate_table(lab):
+    lines = ["| scene | tolerance | auto: clusters, sub-steps | estimate % | measured % | cost CPU s | best fixed setting "
+             "meeting it: point, cost CPU s, measured % | auto / best cost | estimate / measured (median, all points) | pilot s |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for sweep in lab["physics"]:
+        a = sweep.get("auto", {})
+        best = a.get("best_fixed")
+        ratios = sorted(p["estimate_pct"] / p["rms_error_pct"] for p in sweep["points"]
+                        if finite(p.get("estimate_pct")) and finite(p.get("rms_error_pct")) and p["rms_error_pct"] > 0)
+        median = ratios[len(ratios) // 2] if ratios else float("nan")
+        best_text = (f"{best['label']}, {best['cost_cpu_seconds']:.3f}, {best['measured_pct']:.2f}" if best
+                     else "none in the grid")
+        meets = "" if a.get("meets_tolerance", False) else " (over)"
+        lines.append(f"| {sweep['scene']} | {a.get('tolerance_pct', float('nan')):g}% | {a.get('clusters', '—')}, "
+                     f"{a.get('steps_per_frame', '—')} | {fmt(a.get('estimate_pct'), '.2f')} | "
+                     f"{fmt(a.get('measured_pct'), '.2f')}{meets} | {fmt(a.get('cost_cpu_seconds'), '.3f')} | {best_text} | "
+                     f"{fmt(a.get('cost_ratio'), '.2f')} | {fmt(median, '.2f')} | {sweep['estimate']['pilot_seconds']:.2f} |")
+    return "\n".join(lines)
+
+
+def adaptive_table(lab):
+    lines = ["| scene | voxel | uniform: clusters, position %, local % | adaptive: clusters, position %, local % |",
+             "| --- | --- | --- | --- |"]
+    for sweep in lab["physics"]:
+        for u, a in adaptive_pairs(sweep):
+            lines.append(f"| {sweep['scene']} | {u['label'].replace('voxel ', '')} | {u['clusters']}, "
+                         f"{fmt(u['rms_error_pct'], '.2f')}, {fmt(u['local_error_pct'], '.1f')} | {a['clusters']}, "
+                         f"{fmt(a['rms_error_pct'], '.2f')}, {fmt(a['local_error_pct'], '.1f')} |")
     return "\n".join(lines)
 
 
@@ -297,6 +396,11 @@ def main():
     for sweep in lab["physics"]:
         charts.append(f"physics_{sweep['scene']}.png")
         physics_chart(lab, sweep, os.path.join(args.out, charts[-1]))
+    if lab["physics"]:
+        charts.append("estimate.png")
+        estimate_chart(lab, os.path.join(args.out, charts[-1]))
+        charts.append("adaptive.png")
+        adaptive_chart(lab, os.path.join(args.out, charts[-1]))
     if "stability" in lab:
         charts.append("stability.png")
         stability_chart(lab, lab["stability"], os.path.join(args.out, charts[-1]))
@@ -310,7 +414,7 @@ def main():
     if args.doc:
         tables = {"machine": machine_line(lab) + f"; lab wall time {lab['wall_seconds']:.0f} s",
                   "physics": "\n\n".join(physics_table(s) for s in lab["physics"]),
-                  "summary": summary_table(lab)}
+                  "summary": summary_table(lab), "estimate": estimate_table(lab), "adaptive": adaptive_table(lab)}
         if "stability" in lab:
             tables["stability"] = stability_table(lab["stability"])
         if "render" in lab:

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "cine/physics/loop_seam.h"
+#include "cine/physics/model_estimate.h"
 #include "cine/physics/pose_update.h"
 #include "lab.h"
 
@@ -77,6 +78,32 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
       p.affine = true;
       p.sigma_voxels = sigma;
     });
+  // Resolution x sub-steps (the grid "auto" is compared with) and adaptive resolution at each
+  // resolution point's count; the "auto" point last.
+  for (double d : divisors)
+    for (int st : quick ? std::vector<int>{2, 4, 8} : std::vector<int>{2, 4, 8, 16}) {
+      char label[64];
+      std::snprintf(label, sizeof label, "voxel diag/%g, %d sub-steps", d, st);
+      add("grid", label, [&](SweepPoint& p) {
+        p.inputs.clustering.voxel_size = diag / d;
+        p.inputs.physics.steps_per_frame = st;
+      });
+    }
+  for (int st : quick ? std::vector<int>{2, 4, 8} : std::vector<int>{2, 4, 8, 16})
+    add("grid", "per-Gaussian, " + std::to_string(st) + " sub-steps", [&](SweepPoint& p) {
+      p.inputs.per_gaussian = true;
+      p.inputs.physics.sampling = ForceSampling::per_gaussian;
+      p.inputs.physics.steps_per_frame = st;
+    });
+  for (double d : divisors) {
+    char label[64];
+    std::snprintf(label, sizeof label, "adaptive, voxel diag/%g", d);
+    add("adaptive", label, [&](SweepPoint& p) {
+      p.inputs.clustering.voxel_size = diag / d;
+      p.inputs.clustering.adaptive = true;
+    });
+  }
+  add("auto", "voxel_size auto", [](SweepPoint& p) { p.inputs.clustering.voxel_size = -1; });
   add("graph", "global (all pairs)", [](SweepPoint& p) { p.inputs.graph.mode = GraphMode::global; });
   for (int k : quick ? std::vector<int>{4} : std::vector<int>{4, 12, 16})
     add("graph", "kNN k = " + std::to_string(k), [&](SweepPoint& p) { p.inputs.graph.k = k; });
@@ -131,6 +158,18 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
     out["reference"]["local_rms_motion"] = self.local_motion;
   }
 
+  // The estimate's pilot (cine/physics/model_estimate.h) on this subsample, as "auto" builds it.
+  t0 = Clock::now();
+  auto pilot = make_model_pilot(sub, scene.project.model);
+  if (!pilot) {
+    out["error"] = "estimate pilot: " + pilot.message();
+    return out;
+  }
+  const EstimateParams estimate_params;
+  out["estimate"] = {{"pilot_gaussians", pilot->scene.size()}, {"pilot_seconds", seconds_since(t0)},
+                     {"base_steps", pilot->base_steps}, {"time_error_pct", 100 * pilot->time_error},
+                     {"time_factor", estimate_params.time_factor}, {"resolution_factor", estimate_params.resolution_factor},
+                     {"margin", estimate_params.margin}, {"tolerance", scene.project.model.clustering.auto_tolerance}};
   const size_t n = sub.size();
   std::vector<float> pos(3 * n), rot(4 * n);
   for (const SweepPoint& p : sweep_points(scene, options.quick)) {
@@ -141,7 +180,20 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
                         {"force_sampling", sampling_name(p.inputs.physics.sampling)},
                         {"posing", p.affine ? "affine" : p.skinned ? "skinned" : "rigid"}, {"sigma_voxels", p.sigma_voxels},
                         {"graph_mode", p.inputs.graph.mode == GraphMode::global ? "global" : "knn"},
-                        {"graph_k", p.inputs.graph.k}};
+                        {"graph_k", p.inputs.graph.k}, {"adaptive", p.inputs.clustering.adaptive}};
+    const bool estimated = p.group == "default" || p.group == "resolution" || p.group == "substeps" ||
+                           p.group == "grid" || p.group == "adaptive";
+    if (estimated) {
+      auto e = estimate_error(*pilot, p.inputs, p.inputs.physics.steps_per_frame, estimate_params);
+      if (!e) {
+        out["error"] = p.label + ": estimate: " + e.message();
+        return out;
+      }
+      j["estimate_pct"] = 100 * e->total();
+      j["estimate_resolution_pct"] = 100 * e->resolution;
+      j["estimate_time_pct"] = 100 * e->time;
+      j["estimate_extrapolated"] = e->extrapolated;
+    }
     std::vector<double> build_s, sim_s, pose_s, sim_cpu, pose_cpu;
     Result<PhysicsModel> model = fail("not built");
     SkinningWeights skin;
@@ -172,6 +224,13 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
     j["clusters"] = model->cluster_count();
     j["edges"] = model->graph.edges.size();
     j["voxel_size_used"] = model->clustering.voxel_size;
+    if (model->sizing.automatic) {
+      j["per_gaussian"] = model->sizing.voxel_size == 0;
+      j["steps_per_frame"] = model->sizing.steps_per_frame;
+      j["estimate_pct"] = 100 * model->sizing.estimated_error;
+      j["tolerance"] = model->sizing.tolerance;
+      j["pilot_seconds"] = model->sizing.pilot_seconds;
+    }
     j["build_seconds"] = median(build_s);
     Result<LoopTrajectory> traj = fail("not run");
     for (int r = 0; r < repeats; ++r) {
@@ -227,6 +286,34 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
               model->cluster_count(), cost_cpu, 100 * e.position / e.displacement, 100 * e.local / e.local_motion);
     out["points"].push_back(j);
   }
+  // "auto" against the fixed settings (resolution x sub-steps, uniform) that meet its tolerance.
+  const double tol_pct = 100 * scene.project.model.clustering.auto_tolerance;
+  const nlohmann::json* best = nullptr;
+  const nlohmann::json* chosen = nullptr;
+  for (const nlohmann::json& q : out["points"]) {
+    if (q["group"] == "auto") chosen = &q;
+    const bool fixed = q["group"] == "default" || q["group"] == "resolution" || q["group"] == "substeps" || q["group"] == "grid";
+    if (!fixed || !q.contains("rms_error_pct") || !q["rms_error_pct"].is_number()) continue;
+    if (q["rms_error_pct"].get<double>() <= tol_pct && (!best || q["cost_cpu_seconds"].get<double>() < (*best)["cost_cpu_seconds"].get<double>()))
+      best = &q;
+  }
+  nlohmann::json summary = {{"tolerance_pct", tol_pct}};
+  if (chosen && chosen->contains("rms_error_pct") && (*chosen)["rms_error_pct"].is_number()) {
+    summary["label"] = (*chosen)["label"];
+    summary["clusters"] = (*chosen)["clusters"];
+    summary["steps_per_frame"] = (*chosen)["steps_per_frame"];
+    summary["estimate_pct"] = (*chosen)["estimate_pct"];
+    summary["measured_pct"] = (*chosen)["rms_error_pct"];
+    summary["cost_cpu_seconds"] = (*chosen)["cost_cpu_seconds"];
+    summary["meets_tolerance"] = (*chosen)["rms_error_pct"].get<double>() <= tol_pct;
+  }
+  if (best) {
+    summary["best_fixed"] = {{"label", (*best)["label"]}, {"clusters", (*best)["clusters"]},
+                             {"cost_cpu_seconds", (*best)["cost_cpu_seconds"]}, {"measured_pct", (*best)["rms_error_pct"]}};
+    if (summary.contains("cost_cpu_seconds"))
+      summary["cost_ratio"] = summary["cost_cpu_seconds"].get<double>() / std::max(1e-12, (*best)["cost_cpu_seconds"].get<double>());
+  }
+  out["auto"] = summary;
   return out;
 }
 

@@ -24,6 +24,11 @@ void follow_preview(EditorSession& s, const ImGuiIO& io) {
     info.frames = c.loop.frames, info.fps = c.loop.fps;
     info.clusters = c.model.cluster_count(), info.gaussians = c.scene.size();
     info.latency_s = s.playing->latency_s;
+    info.simulate_s = c.simulate_s;
+    info.steps_per_frame = c.model.params.steps_per_frame;
+    info.auto_sized = c.model.sizing.automatic;
+    info.tolerance = c.model.sizing.tolerance;
+    info.estimated_error = s.preview_status.estimated_error;
   }
   info.render_ms = s.frame_view->last_render_ms();
   info.ui_fps = io.Framerate;

@@ -51,7 +51,7 @@ POINT = ["group", "label", "default", "voxel_size", "per_gaussian", "steps_per_f
          "seam_step_ratio", "seam_accel_ratio", "speedup_vs_reference"]
 MEASURED = ["simulate_seconds", "pose_seconds", "cost_seconds", "cost_cpu_seconds", "rms_error_pct", "local_error_pct", "seam_step_ratio",
             "seam_accel_ratio"]
-GROUPS = {"default", "resolution", "substeps", "integrator", "force_sampling", "posing", "graph"}
+GROUPS = {"default", "resolution", "substeps", "integrator", "force_sampling", "posing", "graph", "grid", "adaptive", "auto"}
 
 
 def check_physics(sweep, where):
@@ -78,6 +78,19 @@ def check_physics(sweep, where):
         for k in MEASURED:
             check(number(p.get(k)) and p[k] >= 0, f"{w}: {k} a number >= 0")
         check(not number(p.get("rms_error_pct")) or p["rms_error_pct"] < 1000, w + ": position error below 1000%")
+    # The estimate on every resolution, sub-step, grid and adaptive point; "auto" meets its tolerance.
+    keys(sweep.get("estimate", {}), ["pilot_gaussians", "pilot_seconds", "base_steps", "time_error_pct", "time_factor",
+                                     "resolution_factor", "margin", "tolerance"], where + "/estimate")
+    for p in points:
+        if p.get("group") in ("resolution", "substeps", "grid", "adaptive", "auto") and not p.get("diverged"):
+            check(number(p.get("estimate_pct")) and p["estimate_pct"] >= 0, f"{where}/{p.get('label')}: estimate_pct")
+    adaptive = [p for p in points if p.get("group") == "adaptive"]
+    check(len(adaptive) >= 3, f"{where}: adaptive points at >= 3 resolutions")
+    auto = sweep.get("auto", {})
+    keys(auto, ["tolerance_pct", "label", "clusters", "steps_per_frame", "estimate_pct", "measured_pct", "cost_cpu_seconds",
+                "meets_tolerance"], where + "/auto")
+    check(auto.get("meets_tolerance") is True, f"{where}: voxel_size auto meets its tolerance "
+          f"({auto.get('measured_pct')}% against {auto.get('tolerance_pct')}%)")
     ok = [p for p in points if not p.get("diverged")]
     check(all(p["integrator"] != "implicit_euler" for p in points if p.get("diverged")),
           f"{where}: the implicit integrator never diverges")
@@ -151,7 +164,8 @@ def main():
     check_stability(lab.get("stability", {}))
     check_render(lab.get("render", {}))
     charts = open(os.path.join(out, "charts.txt"), encoding="utf-8").read().split()
-    expected = [f"physics_{s}.png" for s in scenes] + ["stability.png", "render_failures.png", "render_scaling.png"]
+    expected = ([f"physics_{s}.png" for s in scenes] + ["estimate.png", "adaptive.png", "stability.png",
+                "render_failures.png", "render_scaling.png"])
     check(sorted(charts) == sorted(expected), f"charts.txt lists every chart: {charts}")
     for c in expected:
         path = os.path.join(out, c)
@@ -160,7 +174,7 @@ def main():
             check_png(path)
     if len(sys.argv) > 2:
         doc = open(sys.argv[2], encoding="utf-8").read()
-        for name in ("machine", "physics", "stability", "render_failures", "render_scaling"):
+        for name in ("machine", "physics", "estimate", "adaptive", "stability", "render_failures", "render_scaling"):
             body = doc.split(f"<!-- lab:{name} -->")[-1].split(f"<!-- /lab:{name} -->")[0]
             check(len(body.strip()) > 20, f"{sys.argv[2]}: table {name} filled")
         check(lab["machine"]["cpu_model"] in doc, f"{sys.argv[2]}: names the machine")

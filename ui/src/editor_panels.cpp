@@ -101,6 +101,12 @@ std::optional<json> real_widget(const char* label, const json& value, double lo,
   return parameter_widget(p, value);
 }
 
+std::string fmt_pct(double fraction) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.1f%%", 100 * fraction);
+  return s;
+}
+
 double extent_of(const Aabb& b) { return std::max(1e-6, double(b.size().norm())); }
 
 }  // namespace
@@ -357,8 +363,23 @@ std::vector<Action> parameter_panel(const EditorState& s, const PreviewInfo& inf
     const json::json_pointer ptr(p.pointer);
     auto v = parameter_widget(p, j.contains(ptr) ? j.at(ptr) : json());
     if (v) out.push_back(set_key(p.pointer, *v, ImGui::GetItemID()));
-    if (std::strcmp(p.pointer, "/clustering/voxel_size") == 0 && info.has_loop)
-      ImGui::TextDisabled("  -> %zu clusters of %zu Gaussians", info.clusters, info.gaussians);
+    if (std::strcmp(p.pointer, "/clustering/voxel_size") == 0) {
+      // "auto": the cheapest voxel size and sub-steps under the tolerance (physics.md, Model size).
+      bool automatic = s.doc.project.model.clustering.voxel_size < 0;
+      if (ImGui::Checkbox("auto size (cheapest under tolerance)", &automatic))
+        out.push_back(set_key(p.pointer, automatic ? json("auto") : json(0.0), ImGui::GetItemID()));
+      if (info.has_loop) {
+        // Where the current settings sit: count, estimated error, simulation time per loop.
+        ImGui::TextDisabled("  -> %zu clusters of %zu Gaussians, %d sub-steps", info.clusters, info.gaussians,
+                            info.steps_per_frame);
+        if (info.estimated_error >= 0)
+          ImGui::TextDisabled("  est. error %.1f%% of the motion%s", 100 * info.estimated_error,
+                              info.auto_sized ? (" (tolerance " + fmt_pct(info.tolerance) + ")").c_str() : "");
+        else
+          ImGui::TextDisabled("  est. error: estimating...");
+        ImGui::TextDisabled("  simulation %.2f s per loop (last preview)", info.simulate_s);
+      }
+    }
     if (std::strcmp(p.pointer, "/physics/C_zeta") == 0) {
       // Absolute k / zeta instead of eq. 24's coefficients.
       const PhysicsParams& ph = s.doc.project.model.physics;

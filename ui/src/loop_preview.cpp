@@ -1,5 +1,6 @@
 #include "cine/ui/loop_preview.h"
 
+#include "cine/physics/model_estimate.h"
 #include "cine/project/model_update.h"
 
 namespace cine::ui {
@@ -91,10 +92,30 @@ void LoopPreview::compute(const Request& r) {
     return;
   }
   const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.submitted).count();
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
   if (cancel_) return;
   ready_ = PreviewLoop{c, r.change, latency, rebuilt};
   status_.error.clear();
+  status_.estimated_error = c->model.sizing.estimated_error;
+  if (status_.estimated_error >= 0) return;  // "auto" made it
+  lock.unlock();
+  estimate(*c);
+}
+
+void LoopPreview::estimate(const Cinemagraph& c) {
+  // Once per physics setup (what the estimate reads), after the loop is out: it never delays the preview.
+  const nlohmann::json j = project_to_json(c.project);
+  std::string key;
+  for (const char* part : {"physics", "clustering", "graph", "fields", "anchors", "anchor_mask"})
+    key += j.contains(part) ? j.at(part).dump() : "-";
+  if (key != estimate_key_) {
+    estimate_ = -1;
+    if (auto pilot = make_model_pilot(c.scene, c.project.model))
+      if (auto e = estimate_error(*pilot, c.project.model, c.model.params.steps_per_frame)) estimate_ = e->total();
+    estimate_key_ = key;
+  }
+  std::lock_guard lock(mutex_);
+  status_.estimated_error = estimate_;
 }
 
 }  // namespace cine::ui

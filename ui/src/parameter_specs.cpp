@@ -29,6 +29,8 @@ constexpr ParameterSpec kSpecs[] = {
     {"/physics/active_set", "active set", K::boolean, 0, 1, false, nullptr, "freeze clusters no field reaches", "Ablations"},
     {"/physics/force_sampling", "force sampling", K::choice, 0, 0, false, "sigma_points|per_gaussian", "", "Ablations"},
     {"/clustering/voxel_size", "cluster voxel size", K::real, 0.005, 0.5, true, nullptr, "SuperGaussian resolution, scene units", "Clusters"},
+    {"/clustering/auto_tolerance", "auto tolerance", K::real, 0.005, 0.2, true, nullptr, "voxel size auto: RMS error allowed, fraction of the motion", "Clusters"},
+    {"/clustering/adaptive", "adaptive resolution", K::boolean, 0, 1, false, nullptr, "finer clusters where the motion strains", "Clusters"},
     {"/clustering/color_weight", "colour weight", K::real, 0.0, 10.0, false, nullptr, "", "Clusters"},
     {"/clustering/iterations", "cluster iterations", K::integer, 0, 20, false, nullptr, "reader: 0..100", "Clusters"},
     {"/graph/k", "graph k", K::integer, 0, 64, false, nullptr, "neighbours per cluster", "Clusters"},

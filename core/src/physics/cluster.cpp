@@ -224,7 +224,9 @@ std::vector<int> enforce_connectivity(const SplatScene& scene, const std::vector
   return out;
 }
 
-void build_members(Clustering& c) {
+}  // namespace
+
+void build_cluster_members(Clustering& c) {
   const size_t n = c.label.size();
   c.member_start.assign(size_t(c.cluster_count) + 1, 0);
   for (int l : c.label) ++c.member_start[l + 1];
@@ -233,8 +235,6 @@ void build_members(Clustering& c) {
   std::vector<uint32_t> fill(c.member_start.begin(), c.member_start.end() - 1);
   for (size_t i = 0; i < n; ++i) c.members[fill[c.label[i]]++] = uint32_t(i);
 }
-
-}  // namespace
 
 Eigen::Vector3f base_color(const SplatScene& scene, size_t i) {
   const int K = scene.sh_per_channel();
@@ -249,7 +249,7 @@ Clustering singleton_clustering(size_t n) {
   c.cluster_count = int(n);
   c.label.resize(n);
   std::iota(c.label.begin(), c.label.end(), 0);
-  build_members(c);
+  build_cluster_members(c);
   return c;
 }
 
@@ -412,7 +412,7 @@ Result<Clustering> cluster_gaussians(const SplatScene& scene, const ClusterParam
   if (auto st = check_cluster_params(params); !st) return st.error();
   if (anchored && anchored->size() != n) return fail("anchor mask: expected ", n, " entries, found ", anchored->size());
   Clustering out;
-  if (n == 0) { build_members(out); return out; }
+  if (n == 0) { build_cluster_members(out); return out; }
   auto grid = seed_grid(scene, params);
   if (!grid) return grid.error();
   out.voxel_size = grid->cell;
@@ -438,7 +438,7 @@ Result<Clustering> cluster_gaussians(const SplatScene& scene, const ClusterParam
   out.label = enforce_connectivity(scene, label, flag, out.connect_cell_size, params.min_cluster_size);
   out.cluster_count = 0;
   for (int l : out.label) out.cluster_count = std::max(out.cluster_count, l + 1);
-  build_members(out);
+  build_cluster_members(out);
   return out;
 }
 

@@ -6,7 +6,9 @@
 #include <cstdio>
 
 #include "cine/parallel.h"
+#include "cine/physics/adaptive_clustering.h"
 #include "cine/physics/force_sums.h"
+#include "cine/physics/model_estimate.h"
 #include "cine/physics/sim_stages.h"
 
 namespace cine {
@@ -137,10 +139,34 @@ bool AnchorRegion::contains(const Vec3d& p) const {
   return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
 }
 
-Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInputs& in) {
-  if (auto st = check_physics_params(in.physics); !st) return st.error();
-  if (auto st = check_graph_params(in.graph); !st) return st.error();
+Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInputs& inputs) {
+  if (auto st = check_physics_params(inputs.physics); !st) return st.error();
+  if (auto st = check_graph_params(inputs.graph); !st) return st.error();
+  if (auto st = check_cluster_params(inputs.clustering); !st) return st.error();
+  ModelInputs in = inputs;
+  ModelSizing sizing;
+  std::vector<float> strain = inputs.adaptive_strain;
+  const bool automatic = !in.per_gaussian && in.clustering.voxel_size < 0;
+  if (automatic || (!in.per_gaussian && in.clustering.adaptive && strain.empty())) {
+    auto pilot = make_model_pilot(scene, in);
+    if (!pilot) return pilot.error();
+    sizing.pilot_seconds = pilot->seconds;
+    if (automatic) {
+      auto choice = choose_auto_model(scene, in, *pilot);
+      if (!choice) return choice.error();
+      sizing.automatic = true;
+      sizing.voxel_size = choice->chosen.voxel_size;
+      sizing.steps_per_frame = choice->chosen.steps;
+      sizing.estimated_error = choice->chosen.estimate.total();
+      sizing.tolerance = in.clustering.auto_tolerance;
+      in.clustering.voxel_size = choice->chosen.voxel_size;
+      in.per_gaussian = choice->chosen.per_gaussian;
+      in.physics.steps_per_frame = choice->chosen.steps;
+    }
+    if (in.clustering.adaptive && !in.per_gaussian && strain.empty()) strain = spread_pilot_strain(scene, *pilot);
+  }
   PhysicsModel m;
+  m.sizing = sizing;
   m.params = in.physics;
   const size_t n = scene.size();
   m.gaussian_count = n;
@@ -161,6 +187,11 @@ Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInp
   } else {
     auto c = cluster_gaussians(scene, in.clustering, &m.anchored);
     if (!c) return c.error();
+    if (in.clustering.adaptive) {
+      if (strain.size() != n) return fail("clustering adaptive: expected ", n, " strain values, found ", strain.size());
+      c = adaptive_clustering(scene, in.clustering, &m.anchored, strain, size_t(c->cluster_count));
+      if (!c) return c.error();
+    }
     m.clustering = std::move(*c);
   }
   m.bodies = cluster_bodies(scene, masses, m.clustering, in.physics.mass.confidence, in.physics.own_inertia);

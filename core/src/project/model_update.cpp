@@ -10,6 +10,12 @@ bool needs_rebuild(const Project& built, const Project& wanted) {
     const bool ha = a.contains(key), hb = b.contains(key);
     if (ha != hb || (ha && a.at(key) != b.at(key))) return true;
   }
+  // "auto" chooses the voxel size and sub-steps from the coefficients and fields too.
+  if (wanted.model.clustering.voxel_size < 0)
+    for (const char* key : {"physics", "fields"}) {
+      const bool ha = a.contains(key), hb = b.contains(key);
+      if (ha != hb || (ha && a.at(key) != b.at(key))) return true;
+    }
   const PhysicsParams &p = built.model.physics, &q = wanted.model.physics;
   return p.mass.density != q.mass.density || p.mass.confidence != q.mass.confidence ||
          p.own_inertia != q.own_inertia || built.model.per_gaussian != wanted.model.per_gaussian;
@@ -23,6 +29,7 @@ Status update_model(Cinemagraph& c) {
   // What build_physics_model (core/src/physics/sim.cpp) derives from the coefficients and fields.
   PhysicsModel& m = c.model;
   m.params = in.physics;
+  if (m.sizing.automatic) m.params.steps_per_frame = m.sizing.steps_per_frame;  // what "auto" chose
   m.fields = std::move(*fields);
   for (size_t k = 0; k < m.cluster_count(); ++k)
     m.influenced[k] = m.fields.touches(m.bodies.com[k], m.bodies.radius[k]) ? 1 : 0;

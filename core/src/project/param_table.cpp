@@ -53,7 +53,9 @@ struct CheckVisitor {
     if (in_range(v, info.range)) return ok_status();
     return fail(prefix, info.key, ": expected ", param_expectation(info, ParamRef(&v)), ", found ", v);
   }
-  Status operator()(double* v) const { return info.null_when_negative && *v < 0 ? ok_status() : number(*v); }
+  Status operator()(double* v) const {
+    return (info.null_when_negative || info.auto_when_negative) && *v < 0 ? ok_status() : number(*v);
+  }
   Status operator()(float* v) const { return number(double(*v)); }
   Status operator()(int* v) const {
     if (*v >= info.range.lo && *v <= info.range.hi) return ok_status();
@@ -99,7 +101,10 @@ nlohmann::json param_to_json(const ParamInfo& info, const ParamRef& ref) {
   struct Visitor {
     const ParamInfo& info;
     json operator()(const CustomRef&) const { return json(); }
-    json operator()(double* v) const { return info.null_when_negative && !(*v >= 0) ? json() : json(*v); }
+    json operator()(double* v) const {
+      if (info.auto_when_negative && !(*v >= 0)) return json("auto");
+      return info.null_when_negative && !(*v >= 0) ? json() : json(*v);
+    }
     json operator()(float* v) const { return json(double(*v)); }
     json operator()(int* v) const { return json(*v); }
     json operator()(bool* v) const { return json(*v); }
@@ -143,6 +148,7 @@ std::string param_markdown(const std::vector<ParamInfo>& rows, const std::vector
     for (const char* article : {"a ", "an "})
       if (value.rfind(article, 0) == 0) value = value.substr(std::string(article).size());
     if (r.null_when_negative) value += " or null";
+    if (r.auto_when_negative) value += " or `\"auto\"`";
     md += value + " | " + defaults[i] + " | " + r.doc + " |\n";
   }
   return md;

@@ -149,6 +149,12 @@ struct ReadVisitor {
   Status operator()(const CustomRef&) const { return ok_status(); }
   Status operator()(double* v) const {
     if (info.null_when_negative && rd.has(info.key) && rd.at(info.key).is_null()) return ok_status();
+    if (info.auto_when_negative && rd.has(info.key) && !rd.at(info.key).is_number()) {
+      if (rd.at(info.key) != json("auto"))
+        return rd.error(rd.path(info.key), "expected " + param_expectation(info, v) + " or \"auto\"", rd.at(info.key));
+      *v = -1;
+      return ok_status();
+    }
     return rd.number(info.key, *v, r().lo, r().hi, r().lo_open, r().hi_open, required);
   }
   Status operator()(float* v) const {

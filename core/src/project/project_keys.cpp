@@ -91,8 +91,17 @@ const ParamTable<PhysicsParams>& physics_keys() {
 
 const ParamTable<ClusterParams>& cluster_param_keys() {
   static const ParamTable<ClusterParams> t = {
-      {{.key = "voxel_size", .doc = "seed grid spacing (scene units); 0: bounds diagonal / 20", .range = at_least(0)},
+      {{.key = "voxel_size",
+        .doc = "seed grid spacing (scene units); 0: bounds diagonal / 20; `\"auto\"`: the cheapest voxel size and "
+               "sub-steps whose estimated error is under auto_tolerance (physics.md, Model size)",
+        .range = at_least(0), .auto_when_negative = true},
        KEY(voxel_size)},
+      {{.key = "auto_tolerance", .doc = "voxel_size `\"auto\"`: RMS position error allowed, fraction of the RMS motion",
+        .range = in(0.001, 1)},
+       KEY(auto_tolerance)},
+      {{.key = "adaptive",
+        .doc = "finer clusters where the motion strains, coarser where it is rigid or still, at the uniform count"},
+       KEY(adaptive)},
       {{.key = "color_weight", .doc = "D^2 = (\\|dp\\| / voxel)^2 + (color_weight \\|dc\\|)^2, colours in [0,1]",
         .range = at_least(0)},
        KEY(color_weight)},

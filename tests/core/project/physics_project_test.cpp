@@ -138,3 +138,30 @@ TEST(PhysicsProject, DefaultPlantProjectIsValid) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PhysicsProject, VoxelSizeAutoAndAdaptiveRoundTrip) {
+  json j = minimal();
+  j["clustering"] = {{"voxel_size", "auto"}, {"auto_tolerance", 0.05}, {"adaptive", true}};
+  auto p = cine::project_from_json(j, "plant.cine.json");
+  ASSERT_TRUE(p) << p.message();
+  EXPECT_LT(p->model.clustering.voxel_size, 0);  // "auto"
+  EXPECT_EQ(p->model.clustering.auto_tolerance, 0.05);
+  EXPECT_TRUE(p->model.clustering.adaptive);
+  const json back = cine::project_to_json(*p);
+  EXPECT_EQ(back["clustering"]["voxel_size"], "auto");
+  EXPECT_EQ(back["clustering"]["auto_tolerance"], 0.05);
+  EXPECT_EQ(back["clustering"]["adaptive"], true);
+  j["clustering"] = {{"voxel_size", "fine"}};
+  EXPECT_EQ(error_of(j), "plant.cine.json: /clustering/voxel_size: expected a number >= 0 or \"auto\", found \"fine\"");
+  j["clustering"] = {{"voxel_size", "auto"}, {"auto_tolerance", 0}};
+  EXPECT_EQ(error_of(j), "plant.cine.json: /clustering/auto_tolerance: expected a number in [0.001, 1], found 0");
+  // A number stays a number.
+  j["clustering"] = {{"voxel_size", 0.05}};
+  auto q = cine::project_from_json(j, "plant.cine.json");
+  ASSERT_TRUE(q);
+  EXPECT_EQ(cine::project_to_json(*q)["clustering"]["voxel_size"], 0.05);
+}
+
+}  // namespace

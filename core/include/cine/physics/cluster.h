@@ -12,11 +12,16 @@
 namespace cine {
 
 struct ClusterParams {
-  double voxel_size = 0.0;      // seed grid spacing, scene units; 0: bounds diagonal / 20
+  double voxel_size = 0.0;      // seed grid spacing, scene units; 0: bounds diagonal / 20; < 0: "auto", the
+                                // coarsest model (voxel and sub-steps) whose estimated error stays under
+                                // auto_tolerance (cine/physics/model_estimate.h; build_physics_model decides)
   double color_weight = 1.0;    // composite distance D^2 = (|dp| / voxel)^2 + (color_weight |dc|)^2, dc in [0,1]^3
   int iterations = 4;           // assignment + centre update rounds
   double connect_cell = 0.5;    // connectivity cells are connect_cell * voxel_size wide (26-neighbourhood)
   int min_cluster_size = 4;     // connected pieces smaller than this merge into an adjacent cluster
+  double auto_tolerance = 0.02; // "auto": RMS position error allowed, fraction of the RMS motion
+  bool adaptive = false;        // finer clusters where the motion strains, coarser where it is rigid or still,
+                                // at the uniform grid's cluster count (cine/physics/adaptive_clustering.h)
 };
 Status check_cluster_params(const ClusterParams& p);  // ranges from project/project_keys.cpp
 
@@ -40,6 +45,8 @@ Result<Clustering> cluster_gaussians(const SplatScene& scene, const ClusterParam
 
 // Every Gaussian in its own cluster (the per-Gaussian reference simulation).
 Clustering singleton_clustering(size_t n);
+// Fills member_start and members from label and cluster_count.
+void build_cluster_members(Clustering& c);
 
 // Rigid-body data of each cluster at rest (all double; K = cluster_count).
 struct ClusterBodies {

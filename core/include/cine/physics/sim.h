@@ -87,6 +87,17 @@ struct ModelInputs {
   AnchorMask anchor_mask;             // Gaussians anchored one by one (the freeze brush), with the regions'
   std::vector<int> pinned_clusters;   // cluster ids held at rest (after clustering)
   bool per_gaussian = false;          // skip clustering: every Gaussian its own cluster (reference)
+  std::vector<float> adaptive_strain; // (n) clustering.adaptive's strain; empty: from a pilot (model_estimate.h)
+};
+
+// What clustering.voxel_size "auto" chose (cine/physics/model_estimate.h), and the estimate.
+struct ModelSizing {
+  bool automatic = false;        // voxel_size "auto": voxel_size, steps_per_frame (and per_gaussian) were chosen
+  double voxel_size = 0;         // the voxel size chosen (0: per Gaussian)
+  int steps_per_frame = 1;       // the sub-steps chosen
+  double estimated_error = -1;   // its estimated RMS error, fraction of the motion (< 0: not estimated)
+  double tolerance = 0;          // auto_tolerance
+  double pilot_seconds = 0;      // wall time of the estimate's pilot
 };
 
 struct PhysicsModel {
@@ -107,9 +118,13 @@ struct PhysicsModel {
   FieldSet fields;
   double extent = 1.0;                // scene size used for bounds, scene units
   double energy_scale = 1.0;          // energy of displacing every cluster's Gaussians by `extent`
+  ModelSizing sizing;                 // set when clustering.voxel_size is "auto"
   size_t cluster_count() const { return bodies.size(); }
 };
 
+// With clustering.voxel_size "auto" (< 0) it first chooses the voxel size and sub-steps
+// (choose_auto_model, cine/physics/model_estimate.h); with clustering.adaptive it clusters by
+// adaptive_clustering at the uniform grid's count.
 Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInputs& inputs);
 
 // The sums over cluster k's Gaussians that the pull to rest (eqs. 9, 10) needs, each Gaussian

@@ -66,6 +66,7 @@ struct ParamInfo {
   bool required = false;
   bool nonzero = false;             // vectors: not all zero
   bool null_when_negative = false;  // numbers: a negative value means "not set", written as JSON null
+  bool auto_when_negative = false;  // numbers: a negative value means "chosen automatically", written as "auto"
   unsigned variants = ~0u;          // in a table whose first row selects a variant: bit i = used by variant i
   const char* custom_type = "";     // custom keys: their type in the docs ("object", "array")
   bool selects_variant = false;     // the first row of a table: a choice naming the variant ("type")
@@ -94,7 +95,8 @@ ParamTable<S> nested_params(const ParamTable<T>& rows, Part part) {
 
 // "a number in (0, 10]", "an integer in [1, 10000]", "one of \"knn\", \"global\"", ...
 std::string param_expectation(const ParamInfo& info, const ParamRef& ref);
-// The value as JSON (choices by name; a negative null_when_negative number as null).
+// The value as JSON (choices by name; a negative null_when_negative number as null, a negative
+// auto_when_negative one as "auto").
 nlohmann::json param_to_json(const ParamInfo& info, const ParamRef& ref);
 // The API check of one value: "<prefix><key>: expected <expectation>, found <value>".
 Status check_param(const ParamInfo& info, const ParamRef& ref, const std::string& prefix);

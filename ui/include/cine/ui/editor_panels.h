@@ -53,6 +53,11 @@ struct PreviewInfo {
   int frames = 0;                 // of the loop playing
   double fps = 24;
   size_t clusters = 0, gaussians = 0;
+  double estimated_error = -1;    // of the playing loop's model, fraction of the motion (< 0: not yet)
+  double simulate_s = 0;          // the playing loop's simulation, wall seconds
+  int steps_per_frame = 1;        // its sub-steps (what "auto" chose, with voxel_size "auto")
+  bool auto_sized = false;        // clustering.voxel_size "auto"
+  double tolerance = 0;           // its auto_tolerance
   double latency_s = 0;           // last change -> its loop ready
   double render_ms = 0;           // last viewport render
   float ui_fps = 0;

@@ -31,6 +31,9 @@ struct PreviewStatus {
   int done = 0, total = 0;  // frames simulated of the run in flight
   std::string error;        // the last run's failure (empty after a success)
   uint64_t error_change = 0;
+  // The estimated RMS position error of the last loop's model, fraction of the motion
+  // (cine/physics/model_estimate.h; computed after the loop is out); < 0: not yet.
+  double estimated_error = -1;
 };
 
 class LoopPreview {
@@ -55,6 +58,7 @@ class LoopPreview {
   };
   void run();
   void compute(const Request& r);
+  void estimate(const Cinemagraph& c);
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;
@@ -66,6 +70,9 @@ class LoopPreview {
   // Worker-only: the last model built and the scene it was built on.
   std::shared_ptr<const Cinemagraph> base_;
   std::shared_ptr<const SplatScene> base_scene_;
+  // Worker-only: the physics setup the last estimate was made for, and the estimate.
+  std::string estimate_key_;
+  double estimate_ = -1;
   std::thread worker_;
 };
 
