@@ -189,6 +189,8 @@ Result<PhysicsModel> build_physics_model(const SplatScene& scene, const ModelInp
     if (!c) return c.error();
     if (in.clustering.adaptive) {
       if (strain.size() != n) return fail("clustering adaptive: expected ", n, " strain values, found ", strain.size());
+      for (size_t i = 0; i < n; ++i)
+        if (m.anchored[i]) strain[i] = 0;  // never moves: the coarsest level, whatever its moving neighbours do
       c = adaptive_clustering(scene, in.clustering, &m.anchored, strain, size_t(c->cluster_count));
       if (!c) return c.error();
     }

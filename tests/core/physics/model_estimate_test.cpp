@@ -36,7 +36,7 @@ cine::ModelInputs cantilever_inputs() {
 }
 
 const cine::SplatScene& slab() {
-  static const cine::SplatScene s = blob_scene(2400, 5, {0, 0, 0}, {1.5f, 0.4f, 0.1f});
+  static const cine::SplatScene s = blob_scene(1500, 5, {0, 0, 0}, {1.5f, 0.4f, 0.1f});
   return s;
 }
 
