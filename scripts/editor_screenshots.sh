@@ -74,6 +74,21 @@ wait 3
 screenshot $out/editor-arrows.png
 quit!"
 
+# An arrow dragged with Z held to the plant's up axis, then a stroke of arrows 30 px apart along
+# the leaves (the stroke sub-tool on: its spacing slider); the Z arrow selected and lengthened (=).
+run "wait-preview
+frame 18
+tool arrows
+drag 660 300 700 360 left z
+tool stroke
+spacing 30
+drag 540 265 740 265
+drag-arrow 0 tail 0 0
+key =
+wait-preview
+screenshot $out/editor-stroke.png
+quit!"
+
 # The freeze brush from the keyboard and mouse: B turns it on, ] grows it twice (24 -> 37.5 px),
 # a left drag freezes the leaves under it, an Alt drag erases a band through them; the frozen
 # Gaussians show as blue dots, the brush circle at the mouse.
@@ -115,9 +130,29 @@ set /physics/C_k $ck
 wait-preview
 wait 80"
 done
+# Rebuilds (cluster voxel size) and an MLP fit of painted arrows: longer previews, during which
+# the old loop plays on (the 'while a preview computed' line).
+timing="$timing
+set /clustering/voxel_size 0.03
+wait-preview
+wait 40
+set /clustering/voxel_size 0.025
+wait-preview
+wait 40
+tool arrows
+drag 600 230 700 200
+drag 660 300 740 330
+tool none
+wait-preview
+set /fields/1/fit \"mlp\"
+wait-preview
+wait 40"
+
 run "$timing
 quit!" | tee "$tmp/timing.log" | grep stats || true
-awk '/-> first frame/ && /update/ {print $11}' "$tmp/timing.log" | sort -n |
-  awk '{v[NR]=$1} END {if (NR) printf "editor_screenshots: change -> first frame of the new loop, median of %d: %.3f s\n", NR, v[int((NR+1)/2)]}'
-grep "stats: playback" "$tmp/timing.log" | sed 's/^cinesplat: stats:/editor_screenshots:/'
+# The median over the five C_k changes (the first five updates; the rebuilds and arrows come after).
+awk '/-> first frame/ && /update/ {print $11}' "$tmp/timing.log" | head -5 | sort -n |
+  awk '{v[NR]=$1} END {if (NR) printf "editor_screenshots: C_k change -> first frame of the new loop, median of %d: %.3f s\n", NR, v[int((NR+1)/2)]}'
+grep -E "stats: (playback|while)" "$tmp/timing.log" | sed 's/^cinesplat: stats:/editor_screenshots:/'
+echo "editor_screenshots: load average $(cut -d' ' -f1-3 /proc/loadavg) (after the timing session)"
 echo "editor_screenshots: wrote $(ls "$out"/editor-*.png | wc -l) screenshots to $out"

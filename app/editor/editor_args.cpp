@@ -30,6 +30,9 @@ std::optional<EditorArgs> parse_editor_args(int argc, char** argv, int& exit_cod
   app.add_option("--iterations", args.iterations, "--open-dataset training iterations (default 3000)")
       ->check(CLI::Range(1, 1000000));
   app.add_option("--time", time, "--open-dataset wall-clock budget (90s, 10m, 1.5h) instead of --iterations");
+  app.add_option("--settings", args.settings,
+                 "the editor settings file: brush radius, arrow spacing (default ~/.config/cinesplat/editor.json; "
+                 "a --script session without it keeps the defaults and writes none)");
   app.add_flag("--no-recover", args.no_recover, "do not offer to recover an autosave");
   app.add_flag("--stats", args.stats, "print each new loop's latency and, at exit, the playback frame rate");
   try {

@@ -7,6 +7,7 @@ namespace cine::editor {
 
 struct EditorArgs {
   std::string document, script, screenshot, up, dataset;
+  std::string settings;            // --settings: the editor settings file (default the user's)
   double time_s = 0;               // --time: the --open-dataset budget (0: --iterations)
   int width = 1280, height = 800;  // --size WxH
   int frames = 5, downscale = 4, iterations = 3000;

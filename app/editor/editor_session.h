@@ -16,6 +16,7 @@
 #include "cine/recon/training_job.h"
 #include "cine/ui/document.h"
 #include "cine/ui/editor_panels.h"
+#include "cine/ui/editor_settings.h"
 #include "cine/ui/export_job.h"
 #include "cine/ui/frame_view.h"
 #include "cine/ui/loop_preview.h"
@@ -40,10 +41,13 @@ struct RenderKey {
   bool operator==(const RenderKey& o) const;
 };
 
-// --stats: loop frames shown while playing, over the wall time they took.
+// --stats: loop frames shown while playing, over the wall time they took; and the same while the
+// preview computes a new loop (the old one plays on), with the UI frames drawn meanwhile.
 struct PlaybackStats {
   long frames = 0, rendered = 0;
   double render_ms = 0, play_s = 0;
+  long busy_frames = 0, busy_ui_frames = 0;
+  double busy_s = 0;
 };
 
 struct EditorSession {
@@ -88,6 +92,10 @@ struct EditorSession {
   bool camera_moving = false;  // the camera changed last frame
   PlaybackStats stats;
 
+  // The per-user tool settings: where they live (empty: not kept) and what the file holds now.
+  std::filesystem::path settings_path;
+  ui::EditorSettings settings_saved;
+
   Clock::time_point last_autosave = Clock::now();
   uint64_t autosaved_change = 0;
   std::string title;
@@ -124,7 +132,7 @@ void act_on_export(EditorSession& s);
 void submit_changes(EditorSession& s);
 // The viewport picture for the next frame: the loop's frame, or the still scene before it.
 void render_viewport(EditorSession& s);
-// Every 60 s while there are changes not yet in the side file.
+// Every 60 s while there are changes not yet in the side file; the tool settings when they changed.
 void autosave_if_due(EditorSession& s);
 // After the frame is drawn: the script's screenshots and end, or --screenshot. Returns the exit
 // code when the editor should stop.

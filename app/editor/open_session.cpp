@@ -13,6 +13,16 @@ std::optional<std::string> open_session(EditorSession& s) {
     s.script = std::make_unique<ui::ScriptDriver>(std::move(*commands));
     s.state.recent_list.clear();  // scripted sessions leave the user's recent files alone
   }
+  // Tool settings: the user's file, or --settings; a script without --settings keeps the defaults
+  // (reproducible, and the user's file stays as it was).
+  s.settings_path = !args.settings.empty() ? std::filesystem::path(args.settings)
+                    : s.script                ? std::filesystem::path()
+                                              : ui::editor_settings_path();
+  if (!s.settings_path.empty()) {
+    if (auto read = ui::read_editor_settings(s.settings_path)) s.settings_saved = *read;
+    else s.state.message = {read.message() + " (using the default tool settings)", true};
+  }
+  s.ui.brush.radius = s.settings_saved.brush_radius, s.ui.arrows.spacing = s.settings_saved.arrow_spacing;
   if (!args.document.empty()) {
     ui::open_path(args.document).apply(s.state);
     if (!s.state.has_document()) return s.state.message.text;
@@ -41,6 +51,12 @@ void autosave_if_due(EditorSession& s) {
   if (s.state.dirty() && s.state.change_count != s.autosaved_change && now - s.last_autosave > std::chrono::seconds(60)) {
     if (auto st = ui::write_autosave(s.state); !st) s.state.message = {st.message(), true};
     s.last_autosave = now, s.autosaved_change = s.state.change_count;
+  }
+  // Tool settings, once no drag is changing them (a slider writes once, at release).
+  const ui::EditorSettings now_settings{s.ui.brush.radius, s.ui.arrows.spacing};
+  if (!s.settings_path.empty() && now_settings != s.settings_saved && !ImGui::IsAnyMouseDown()) {
+    if (auto st = ui::write_editor_settings(s.settings_path, now_settings); !st) s.state.message = {st.message(), true};
+    s.settings_saved = now_settings;
   }
 }
 

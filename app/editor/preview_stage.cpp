@@ -38,6 +38,7 @@ void follow_preview(EditorSession& s, const ImGuiIO& io) {
     ui.frame = std::clamp(int(ui.play_time * info.fps), 0, info.frames - 1);
   }
   if (s.playing && ui.playing) s.stats.play_s += io.DeltaTime;
+  if (s.playing && ui.playing && s.preview_status.busy) s.stats.busy_s += io.DeltaTime, ++s.stats.busy_ui_frames;
 }
 
 void submit_changes(EditorSession& s) {

@@ -47,9 +47,9 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
   };
   viewport_overlay(s, rect.x, rect.y, depth_at, bg);
   ui::UiState& ui = s.ui;
-  const bool on_handle = ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, bg, actions);
+  const bool on_handle = ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, depth_at, bg, actions);
   const bool in_view = rect.contains(io.MousePos);
-  const bool painting = ui::paint_arrows(state, ui.arrow_tool, !on_handle, ui.stroke, ui.next_gesture, vp, depth_at,
+  const bool painting = ui::paint_arrows(state, ui.arrow_tool, ui.arrows, !on_handle, ui.stroke, ui.next_gesture, vp, depth_at,
                                          in_view, bg, actions);
   // The freeze brush paints on the frame shown: the playing loop's, posed (playback order).
   const ui::ShownSceneFn shown = [&s]() -> ui::ShownScene {

@@ -68,7 +68,7 @@ void render_viewport(EditorSession& s) {
                 s.state.doc.project.render.background, s.playing ? s.state.view.mode : ui::ViewMode::colour};
   if (key == s.last_render) return;
   if (s.playing) {
-    if (s.ui.playing) ++s.stats.frames;
+    if (s.ui.playing) ++s.stats.frames, s.stats.busy_frames += s.preview_status.busy ? 1 : 0;
     show_loop_frame(s, key);
   } else {
     s.frame_view->render(*s.state.scene, camera, key.background);
@@ -87,6 +87,9 @@ void print_playback_stats(const EditorSession& s) {
               "the others shown from memory\n",
               st.play_s > 0 ? st.frames / st.play_s : 0.0, st.frames, st.rendered,
               st.rendered ? st.render_ms / st.rendered : 0.0, s.frame_view->width(), s.frame_view->height());
+  if (st.busy_s > 0)
+    std::printf("cinesplat: stats: while a preview computed (%.1f s in all): playback %.1f fps, UI %.1f fps\n", st.busy_s,
+                st.busy_frames / st.busy_s, st.busy_ui_frames / st.busy_s);
 }
 
 }  // namespace cine::editor

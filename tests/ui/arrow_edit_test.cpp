@@ -113,3 +113,56 @@ TEST(ArrowEdit, PartsBehindTheFramesSurfaceAreTheOnesDimmed) {
 }
 
 }  // namespace
+
+namespace {
+
+cine::ui::ViewProjection looking_down_y() {
+  cine::ui::ViewProjection v;
+  v.camera = cine::Camera::look_at({0, -5, 0}, {0, 0, 0}, {0, 0, 1}, 40.f, 300, 200);
+  return v;
+}
+
+TEST(ArrowEdit, AnAxisHoldsTheDraggedEndToThatWorldAxis) {
+  const ViewProjection v = looking_down_y();
+  const Eigen::Vector3f origin(0.2f, 0.5f, -0.1f);
+  // The mouse where a point off the X line shows: the end lands on the line, at the nearest point.
+  const Eigen::Vector2f mouse = *v.to_window(Eigen::Vector3f(0.9f, 0.5f, 0.3f));
+  for (ArrowAxis axis : {ArrowAxis::x, ArrowAxis::z}) {
+    const Eigen::Vector3f p = constrained_point(v, mouse, origin, axis, 5.f);
+    const int k = int(axis) - 1;
+    for (int c = 0; c < 3; ++c)
+      if (c != k) EXPECT_NEAR(p[c], origin[c], 1e-5f) << "axis " << arrow_axis_name(axis);
+  }
+  // Seen from -Y, the X line through the origin passes under the mouse's column: x matches.
+  EXPECT_NEAR(constrained_point(v, mouse, origin, ArrowAxis::x, 5.f).x(), 0.9f, 0.03f);
+  // The view plane (no axis): the point at the depth under the mouse.
+  EXPECT_TRUE(constrained_point(v, mouse, origin, ArrowAxis::view, 5.5f).isApprox(Eigen::Vector3f(0.9f, 0.5f, 0.3f), 1e-4f));
+  // Y points along the view ray: no nearer point, the end stays.
+  EXPECT_TRUE(constrained_point(v, *v.to_window({0, 0, 0}), origin, ArrowAxis::y, 5.f).isApprox(origin));
+}
+
+TEST(ArrowEdit, AStrokePathIsWalkedByArcLength) {
+  StrokePath path;
+  path.points = {{0, 0}, {30, 0}, {30, 40}};
+  EXPECT_FLOAT_EQ(path.length(), 70.f);
+  EXPECT_TRUE(path.at(10).isApprox(Eigen::Vector2f(10, 0)));
+  EXPECT_TRUE(path.at(50).isApprox(Eigen::Vector2f(30, 20)));
+  EXPECT_TRUE(path.at(500).isApprox(Eigen::Vector2f(30, 40)));
+}
+
+TEST(ArrowEdit, AStrokeIsOneUndoStepAndScalingKeepsTheTail) {
+  EditorState s = with_scene();
+  apply_actions(s, {add_painted_arrows({{{0, 0, 0}, {0.2f, 0, 0}}, {{0.2f, 0, 0}, {0.4f, 0, 0}}, {{0.4f, 0, 0}, {0.4f, 0.2f, 0}}},
+                                       1.0, 99)});
+  ASSERT_EQ(painted(s).arrows.size(), 3u);
+  EXPECT_TRUE(painted(s).arrows[2].force.isApprox(cine::Vec3d(0, 0.2, 0), 1e-6));
+  apply_actions(s, {scale_arrow(0, 1, 1.25, 1.0)});
+  EXPECT_TRUE(painted(s).arrows[1].position.isApprox(cine::Vec3d(0.2, 0, 0), 1e-6));
+  EXPECT_TRUE(painted(s).arrows[1].force.isApprox(cine::Vec3d(0.25, 0, 0), 1e-6));
+  apply_actions(s, {undo()});
+  EXPECT_TRUE(painted(s).arrows[1].force.isApprox(cine::Vec3d(0.2, 0, 0), 1e-6));
+  apply_actions(s, {undo()});  // the whole stroke at once
+  EXPECT_TRUE(s.doc.project.model.fields.empty());
+}
+
+}  // namespace

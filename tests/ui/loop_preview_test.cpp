@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <thread>
 
 #include "core/physics/physics_scenes.h"
@@ -57,6 +58,60 @@ TEST(LoopPreview, SimulatesUpdatesAndReportsDivergence) {
   const auto st = preview.status();
   EXPECT_FALSE(st.error.empty());
   EXPECT_EQ(st.error_change, 4u);
+}
+
+}  // namespace
+
+namespace {
+
+cine::FieldSpec mlp_field(int iterations) {
+  cine::FieldSpec f;
+  f.type = cine::FieldType::painted;
+  f.fit = cine::PaintedFit::mlp;
+  f.mlp_iterations = iterations;
+  f.strength = 0.01;
+  for (int i = 0; i < 12; ++i)
+    f.arrows.push_back({cine::Vec3d(-0.4 + 0.07 * i, 0.1 * std::sin(i), 0.5), cine::Vec3d(0, 1, 0.1 * i)});
+  return f;
+}
+
+// The painted field's fit runs on the worker, shows as `fitting`, is cancelled by a newer
+// submission, and is not redone when only the strength changes (the loop takes the old fit).
+TEST(LoopPreview, FitsThePaintedFieldInTheBackgroundAndCancelsIt) {
+  auto scene = std::make_shared<const cine::SplatScene>(
+      cine::test::blob_scene(400, 9, {-0.5f, -0.5f, 0.f}, {0.5f, 0.5f, 1.f}));
+  cine::Project p;
+  p.model.clustering.voxel_size = 0.25;
+  p.model.fields = {mlp_field(200)};
+  p.loop.frames = 4;
+  cine::ui::LoopPreview preview;
+  preview.submit(scene, p, "blob.cine.json", 1);
+  auto first = wait_ready(preview);
+  ASSERT_TRUE(first) << preview.status().error;
+  ASSERT_EQ(first->cinemagraph->model.fields.fields.size(), 1u);
+  const auto net = first->cinemagraph->model.fields.fields[0].mlp;
+  ASSERT_TRUE(net);
+
+  // A long fit (new arrows) is under way and says so; a newer submission cancels it.
+  p.model.fields = {mlp_field(100000)};
+  preview.submit(scene, p, "blob.cine.json", 2);
+  bool seen_fitting = false;
+  for (int i = 0; i < 2000 && !seen_fitting; ++i) {
+    seen_fitting = preview.status().fitting;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_TRUE(seen_fitting);
+  p.model.fields = {mlp_field(200)};
+  p.model.fields[0].strength = 0.02;  // the first fit's arrows again, only stronger
+  preview.submit(scene, p, "blob.cine.json", 3);
+  auto third = wait_ready(preview);
+  ASSERT_TRUE(third) << preview.status().error;
+  EXPECT_EQ(third->change, 3u);
+  EXPECT_FALSE(preview.status().fitting);
+  // The cancelled fit left the first model as the base: its net is taken over, not fitted again.
+  ASSERT_EQ(third->cinemagraph->model.fields.fields.size(), 1u);
+  EXPECT_EQ(third->cinemagraph->model.fields.fields[0].mlp, net);
+  EXPECT_EQ(third->cinemagraph->model.fields.fields[0].spec.strength, 0.02);
 }
 
 }  // namespace

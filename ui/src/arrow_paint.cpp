@@ -37,7 +37,7 @@ float segment_distance(const Eigen::Vector2f& p, const Eigen::Vector2f& a, const
 
 }  // namespace
 
-Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& head, double extent) {
+Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& head, double extent, uint64_t gesture) {
   return edit("Paint arrow", [tail, head, extent](Project& p) {
     auto& fields = p.model.fields;
     auto it = std::find_if(fields.begin(), fields.end(), [](const FieldSpec& f) { return f.type == FieldType::painted; });
@@ -52,7 +52,60 @@ Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& hea
     }
     it->arrows.push_back({tail.cast<double>(), (head - tail).cast<double>()});
     fit_region(*it, extent);
+  }, gesture);
+}
+
+Action add_painted_arrows(const std::vector<ArrowSpan>& arrows, double extent, uint64_t gesture) {
+  return {"Paint arrow stroke", [arrows, extent, gesture](EditorState& s) {
+            for (const auto& [tail, head] : arrows) add_painted_arrow(tail, head, extent, gesture).apply(s);
+            end_gesture().apply(s);
+          }};
+}
+
+Action scale_arrow(int field, int arrow, double factor, double extent) {
+  return edit(factor >= 1 ? "Lengthen arrow" : "Shorten arrow", [field, arrow, factor, extent](Project& p) {
+    if (!valid(p, field, arrow) || !(factor > 0)) return;
+    FieldSpec& f = p.model.fields[size_t(field)];
+    f.arrows[size_t(arrow)].force *= factor;
+    fit_region(f, extent);
   });
+}
+
+const char* arrow_axis_name(ArrowAxis a) {
+  switch (a) {
+    case ArrowAxis::x: return "X";
+    case ArrowAxis::y: return "Y";
+    case ArrowAxis::z: return "Z";
+    default: return "view plane";
+  }
+}
+
+Eigen::Vector3f constrained_point(const ViewProjection& view, const Eigen::Vector2f& mouse, const Eigen::Vector3f& origin,
+                                  ArrowAxis axis, float depth) {
+  if (axis == ArrowAxis::view) return view.to_world(mouse, depth);
+  const Eigen::Vector3f a = Eigen::Vector3f::Unit(int(axis) - 1);
+  // The point of the line origin + t a nearest the ray from the eye through the mouse.
+  const Eigen::Vector3f eye = view.camera.center(), r = (view.to_world(mouse, 1.f) - eye).normalized();
+  const Eigen::Vector3f w = origin - eye;
+  const float b = a.dot(r), d = a.dot(w), e = r.dot(w), denom = 1.f - b * b;
+  if (denom < 1e-6f) return origin;  // the axis points along the ray: no point is nearer than another
+  return origin + ((b * e - d) / denom) * a;
+}
+
+float StrokePath::length() const {
+  float l = 0;
+  for (size_t i = 1; i < points.size(); ++i) l += (points[i] - points[i - 1]).norm();
+  return l;
+}
+
+Eigen::Vector2f StrokePath::at(float s) const {
+  if (points.empty()) return Eigen::Vector2f::Zero();
+  for (size_t i = 1; i < points.size(); ++i) {
+    const float seg = (points[i] - points[i - 1]).norm();
+    if (s <= seg && seg > 0) return points[i - 1] + (points[i] - points[i - 1]) * (s / seg);
+    s -= seg;
+  }
+  return points.back();
 }
 
 std::optional<ArrowGrab> grab_arrow(const Project& p, const ViewProjection& view, const Eigen::Vector2f& mouse,
@@ -149,15 +202,35 @@ void draw_arrow_3d(ImDrawList* d, const ViewProjection& view, const DepthAt& dep
   if (auto t = view.to_window(tail)) d->AddCircleFilled(im(*t), 0.5f * thickness + 1.5f, hidden(tail) ? dim : colour);
 }
 
-bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStroke& stroke, uint64_t& next_gesture,
-                  const ViewProjection& view, const DepthAt& depth_at, bool mouse_in_view, ImDrawList* draw,
-                  std::vector<Action>& out) {
+bool paint_arrows(const EditorState& s, bool tool_on, const ArrowTool& tool, bool mouse_free, ArrowStroke& stroke,
+                  uint64_t& next_gesture, const ViewProjection& view, const DepthAt& depth_at, bool mouse_in_view,
+                  ImDrawList* draw, std::vector<Action>& out) {
   if (!s.has_document()) return false;
   const float extent = std::max(1e-6f, s.scene->bounds().size().norm());
   const float head = 0.035f * extent;
   const ImGuiIO& io = ImGui::GetIO();
   const Eigen::Vector2f mouse(io.MousePos.x, io.MousePos.y);
   const Project& p = s.doc.project;
+  // = / - scale the selected arrow (its tail stays).
+  const Selection sel = s.doc.selection;
+  if (sel.kind == Selection::Kind::arrow && valid(p, sel.index, sel.arrow) && !io.WantTextInput && !io.KeyCtrl) {
+    if (ImGui::IsKeyPressed('=', false)) out.push_back(scale_arrow(sel.index, sel.arrow, 1.25, extent));
+    if (ImGui::IsKeyPressed('-', false)) out.push_back(scale_arrow(sel.index, sel.arrow, 0.8, extent));
+  }
+  // X / Y / Z while an end is dragged: hold it to that world axis (the same key again: the view plane).
+  if ((stroke.active || stroke.editing) && !io.KeyCtrl && !io.WantTextInput)
+    for (int k = 0; k < 3; ++k)
+      if (ImGui::IsKeyPressed('X' + k, false))
+        stroke.axis = stroke.axis == ArrowAxis(k + 1) ? ArrowAxis::view : ArrowAxis(k + 1);
+  auto draw_axis = [&](const Eigen::Vector3f& origin) {
+    if (stroke.axis == ArrowAxis::view) return;
+    const Eigen::Vector3f a = Eigen::Vector3f::Unit(int(stroke.axis) - 1);
+    static const ImU32 kAxisColours[] = {IM_COL32(255, 80, 80, 220), IM_COL32(120, 255, 90, 220), IM_COL32(90, 150, 255, 220)};
+    auto lo = view.to_window(origin - extent * a), hi = view.to_window(origin + extent * a);
+    if (lo && hi) draw->AddLine(im(*lo), im(*hi), kAxisColours[int(stroke.axis) - 1], 1.5f);
+    const std::string label = std::string("along ") + arrow_axis_name(stroke.axis) + " (press it again: view plane)";
+    draw->AddText(ImVec2(mouse.x() + 14, mouse.y() + 10), IM_COL32(255, 255, 255, 230), label.c_str());
+  };
   // Arrows take a press, not a drag of another button or one that started elsewhere passing over them.
   const bool idle_or_press = ImGui::IsMouseClicked(0) || (!io.MouseDown[0] && !io.MouseDown[1] && !io.MouseDown[2]);
   const std::optional<ArrowGrab> hover = idle_or_press && mouse_free && mouse_in_view && !io.WantCaptureMouse && !stroke.active
@@ -202,12 +275,37 @@ bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStro
       out.push_back(end_gesture());
       return true;
     }
-    if ((mouse - stroke.press).norm() > 0.5f)
-      out.push_back(move_arrow(stroke.grab, view.to_world(mouse, stroke.depth), extent, stroke.gesture));
+    draw_axis(stroke.origin);
+    if ((mouse - stroke.press).norm() > 0.5f || stroke.axis != ArrowAxis::view)
+      out.push_back(move_arrow(stroke.grab, constrained_point(view, mouse, stroke.origin, stroke.axis, stroke.depth), extent,
+                               stroke.gesture));
+    return true;
+  }
+  if (stroke.active && tool.stroke) {  // a stroke: an arrow every `spacing` pixels of its path
+    if (stroke.path.points.empty() || (mouse - stroke.path.points.back()).norm() > 0.25f) stroke.path.points.push_back(mouse);
+    const float spacing = std::clamp(tool.spacing, kArrowSpacingMin, kArrowSpacingMax);
+    for (; float(stroke.samples + 1) * spacing <= stroke.path.length(); ++stroke.samples) {
+      const Eigen::Vector2f a = stroke.path.at(float(stroke.samples) * spacing), b = stroke.path.at(float(stroke.samples + 1) * spacing);
+      if (const std::optional<float> z = depth_at(a))  // a tail off the scene places nothing there
+        stroke.placed.push_back({view.to_world(a, *z), view.to_world(b, *z)});
+    }
+    for (size_t i = 1; i < stroke.path.points.size(); ++i)
+      draw->AddLine(im(stroke.path.points[i - 1]), im(stroke.path.points[i]), IM_COL32(160, 255, 170, 110), 1.f);
+    for (const auto& [t, h] : stroke.placed) draw_arrow_3d(draw, view, {}, t, h, head, IM_COL32(160, 255, 170, 255));
+    if (!io.MouseDown[0]) {
+      stroke.active = false;
+      // A stroke shorter than the spacing: one arrow from the press to the release.
+      if (stroke.placed.empty() && stroke.path.length() > 2.f)
+        stroke.placed.push_back({stroke.tail, view.to_world(mouse, stroke.depth)});
+      if (stroke.placed.empty()) out.push_back(show_message("The stroke placed no arrows: drag along the splats", true));
+      else out.push_back(add_painted_arrows(stroke.placed, extent, next_gesture++));
+      stroke.placed.clear(), stroke.path.points.clear();
+    }
     return true;
   }
   if (stroke.active) {
-    const Eigen::Vector3f head_at = view.to_world(mouse, stroke.depth);
+    const Eigen::Vector3f head_at = constrained_point(view, mouse, stroke.tail, stroke.axis, stroke.depth);
+    draw_axis(stroke.tail);
     draw_arrow_3d(draw, view, {}, stroke.tail, head_at, head, IM_COL32(160, 255, 170, 255));
     if (!io.MouseDown[0]) {
       stroke.active = false;
@@ -220,6 +318,8 @@ bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStro
     stroke.grab = *hover;
     stroke.press = mouse;
     stroke.depth = view.depth(arrow_end(p, *hover));
+    stroke.origin = arrow_end(p, {hover->field, hover->arrow, ArrowEnd::tail});
+    stroke.axis = ArrowAxis::view;
     stroke.gesture = next_gesture++;
     out.push_back(select({Selection::Kind::arrow, hover->field, hover->arrow}));
     return true;
@@ -233,8 +333,12 @@ bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStro
     return true;
   }
   stroke.active = true;
+  stroke.axis = ArrowAxis::view;
   stroke.depth = *z;
   stroke.tail = view.to_world(mouse, *z);
+  stroke.path.points = {mouse};
+  stroke.placed.clear();
+  stroke.samples = 0;
   return true;
 }
 
@@ -247,9 +351,13 @@ std::vector<Action> arrow_panel(const EditorState& s) {
   ImGui::Text("Arrow %d of field %d (painted)", sel.arrow, sel.index);
   ImGui::Text("tail  %.3f %.3f %.3f", a.position.x(), a.position.y(), a.position.z());
   ImGui::Text("force %.3f %.3f %.3f", a.force.x(), a.force.y(), a.force.z());
-  ImGui::TextDisabled("drag its tail to move it, its head to aim and scale it");
-  if (ImGui::Button("Delete arrow"))
-    out.push_back(delete_arrow(sel.index, sel.arrow, s.scene ? double(s.scene->bounds().size().norm()) : 1.0));
+  ImGui::TextDisabled("drag the tail: move; the head: aim, scale\nX / Y / Z while dragging: along that axis");
+  const double extent = s.scene ? double(s.scene->bounds().size().norm()) : 1.0;
+  if (ImGui::Button("shorter (-)")) out.push_back(scale_arrow(sel.index, sel.arrow, 0.8, extent));
+  ImGui::SameLine();
+  if (ImGui::Button("longer (=)")) out.push_back(scale_arrow(sel.index, sel.arrow, 1.25, extent));
+  ImGui::SameLine();
+  if (ImGui::Button("Delete arrow")) out.push_back(delete_arrow(sel.index, sel.arrow, extent));
   return out;
 }
 

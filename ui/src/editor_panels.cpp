@@ -406,6 +406,16 @@ std::vector<Action> fields_panel(const EditorState& s, UiState& ui) {
   ImGui::SameLine();
   if (ImGui::Button("+ noise")) out.push_back(add_field(FieldType::noise, bounds));
   if (ImGui::Checkbox("Paint arrows (drag on the scene)", &ui.arrow_tool) && ui.arrow_tool) ui.brush.on = false;
+  if (ui.arrow_tool) {
+    ImGui::SameLine();
+    ImGui::Checkbox("stroke", &ui.arrows.stroke);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("a drag places an arrow every 'spacing' pixels along its path");
+    if (ui.arrows.stroke) {
+      ImGui::SetNextItemWidth(170);
+      ImGui::SliderFloat("spacing px", &ui.arrows.spacing, kArrowSpacingMin, kArrowSpacingMax, "%.0f",
+                         ImGuiSliderFlags_AlwaysClamp | ImGuiSliderFlags_Logarithmic);
+    }
+  }
   if (ImGui::Checkbox("Freeze brush (B)", &ui.brush.on) && ui.brush.on) ui.arrow_tool = false;
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("drag on the scene to freeze the Gaussians under the brush; hold Alt to erase");
@@ -483,7 +493,22 @@ std::vector<Action> fields_panel(const EditorState& s, UiState& ui) {
         key(base, "noise_scale", real_widget("noise cell", f["noise_scale"], 0.001 * extent, extent, true));
         key(base, "frequency", real_widget("frequency (Hz)", f["frequency"], 0.01, 5, true));
         break;
-      case FieldType::painted: ImGui::TextDisabled("%zu arrows", spec.arrows.size()); break;
+      case FieldType::painted: {
+        ImGui::TextDisabled("%zu arrows", spec.arrows.size());
+        // The fit runs on the preview's worker when the arrows or these change (the old loop plays meanwhile).
+        const std::string cur = painted_fit_name(spec.fit);
+        if (ImGui::BeginCombo("fit", cur.c_str())) {
+          for (const char* n : {"rbf", "mlp"})
+            if (ImGui::Selectable(n, cur == n)) out.push_back(set_key(base + "/fit", n));
+          ImGui::EndCombo();
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("rbf: radial basis functions (instant); mlp: the paper's network, fitted in the background");
+        if (spec.fit == PaintedFit::mlp) {
+          ParameterSpec it{"", "MLP iterations", ParameterSpec::Kind::integer, 50, 20000, true};
+          key(base, "mlp_iterations", parameter_widget(it, f["mlp_iterations"]));
+        }
+        break;
+      }
     }
     bool global = spec.region.global;
     if (ImGui::Checkbox("everywhere (no region)", &global))
@@ -547,7 +572,10 @@ std::vector<Action> timeline_panel(const EditorState& s, UiState& ui, const Prev
       out.push_back(set_key("/loop/fps", std::clamp(fps, 1.0, 1000.0), ImGui::GetItemID()));
   }
   const PreviewStatus& st = info.status;
-  if (st.busy) {
+  if (st.busy && st.fitting) {  // no count to show: a bar that sweeps while the fit runs
+    ImGui::ProgressBar(float(std::fmod(ImGui::GetTime(), 1.0)), ImVec2(300, 0), "fitting the painted field");
+    ImGui::SameLine();
+  } else if (st.busy) {
     char overlay[64];
     std::snprintf(overlay, sizeof overlay, "simulating %d / %d", st.done, st.total);
     ImGui::ProgressBar(st.total > 0 ? float(st.done) / float(st.total) : 0.f, ImVec2(300, 0), overlay);

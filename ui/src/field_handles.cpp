@@ -29,7 +29,9 @@ std::vector<Handle> handles_of(const Project& p, const std::vector<uint8_t>& hid
     const FieldSpec& f = fields[i];
     const Selection owner{Selection::Kind::field, int(i)};
     const Eigen::Vector3f centre = f.region.global ? middle : f3(f.region.center);
-    if (!f.region.global) {
+    // A painted field's region follows its arrows (re-fitted after every arrow edit): no handles,
+    // which would also sit on a lone arrow's tail and take its press.
+    if (!f.region.global && f.type != FieldType::painted) {
       out.push_back({K::region_center, owner, centre, centre});
       out.push_back({K::region_radius, owner, centre + right * float(f.region.radius), centre});
     }
@@ -104,30 +106,57 @@ namespace {
 
 ImVec2 im(const Eigen::Vector2f& v) { return ImVec2(v.x(), v.y()); }
 
-void draw_arrow(ImDrawList* d, const Eigen::Vector2f& a, const Eigen::Vector2f& b, ImU32 col) {
-  d->AddLine(im(a), im(b), col, 2.5f);
-  const Eigen::Vector2f dir = (b - a).norm() > 1e-3f ? Eigen::Vector2f((b - a).normalized()) : Eigen::Vector2f(1, 0);
-  const Eigen::Vector2f n(-dir.y(), dir.x());
-  d->AddTriangleFilled(im(b), im(b - 12 * dir + 5 * n), im(b - 12 * dir - 5 * n), col);
-}
+ImU32 dimmed(ImU32 col) { return (col & 0x00FFFFFFu) | (uint32_t(((col >> 24) & 0xFF) * 0.3f) << 24); }
 
-// The box's 12 edges projected.
-void draw_box(ImDrawList* d, const ViewProjection& v, const Vec3d& lo, const Vec3d& hi, ImU32 col) {
-  auto corner = [&](int k) {
-    return Eigen::Vector3f(float(k & 1 ? hi.x() : lo.x()), float(k & 2 ? hi.y() : lo.y()), float(k & 4 ? hi.z() : lo.z()));
-  };
-  for (int a = 0; a < 8; ++a)
-    for (int bit : {1, 2, 4})
-      if (!(a & bit)) {
-        auto p = v.to_window(corner(a)), q = v.to_window(corner(a | bit));
-        if (p && q) d->AddLine(im(*p), im(*q), col, 1.5f);
-      }
-}
+// Draws in world space, each piece dimmed and thinner where it lies behind the frame's surface.
+struct OccludedPen {
+  const ViewProjection& view;
+  const DepthAt& depth_at;
+  ImDrawList* d;
+  bool hidden(const Eigen::Vector3f& p) const { return behind_surface(view, depth_at, p); }
+  void line(const Eigen::Vector3f& a, const Eigen::Vector3f& b, ImU32 col, float thickness, int pieces = 12) const {
+    for (int i = 0; i < pieces; ++i) {
+      const Eigen::Vector3f p = a + (b - a) * (float(i) / pieces), q = a + (b - a) * (float(i + 1) / pieces);
+      auto wp = view.to_window(p), wq = view.to_window(q);
+      if (!wp || !wq) continue;
+      const bool h = hidden(0.5f * (p + q));
+      d->AddLine(im(*wp), im(*wq), h ? dimmed(col) : col, h ? 0.6f * thickness : thickness);
+    }
+  }
+  // A sphere's outline: the circle of `radius` around `c` in the view plane.
+  void circle(const Eigen::Vector3f& c, float radius, ImU32 col, float thickness) const {
+    const Eigen::Vector3f right = view.camera.R.transpose() * Eigen::Vector3f::UnitX();
+    const Eigen::Vector3f up = view.camera.R.transpose() * Eigen::Vector3f::UnitY();
+    constexpr int kPieces = 64;
+    for (int i = 0; i < kPieces; ++i) {
+      const float t0 = 6.2831853f * i / kPieces, t1 = 6.2831853f * (i + 1) / kPieces;
+      line(c + radius * (std::cos(t0) * right + std::sin(t0) * up), c + radius * (std::cos(t1) * right + std::sin(t1) * up),
+           col, thickness, 1);
+    }
+  }
+  void arrow(const Eigen::Vector3f& base, const Eigen::Vector3f& tip, ImU32 col) const {
+    line(base, tip, col, 2.5f);
+    auto a = view.to_window(base), b = view.to_window(tip);
+    if (!a || !b) return;
+    const Eigen::Vector2f dir = (*b - *a).norm() > 1e-3f ? Eigen::Vector2f((*b - *a).normalized()) : Eigen::Vector2f(1, 0);
+    const Eigen::Vector2f n(-dir.y(), dir.x());
+    d->AddTriangleFilled(im(*b), im(*b - 12 * dir + 5 * n), im(*b - 12 * dir - 5 * n), hidden(tip) ? dimmed(col) : col);
+  }
+  // The box's 12 edges.
+  void box(const Vec3d& lo, const Vec3d& hi, ImU32 col) const {
+    auto corner = [&](int k) {
+      return Eigen::Vector3f(float(k & 1 ? hi.x() : lo.x()), float(k & 2 ? hi.y() : lo.y()), float(k & 4 ? hi.z() : lo.z()));
+    };
+    for (int a = 0; a < 8; ++a)
+      for (int bit : {1, 2, 4})
+        if (!(a & bit)) line(corner(a), corner(a | bit), col, 1.5f, 8);
+  }
+};
 
 }  // namespace
 
 bool viewport_handles(const EditorState& s, const std::vector<uint8_t>& hidden, HandleDrag& drag, uint64_t& next_gesture,
-                      const ViewProjection& view, ImDrawList* draw, std::vector<Action>& out) {
+                      const ViewProjection& view, const DepthAt& depth_at, ImDrawList* draw, std::vector<Action>& out) {
   if (!s.has_document() || !s.view.show_handles) {
     drag.active = false;
     return false;
@@ -142,21 +171,19 @@ bool viewport_handles(const EditorState& s, const std::vector<uint8_t>& hidden, 
   // Regions, arrows and boxes first, then the handle dots on top.
   const ImU32 region_col = IM_COL32(80, 200, 255, 200), falloff_col = IM_COL32(80, 200, 255, 90);
   const ImU32 arrow_col = IM_COL32(255, 190, 40, 255), anchor_col = IM_COL32(255, 90, 200, 220);
+  const OccludedPen pen{view, depth_at, draw};
   const auto& fields = s.doc.project.model.fields;
   for (size_t i = 0; i < fields.size(); ++i) {
     if (i < hidden.size() && hidden[i]) continue;
     const FieldRegion& r = fields[i].region;
     if (r.global) continue;
     const Eigen::Vector3f c = r.center.cast<float>();
-    if (auto w = view.to_window(c)) {
-      draw->AddCircle(im(*w), view.window_length(c, float(r.radius)), region_col, 64, 2.f);
-      draw->AddCircle(im(*w), view.window_length(c, float(r.radius + r.falloff)), falloff_col, 64, 1.f);
-    }
+    pen.circle(c, float(r.radius), region_col, 2.f);
+    pen.circle(c, float(r.radius + r.falloff), falloff_col, 1.f);
   }
   for (const AnchorRegion& a : s.doc.project.model.anchors) {
-    if (a.shape == AnchorRegion::Shape::box) draw_box(draw, view, a.min, a.max, anchor_col);
-    else if (auto w = view.to_window(a.center.cast<float>()))
-      draw->AddCircle(im(*w), view.window_length(a.center.cast<float>(), float(a.radius)), anchor_col, 64, 2.f);
+    if (a.shape == AnchorRegion::Shape::box) pen.box(a.min, a.max, anchor_col);
+    else pen.circle(a.center.cast<float>(), float(a.radius), anchor_col, 2.f);
   }
   int hovered = -1;
   float best = 9.f;  // pixels
@@ -164,8 +191,7 @@ bool viewport_handles(const EditorState& s, const std::vector<uint8_t>& hidden, 
     const Handle& h = handles[k];
     auto w = view.to_window(h.world);
     if (!w) continue;
-    if (h.kind == Handle::Kind::direction_tip || h.kind == Handle::Kind::axis_tip)
-      if (auto b = view.to_window(h.base)) draw_arrow(draw, *b, *w, arrow_col);
+    if (h.kind == Handle::Kind::direction_tip || h.kind == Handle::Kind::axis_tip) pen.arrow(h.base, h.world, arrow_col);
     const float d = (*w - mouse).norm();
     if (d < best) best = d, hovered = int(k);
   }
@@ -174,8 +200,12 @@ bool viewport_handles(const EditorState& s, const std::vector<uint8_t>& hidden, 
     if (!w) continue;
     const bool selected = handles[k].owner == s.doc.selection;
     const bool hot = int(k) == hovered || (drag.active && drag.handle.kind == handles[k].kind && drag.handle.owner == handles[k].owner);
-    draw->AddCircleFilled(im(*w), hot ? 8.f : 6.f, hot ? IM_COL32(255, 255, 255, 255) : selected ? IM_COL32(255, 230, 90, 255) : IM_COL32(230, 230, 230, 200));
-    draw->AddCircle(im(*w), hot ? 8.f : 6.f, IM_COL32(20, 20, 20, 255), 16, 1.5f);
+    // A dot behind the surface stays grabbable, dimmed (the one under the mouse shows in full).
+    const bool behind = !hot && pen.hidden(handles[k].world);
+    auto shade = [behind](ImU32 c) { return behind ? dimmed(c) : c; };
+    draw->AddCircleFilled(im(*w), hot ? 8.f : 6.f,
+                          shade(hot ? IM_COL32(255, 255, 255, 255) : selected ? IM_COL32(255, 230, 90, 255) : IM_COL32(230, 230, 230, 200)));
+    draw->AddCircle(im(*w), hot ? 8.f : 6.f, shade(IM_COL32(20, 20, 20, 255)), 16, 1.5f);
   }
 
   if (drag.active) {

@@ -69,11 +69,23 @@ void LoopPreview::compute(const Request& r) {
   };
   std::shared_ptr<Cinemagraph> c;
   bool rebuilt = false;
-  if (base_ && base_scene_ == r.scene && !needs_rebuild(base_->project, r.project)) {
+  const bool update = base_ && base_scene_ == r.scene && !needs_rebuild(base_->project, r.project);
+  {
+    std::lock_guard lock(mutex_);
+    status_.fitting = needs_fitting(r.project.model.fields, update ? &base_->model.fields : nullptr);
+  }
+  struct FitDone {  // the fit is over however compute() leaves
+    LoopPreview* self;
+    ~FitDone() {
+      std::lock_guard lock(self->mutex_);
+      self->status_.fitting = false;
+    }
+  } fit_done{this};
+  if (update) {
     c = std::make_shared<Cinemagraph>(*base_);
     c->project = r.project;
     c->project_path = r.project_path;
-    if (auto st = update_model(*c); !st) return fail_with(st.message());
+    if (auto st = update_model(*c, &cancel_); !st) return fail_with(st.message());
   } else {
     c = std::make_shared<Cinemagraph>();
     c->project_path = r.project_path;
@@ -83,6 +95,10 @@ void LoopPreview::compute(const Request& r) {
     rebuilt = true;
   }
   if (cancel_) return;
+  {
+    std::lock_guard lock(mutex_);
+    status_.fitting = false;
+  }
   base_ = c, base_scene_ = r.scene;  // a good model, whatever the simulation does
   done_ = 0, total_ = 0;
   const auto progress = [&](int done, int total) { done_ = done, total_ = total; };

@@ -25,12 +25,12 @@ namespace {
 // verb -> (least, most) arguments.
 const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"open", {1, 1}},        {"add-field", {1, 64}}, {"add-anchor", {1, 1}},  {"select", {2, 2}},
-    {"set", {2, 2}},         {"click", {2, 2}},      {"drag", {4, 5}},        {"drag-handle", {5, 5}},
+    {"set", {2, 2}},         {"click", {2, 2}},      {"drag", {4, 6}},        {"drag-handle", {5, 5}},
     {"key", {1, 1}},         {"undo", {0, 0}},       {"redo", {0, 0}},        {"wait", {1, 1}},
     {"wait-preview", {0, 1}}, {"frame", {1, 1}},     {"play", {0, 0}},        {"pause", {0, 0}},
     {"screenshot", {1, 1}},  {"tool", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
     {"export", {0, 2}},      {"view-mode", {1, 1}},  {"fly", {6, 6}},         {"drag-arrow", {4, 5}},
-    {"brush-freeze", {3, 4}}, {"brush-stroke", {5, 6}}, {"drag-slider", {2, 16}},
+    {"brush-freeze", {3, 4}}, {"brush-stroke", {5, 6}}, {"drag-slider", {2, 16}}, {"spacing", {1, 1}},
 };
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
@@ -80,6 +80,17 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
       return fail(label, ":", line_no, ": add-field: expected wind, spiral, oscillatory or noise, found '", c.args[0], "'");
     if (c.verb == "drag-handle" && !kHandleKinds.count(c.args[2]))
       return fail(label, ":", line_no, ": drag-handle: unknown handle '", c.args[2], "'");
+    if (c.verb == "drag" && c.args.size() > 4 && c.args[4] != "left" && c.args[4] != "middle" && c.args[4] != "right")
+      return fail(label, ":", line_no, ": drag: expected left, middle or right, found '", c.args[4], "'");
+    if (c.verb == "drag" && c.args.size() > 5 && c.args[5] != "x" && c.args[5] != "y" && c.args[5] != "z")
+      return fail(label, ":", line_no, ": drag: expected the axis x, y or z, found '", c.args[5], "'");
+    if (c.verb == "spacing") {
+      try {
+        (void)number(c.args[0]);
+      } catch (const std::exception&) {
+        return fail(label, ":", line_no, ": spacing: expected window pixels, found '", c.args[0], "'");
+      }
+    }
     if (c.verb == "drag-arrow" && c.args[1] != "tail" && c.args[1] != "head")
       return fail(label, ":", line_no, ": drag-arrow: expected tail or head, found '", c.args[1], "'");
     if (c.verb == "view-mode") {
@@ -148,7 +159,7 @@ void ScriptDriver::feed_input(ImGuiIO& io) {
   last_ = f;
 }
 
-void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps, bool alt) {
+void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps, bool alt, int key_code) {
   InputFrame f;
   f.mouse = from;
   f.alt = alt;  // held from the hover to the release (the brush's erase)
@@ -157,8 +168,10 @@ void ScriptDriver::drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, 
   input_.push_back(f);  // press
   for (int i = 1; i <= steps; ++i) {
     f.mouse = from + (to - from) * (float(i) / float(steps));
+    f.key = i == 1 ? key_code : -1;  // a key tapped as the drag starts moving
     input_.push_back(f);
   }
+  f.key = -1;
   input_.push_back(f);  // hold at the end one frame
   f.buttons[button] = false;
   input_.push_back(f);  // release
@@ -262,7 +275,9 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       drag(p, p, 0, 1);
     } else if (c.verb == "drag") {
       const int button = a.size() > 4 && a[4] == "middle" ? 2 : a.size() > 4 && a[4] == "right" ? 1 : 0;
-      drag({number(a[0]), number(a[1])}, {number(a[2]), number(a[3])}, button, 8);
+      // An axis key (x, y, z) pressed once the drag is under way: the arrow constraint.
+      const int axis_key = a.size() > 5 ? std::toupper(static_cast<unsigned char>(a[5][0])) : -1;
+      drag({number(a[0]), number(a[1])}, {number(a[2]), number(a[3])}, button, 8, false, axis_key);
     } else if (c.verb == "brush-freeze" || c.verb == "brush-stroke") {
       // The brush on at the radius (as the checkbox and the slider), then a left drag; "erase"
       // holds Alt through it.
@@ -359,9 +374,13 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       ui.frame = std::stoi(a[0]);
       ui.play_time = -1;  // the editor re-derives the time from the frame
     } else if (c.verb == "tool") {
-      if (a[0] != "arrows" && a[0] != "brush" && a[0] != "none") return fail(c, "expected arrows, brush or none"), out;
-      ui.arrow_tool = a[0] == "arrows";
+      if (a[0] != "arrows" && a[0] != "stroke" && a[0] != "brush" && a[0] != "none")
+        return fail(c, "expected arrows, stroke, brush or none"), out;
+      ui.arrow_tool = a[0] == "arrows" || a[0] == "stroke";
+      if (ui.arrow_tool) ui.arrows.stroke = a[0] == "stroke";
       ui.brush.on = a[0] == "brush";
+    } else if (c.verb == "spacing") {
+      ui.arrows.spacing = std::clamp(number(a[0]), kArrowSpacingMin, kArrowSpacingMax);
     } else if (c.verb == "play") {
       ui.playing = true;
     } else if (c.verb == "pause") {

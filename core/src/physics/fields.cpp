@@ -266,7 +266,7 @@ std::vector<Vec3d> Mlp::eval_batch(const std::vector<Vec3d>& points) const {
   return out;
 }
 
-double fit_mlp(const std::vector<Arrow>& arrows, int iterations, uint64_t seed, Mlp& net) {
+double fit_mlp(const std::vector<Arrow>& arrows, int iterations, uint64_t seed, Mlp& net, const std::atomic<bool>* cancel) {
   const int m = int(arrows.size());
   // Normalise inputs to about [-1, 1] and outputs to unit scale.
   Vec3d lo = arrows[0].position, hi = lo;
@@ -315,6 +315,7 @@ double fit_mlp(const std::vector<Arrow>& arrows, int iterations, uint64_t seed, 
     const Eigen::MatrixXd E = Y - T;
     loss = E.squaredNorm() / (3.0 * m);
     if (it > iterations) break;
+    if (cancel && cancel->load(std::memory_order_relaxed)) return -1.0;
     const Eigen::MatrixXd dY = E * (2.0 / (3.0 * m));
     const Eigen::MatrixXd gW3 = dY * H2.transpose();
     const Eigen::MatrixXd gB3 = dY.rowwise().sum();
@@ -405,7 +406,35 @@ std::vector<std::string> make_fields_periodic(FieldSet& set, double period) {
   return notices;
 }
 
-Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
+bool painted_fit_equal(const FieldSpec& a, const FieldSpec& b) {
+  if (a.type != FieldType::painted || b.type != FieldType::painted || a.fit != b.fit) return false;
+  if (a.fit == PaintedFit::mlp ? a.mlp_iterations != b.mlp_iterations || a.seed != b.seed : a.rbf_radius != b.rbf_radius)
+    return false;
+  const FieldRegion &r = a.region, &q = b.region;
+  if (r.global != q.global || (!r.global && (r.center != q.center || r.radius != q.radius || r.falloff != q.falloff)))
+    return false;
+  return std::equal(a.arrows.begin(), a.arrows.end(), b.arrows.begin(), b.arrows.end(),
+                    [](const Arrow& x, const Arrow& y) { return x.position == y.position && x.force == y.force; });
+}
+
+namespace {
+
+// The compiled field of `reuse` that was fitted from the same inputs as `s`, or null.
+const CompiledField* reusable_fit(const FieldSpec& s, const FieldSet* reuse) {
+  if (!reuse || s.type != FieldType::painted) return nullptr;
+  for (const CompiledField& c : reuse->fields)
+    if (c.fitted_from && painted_fit_equal(s, *c.fitted_from)) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
+bool needs_fitting(const std::vector<FieldSpec>& specs, const FieldSet* reuse) {
+  return std::any_of(specs.begin(), specs.end(),
+                     [&](const FieldSpec& s) { return s.type == FieldType::painted && !reusable_fit(s, reuse); });
+}
+
+Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs, const FieldCompileOptions& options) {
   FieldSet set;
   for (size_t idx = 0; idx < specs.size(); ++idx) {
     const FieldSpec& s = specs[idx];
@@ -434,6 +463,13 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
         if (!(s.frequency >= 0)) return fail(at, "frequency: expected a number >= 0, found ", s.frequency);
         break;
       case FieldType::painted: {
+        if (const CompiledField* fitted = reusable_fit(s, options.reuse)) {  // the same inputs: the same fit
+          const FieldRegion region = fitted->spec.region;  // (a global region became the arrows' sphere)
+          cf = *fitted;
+          cf.spec = s;
+          cf.spec.region = region;
+          break;
+        }
         if (s.arrows.empty()) return fail(at, "arrows: expected at least one arrow");
         for (const auto& a : s.arrows)
           if (!finite3(a.position) || !finite3(a.force)) return fail(at, "arrows: expected finite positions and forces");
@@ -476,7 +512,7 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
           if (s.mlp_iterations < 1 || s.mlp_iterations > 100000)
             return fail(at, "mlp_iterations: expected an integer in [1, 100000], found ", s.mlp_iterations);
           auto net = std::make_shared<Mlp>();
-          fit_mlp(s.arrows, s.mlp_iterations, s.seed, *net);
+          if (fit_mlp(s.arrows, s.mlp_iterations, s.seed, *net, options.cancel) < 0) return fail(at, "fit cancelled");
           cf.mlp = net;
           // Bake over the arrows' box grown by a quarter of its diagonal (beyond it the grid clamps
           // and the region's falloff takes over): R^3 net evaluations instead of several per cluster
@@ -497,6 +533,7 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
           double fmax = 0;
           for (const auto& a : s.arrows) fmax = std::max(fmax, a.force.norm());
           for (int R : kBakeResolutions) {
+            if (options.cancel && options.cancel->load(std::memory_order_relaxed)) return fail(at, "fit cancelled");
             cf.grid_res = R;
             cf.grid_min = lo - margin;
             cf.grid_cell = (hi - lo + 2 * margin) / double(R - 1);
@@ -521,6 +558,7 @@ Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs) {
         }
         cf.fit_error = std::sqrt(err / double(m));
         cf.net_fit_error = std::sqrt(err_net / double(m));
+        cf.fitted_from = std::make_shared<const FieldSpec>(s);
         break;
       }
     }

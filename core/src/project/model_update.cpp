@@ -15,10 +15,10 @@ bool needs_rebuild(const Project& built, const Project& wanted) {
          p.own_inertia != q.own_inertia || built.model.per_gaussian != wanted.model.per_gaussian;
 }
 
-Status update_model(Cinemagraph& c) {
+Status update_model(Cinemagraph& c, const std::atomic<bool>* cancel) {
   const ModelInputs& in = c.project.model;
   if (auto st = check_physics_params(in.physics); !st) return fail(c.project_path.filename().string(), ": ", st.message());
-  auto fields = compile_fields(in.fields);
+  auto fields = compile_fields(in.fields, {&c.model.fields, cancel});
   if (!fields) return fail(c.project_path.filename().string(), ": ", fields.message());
   // What build_physics_model (core/src/physics/sim.cpp) derives from the coefficients and fields.
   PhysicsModel& m = c.model;

@@ -4,6 +4,7 @@
 // encoding) or by radial-basis interpolation. Each field has a region of influence with a smooth
 // falloff; fields add. A field returns a force per Gaussian (paper eq. 7: F_ext,i), scene units.
 #include <Eigen/Core>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -96,8 +97,10 @@ struct Mlp {
   Vec3d eval(const Vec3d& p) const;
   std::vector<Vec3d> eval_batch(const std::vector<Vec3d>& points) const;  // same values, matrix products
 };
-// Fits the MLP to the arrows; returns the final mean squared error (in units of out_scale^2).
-double fit_mlp(const std::vector<Arrow>& arrows, int iterations, uint64_t seed, Mlp& out);
+// Fits the MLP to the arrows; returns the final mean squared error (in units of out_scale^2). A
+// set `cancel` flag (checked every iteration) stops it early and returns a negative number.
+double fit_mlp(const std::vector<Arrow>& arrows, int iterations, uint64_t seed, Mlp& out,
+               const std::atomic<bool>* cancel = nullptr);
 
 // A compiled field: the spec plus what fitting produced.
 struct CompiledField {
@@ -117,6 +120,8 @@ struct CompiledField {
   double fit_error = 0.0;
   double net_fit_error = 0.0;
   double bake_error = 0.0;
+  // painted: the spec the fit was made from (what FieldCompileOptions::reuse compares).
+  std::shared_ptr<const FieldSpec> fitted_from;
   // wind: derived once by compile_fields for eval's hot path (false: eval derives them per point).
   bool derived = false;
   Vec3d unit_direction = Vec3d::UnitX();
@@ -142,7 +147,21 @@ std::vector<std::string> make_fields_periodic(FieldSet& set, double period);
 // True if every field already repeats with `period` (nothing for make_fields_periodic to do).
 bool fields_periodic(const FieldSet& set, double period);
 
+struct FieldCompileOptions {
+  // Fits to take over: a painted field whose fit inputs (painted_fit_equal) match one of these
+  // takes its fit instead of fitting again, the same bits a new fit would give (the editor
+  // re-fits only when arrows change, not when the strength or the physics do).
+  const FieldSet* reuse = nullptr;
+  // A set flag stops a fit in progress: compile_fields fails with "cancelled".
+  const std::atomic<bool>* cancel = nullptr;
+};
+// True if two painted fields give the same fit: the same arrows, fit method and its settings
+// (MLP iterations and seed, RBF radius) and region (it weighs the MLP bake's check).
+bool painted_fit_equal(const FieldSpec& a, const FieldSpec& b);
+// True if compiling `specs` fits a painted field that `reuse` (may be null) has no fit for.
+bool needs_fitting(const std::vector<FieldSpec>& specs, const FieldSet* reuse);
+
 // Validates and fits. Errors name the field by index ("fields/2: ...").
-Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs);
+Result<FieldSet> compile_fields(const std::vector<FieldSpec>& specs, const FieldCompileOptions& options = {});
 
 }  // namespace cine

@@ -13,7 +13,9 @@ bool needs_rebuild(const Project& built, const Project& wanted);
 
 // Brings c.model up to c.project where needs_rebuild is false: physics coefficients and switches,
 // the graph springs' stiffness and damping, the fields and the clusters they reach, the runaway
-// bound. Errors (a bad parameter, a field that does not compile) leave c unchanged.
-Status update_model(Cinemagraph& c);
+// bound. A painted field whose arrows and fit settings did not change keeps its fit (it is not
+// fitted again); a set `cancel` flag stops a fit in progress (an error ending in "cancelled").
+// Errors (a bad parameter, a field that does not compile) leave c unchanged.
+Status update_model(Cinemagraph& c, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace cine

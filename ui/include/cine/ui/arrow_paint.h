@@ -1,7 +1,9 @@
 #pragma once
 // Painted force arrows: with the arrow tool on, a left drag on the scene places an arrow whose tail
 // is the surface point under the press (from the depth of the rendered frame) and whose head is
-// where the mouse lets go, in the view plane at the tail's depth. Existing arrows (tool on or off)
+// where the mouse lets go, in the view plane at the tail's depth or, with X / Y / Z pressed during
+// the drag, along that world axis; in stroke mode a drag places an arrow every `spacing` pixels
+// of its path, pointing along it (one undo step). Existing arrows (tool on or off)
 // are picked by their ends: a press near an arrow selects it; dragging its tail (or shaft) moves
 // it, dragging its head re-aims and scales it, in the view plane at the grabbed end's depth;
 // Delete (or the arrow panel's button, or the right-click menu) removes it. Each stroke, drag or removal is one undo step.
@@ -14,6 +16,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "cine/ui/editor_state.h"
@@ -24,8 +27,33 @@ struct ImDrawList;
 namespace cine::ui {
 
 // Adds an arrow from `tail` to `head` (world) to the painted field, creating it if there is none;
-// the field's region is re-fitted around its arrows. `extent`: the scene's size.
-Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& head, double extent);
+// the field's region is re-fitted around its arrows. `extent`: the scene's size. Edits with the
+// same non-zero `gesture` are one undo step.
+Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& head, double extent, uint64_t gesture = 0);
+// A stroke's arrows, (tail, head) pairs, added as one undo step (`gesture`: an unused id, not 0).
+using ArrowSpan = std::pair<Eigen::Vector3f, Eigen::Vector3f>;
+Action add_painted_arrows(const std::vector<ArrowSpan>& arrows, double extent, uint64_t gesture);
+// Scales arrow `arrow` of painted field `field` by `factor` (> 0): its tail stays, its force is
+// multiplied (direction kept).
+Action scale_arrow(int field, int arrow, double factor, double extent);
+
+// The axis a dragged arrow end is held to: the view plane at the end's depth (the default), or
+// the world X, Y or Z axis through the arrow's other end (keys X, Y, Z while dragging, as in Blender).
+enum class ArrowAxis { view, x, y, z };
+const char* arrow_axis_name(ArrowAxis a);
+// Where the mouse puts a dragged end: on the view plane at `depth`, or on the line through
+// `origin` along the axis, at the point nearest the mouse's view ray.
+Eigen::Vector3f constrained_point(const ViewProjection& view, const Eigen::Vector2f& mouse, const Eigen::Vector3f& origin,
+                                  ArrowAxis axis, float depth);
+
+// Arrows along a stroke: window points at every `spacing` pixels of its path, the arrow from each
+// to the next (tails on the surface, heads in the view plane at the tail's depth).
+struct StrokePath {
+  std::vector<Eigen::Vector2f> points;  // the mouse positions of the stroke, in order
+  // Window point at arc length `s` pixels along the path (the last point beyond its end).
+  Eigen::Vector2f at(float s) const;
+  float length() const;
+};
 
 // Which end of an arrow a press grabbed.
 enum class ArrowEnd { tail, head };
@@ -45,8 +73,21 @@ Action delete_arrow(int field, int arrow, double extent);
 // The world point of the grabbed end.
 Eigen::Vector3f arrow_end(const Project& p, const ArrowGrab& g);
 
+// The arrow tool's settings: one arrow per drag, or a stroke that places arrows at a spacing.
+struct ArrowTool {
+  bool stroke = false;
+  float spacing = 40.f;  // window pixels between the arrows of a stroke
+};
+constexpr float kArrowSpacingMin = 8.f, kArrowSpacingMax = 400.f;
+
 struct ArrowStroke {
   bool active = false;
+  ArrowAxis axis = ArrowAxis::view;  // the dragged end's constraint (X / Y / Z toggle it)
+  // Stroke mode: the path so far and the arrows it has placed (added on release, one step).
+  StrokePath path;
+  std::vector<ArrowSpan> placed;
+  int samples = 0;  // spacings of the path handled so far
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();  // an edited arrow's tail when grabbed: the axis runs through it
   bool refused = false;  // started off the scene: the drag is swallowed until release (no orbit)
   Eigen::Vector3f tail = Eigen::Vector3f::Zero();
   float depth = 0;
@@ -74,13 +115,16 @@ void draw_arrow_3d(ImDrawList* draw, const ViewProjection& view, const DepthAt& 
 
 // Draws the painted arrows, lets the mouse grab them (when `mouse_free`: no handle took it), opens
 // an arrow's context menu (select, delete) on a right click that did not drag (a right drag flies),
-// and with `tool_on` turns other left drags in the viewport into new arrows. Returns true while the
-// mouse is on an arrow end or a stroke / drag is in progress (the camera leaves the mouse alone).
-bool paint_arrows(const EditorState& s, bool tool_on, bool mouse_free, ArrowStroke& stroke, uint64_t& next_gesture,
-                  const ViewProjection& view, const DepthAt& depth_at, bool mouse_in_view, ImDrawList* draw,
-                  std::vector<Action>& out);
+// and with `tool_on` turns other left drags in the viewport into new arrows (`tool.stroke`: a
+// stroke of arrows `tool.spacing` pixels apart). While an arrow end is dragged, X / Y / Z hold it
+// to that world axis (again: back to the view plane). With an arrow selected, = and - scale it
+// by 1.25 and 0.8. Returns true while the mouse is on an arrow end or a stroke / drag is in
+// progress (the camera leaves the mouse alone).
+bool paint_arrows(const EditorState& s, bool tool_on, const ArrowTool& tool, bool mouse_free, ArrowStroke& stroke,
+                  uint64_t& next_gesture, const ViewProjection& view, const DepthAt& depth_at, bool mouse_in_view,
+                  ImDrawList* draw, std::vector<Action>& out);
 
-// The selected arrow's panel (in the Forces and anchors panel): its tail and force, Delete.
+// The selected arrow's panel (in the Forces and anchors panel): its tail and force, scale, Delete.
 std::vector<Action> arrow_panel(const EditorState& s);
 
 }  // namespace cine::ui

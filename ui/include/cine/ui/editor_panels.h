@@ -34,6 +34,7 @@ struct UiState {
   uint64_t next_gesture = uint64_t(1) << 40;  // ids of handle drags (ImGui item ids are below)
   HandleDrag drag;                // the handle being dragged in the viewport
   bool arrow_tool = false;        // left drags on the scene paint force arrows
+  ArrowTool arrows;               // one arrow per drag or a spaced stroke of them
   ArrowStroke stroke;             // the arrow being painted
   BrushTool brush;                // the freeze brush: on, radius, erase (B, [ and ])
   BrushStroke brush_stroke;       // the brush stroke in progress

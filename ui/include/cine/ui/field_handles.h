@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cine/ui/arrow_paint.h"
 #include "cine/ui/editor_state.h"
 #include "cine/ui/view_projection.h"
 
@@ -23,7 +24,8 @@ struct Handle {
   Eigen::Vector3f base = Eigen::Vector3f::Zero();   // tips and radii: the point they are measured from
 };
 
-// Handles of the fields not hidden and of the anchors. `right`: the camera's right axis in world
+// Handles of the fields not hidden and of the anchors (a painted field's region has none: it
+// follows the arrows). `right`: the camera's right axis in world
 // (radius handles sit to the right of their centre); `arrow`: world length of direction arrows.
 std::vector<Handle> handles_of(const Project& p, const std::vector<uint8_t>& hidden, const Aabb& bounds,
                                const Eigen::Vector3f& right, float arrow);
@@ -38,9 +40,11 @@ struct HandleDrag {
 };
 
 // Draws the handles of the state's document into `draw` and handles the left mouse on them
-// (mouse position and buttons from ImGui's IO). Returns true when the mouse is on a handle or
-// dragging one, so that the camera leaves the mouse alone.
+// (mouse position and buttons from ImGui's IO). What lies behind the surface the frame shows
+// (`depth_at`, may be empty: nothing is) is drawn dimmed and thinner, as painted arrows are:
+// dots, direction arrows, region and anchor outlines, piece by piece. Returns true when the mouse
+// is on a handle or dragging one, so that the camera leaves the mouse alone.
 bool viewport_handles(const EditorState& s, const std::vector<uint8_t>& hidden, HandleDrag& drag, uint64_t& next_gesture,
-                      const ViewProjection& view, ImDrawList* draw, std::vector<Action>& out);
+                      const ViewProjection& view, const DepthAt& depth_at, ImDrawList* draw, std::vector<Action>& out);
 
 }  // namespace cine::ui

@@ -2,7 +2,9 @@
 // The live loop preview's worker: a submitted project is simulated on a worker thread (cancelling
 // the run in flight) through the core's cinemagraph pipeline (cine/project/cinemagraph.h). Only a
 // change of masses, clusters, graph, anchors or posing rebuilds the model; anything else updates
-// the last built one (cine/project/model_update.h) and re-simulates. The editor keeps playing the
+// the last built one (cine/project/model_update.h) and re-simulates; a painted field is fitted
+// again only when its arrows or fit settings changed, on this worker, and a new submit cancels the
+// fit in flight as it does a simulation (status().fitting says one runs). The editor keeps playing the
 // last good loop until take_ready() hands it a new one; a diverging run leaves the core's message
 // in status().error and no new loop.
 #include <atomic>
@@ -28,6 +30,7 @@ struct PreviewLoop {
 
 struct PreviewStatus {
   bool busy = false;        // a run is in flight or queued
+  bool fitting = false;     // the run in flight is fitting a painted field (its arrows changed)
   int done = 0, total = 0;  // frames simulated of the run in flight
   std::string error;        // the last run's failure (empty after a success)
   uint64_t error_change = 0;

@@ -69,7 +69,7 @@ class ScriptDriver {
 
  private:
   void fail(const ScriptCommand& c, const std::string& why);
-  void drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps, bool alt = false);
+  void drag(const Eigen::Vector2f& from, const Eigen::Vector2f& to, int button, int steps, bool alt = false, int key_code = -1);
   void key(int code, bool ctrl, bool shift);
   // The right button held at `at` for `frames` frames, moving by `look` in all, with `keys` held.
   void fly(const Eigen::Vector2f& at, const Eigen::Vector2f& look, const std::vector<int>& keys, bool shift, int frames);
