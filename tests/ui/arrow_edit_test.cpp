@@ -131,7 +131,9 @@ TEST(ArrowEdit, AnAxisHoldsTheDraggedEndToThatWorldAxis) {
     const Eigen::Vector3f p = constrained_point(v, mouse, origin, axis, 5.f);
     const int k = int(axis) - 1;
     for (int c = 0; c < 3; ++c)
-      if (c != k) EXPECT_NEAR(p[c], origin[c], 1e-5f) << "axis " << arrow_axis_name(axis);
+      if (c != k) {
+        EXPECT_NEAR(p[c], origin[c], 1e-5f) << "axis " << arrow_axis_name(axis);
+      }
   }
   // Seen from -Y, the X line through the origin passes under the mouse's column: x matches.
   EXPECT_NEAR(constrained_point(v, mouse, origin, ArrowAxis::x, 5.f).x(), 0.9f, 0.03f);
