@@ -1,9 +1,7 @@
 #pragma once
 // Painted force arrows: with the arrow tool on, a left drag on the scene places an arrow whose tail
 // is the surface point under the press (from the depth of the rendered frame) and whose head is
-// where the mouse lets go, in the view plane at the tail's depth or, with X / Y / Z pressed during
-// the drag, along that world axis; in stroke mode a drag places an arrow every `spacing` pixels
-// of its path, pointing along it (one undo step). Existing arrows (tool on or off)
+// where the mouse lets go, in the view plane at the tail's depth. Existing arrows (tool on or off)
 // are picked by their ends: a press near an arrow selects it; dragging its tail (or shaft) moves
 // it, dragging its head re-aims and scales it, in the view plane at the grabbed end's depth;
 // Delete (or the arrow panel's button, or the right-click menu) removes it. Each stroke, drag or removal is one undo step.
