@@ -31,7 +31,7 @@ TEST(Script, ErrorsNameTheLine) {
   EXPECT_FALSE(cine::ui::parse_script("drag-arrow 0 middle 5 5\n", "s.txt"));
   auto count = cine::ui::parse_script("drag 1 2 3\n", "s.txt");
   ASSERT_FALSE(count);
-  EXPECT_NE(count.message().find("s.txt:1: drag: expected 4..5 arguments, found 3"), std::string::npos) << count.message();
+  EXPECT_NE(count.message().find("s.txt:1: drag: expected 4..6 arguments, found 3"), std::string::npos) << count.message();
   EXPECT_FALSE(cine::ui::parse_script("click a b\n", "s.txt"));
   EXPECT_FALSE(cine::ui::parse_script("add-field tornado\n", "s.txt"));
   // drag-slider: a fraction first, then the label (the rest of the line, spaces and all).
