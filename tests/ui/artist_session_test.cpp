@@ -169,9 +169,10 @@ TEST(ArtistSession, EndToEndFromOpenToTheSavedProjectAnimatingLikeTheExport) {
     shots.push_back(shot(dir / (std::string(n) + ".png")));
     expect_window(shots.back(), n);
   }
-  // The spiral's handles (its orange axis arrow) appear, and the handle drags change the picture.
-  auto handle_orange = [](float r, float g, float b) { return r > 0.9f && g > 0.6f && g < 0.82f && b < 0.3f; };
-  EXPECT_GT(fraction(shots[1], kX0, kY0, kX1, kY1, handle_orange), fraction(shots[0], kX0, kY0, kX1, kY1, handle_orange) + 1e-4);
+  // The spiral's handles appear (its region sphere's blue circles: its centre and axis arrow lie
+  // inside the crown, drawn dimmed), and the handle drags change the picture.
+  auto region_blue = [](float r, float g, float b) { return r < 0.6f && g > 0.7f && b > 0.9f; };
+  EXPECT_GT(fraction(shots[1], kX0, kY0, kX1, kY1, region_blue), fraction(shots[0], kX0, kY0, kX1, kY1, region_blue) + 1e-4);
   EXPECT_GT(mean_difference(shots[1], shots[2]), 0.002);
   // Each arrow's green at the middle of its stroke, none there before.
   for (const Stroke& a : kArrows) {
