@@ -2,6 +2,8 @@
 // or fitted to a --time budget), holding out every N-th view for evaluation; Ctrl-C stops after the
 // current iteration and still saves the PLY.
 #include <nlohmann/json.hpp>
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <tuple>
 #include <sstream>
@@ -20,7 +22,7 @@ namespace {
 struct Options {
   std::string dataset, out, loss = "l2", background, resume, checkpoint, eval_json, time, masks = "ignore",
       alpha = "background";
-  bool skip_missing = false;
+  bool skip_missing = false, random_background = false;
   int iterations = 7000, downscale = 1, holdout = 8, checkpoint_every = 0, sh_degree = 3, progress_every = 100;
   float shape_lambda = 0.f, densify_threshold = 0.f;  // 0 = the trainer's default for the loss
   size_t init_points = 0, max_gaussians = 1000000;  // init_points 0 = by image size
@@ -29,6 +31,7 @@ struct Options {
 
 void run(const Options& o) {
   namespace r = cine::recon;
+  const auto command_start = std::chrono::steady_clock::now();
   r::ReconstructOptions ro;
   ro.dataset = o.dataset;
   ro.dataset_options.downscale = o.downscale;
@@ -55,6 +58,7 @@ void run(const Options& o) {
   c.iterations = o.iterations;
   c.loss = o.loss == "l2" ? r::PhotoLoss::l2 : r::PhotoLoss::l1_ssim;
   c.shape_lambda = o.shape_lambda;
+  c.random_background = o.random_background;
   c.sh_degree = o.sh_degree;
   c.seed = o.seed;
   c.densify.max_gaussians = o.max_gaussians;
@@ -63,9 +67,20 @@ void run(const Options& o) {
   if (!prepared) return cine::cli::report_error(prepared.message());
   cine::log::info(prepared->summary);
   r::Trainer& t = prepared->trainer;
+  char msg[256];
+  if (r::is_timed(t.config)) {
+    // --time is the whole command's: what loading took, and a reserve for saving the PLY and scoring
+    // the held-out views, come off the training loop's budget.
+    const double budget = t.config.time_budget_seconds;
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - command_start).count();
+    const double reserve = std::max(2.0, 0.01 * budget);
+    t.config.time_budget_seconds = std::max(1.0, budget - spent - reserve);
+    std::snprintf(msg, sizeof msg, "time budget %.0f s: %.1f s loading, %.1f s kept for saving and evaluating, %.1f s training",
+                  budget, spent, reserve, t.config.time_budget_seconds);
+    cine::log::info(msg);
+  }
   const auto& train_views = prepared->train;
   const auto& test_views = prepared->test;
-  char msg[256];
   if (!o.resume.empty()) {
     if (auto s = r::load_checkpoint(o.resume, t); !s) return cine::cli::report_error(s.message());
     std::snprintf(msg, sizeof msg, "resumed %s at iteration %d", o.resume.c_str(), t.iteration);
@@ -122,6 +137,8 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--downscale", o->downscale, "Integer image downscale factor")->check(CLI::PositiveNumber);
   cmd->add_option("--holdout", o->holdout, "Hold out every N-th view for evaluation (0 = none)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--background", o->background, "Background colour r,g,b (default: the dataset's)");
+  cmd->add_flag("--random-background", o->random_background,
+               "Train each step on a random background colour (opaque photos only: forces opaque scenery)");
   cmd->add_option("--loss", o->loss, "Photometric loss: l2 (paper) or l1ssim (3DGS)");
   cmd->add_option("--shape-lambda", o->shape_lambda, "Weight of the eccentricity penalty (paper eq. 4)");
   cmd->add_option("--resume", o->resume, "Resume from a checkpoint");

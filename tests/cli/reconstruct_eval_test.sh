@@ -51,9 +51,15 @@ check "SIGINT saves a usable PLY" '"$cli" info "$tmp/int.ply" | grep -q "gaussia
 check "SIGINT saves a checkpoint" '[[ -s "$tmp/int.ply.ckpt" ]] && grep -q "interrupted at iteration" "$tmp/int.log"'
 
 # A wall-clock budget: the run ends on time, its last progress line at 100% with nothing left.
+# The budget is the whole command's: loading and a reserve for saving and scoring come off the loop's.
+t0=$(date +%s.%N)
 "$cli" reconstruct "$lego" --out "$tmp/t.ply" --time 3s "${common[@]}" >"$tmp/t.out" 2>"$tmp/t.log"; rc=$?
+wall=$(python3 -c "print($(date +%s.%N) - $t0)")
 check "reconstruct --time 3s exits 0, its last progress line at 100% with 0 s left" \
   '[[ $rc -eq 0 ]] && tail -n 5 "$tmp/t.log" | grep -qE "iteration [0-9]+ \(100%\) .* 0 s left" && grep -q "held-out views" "$tmp/t.out"'
+loading=$(sed -nE 's/.*time budget 3 s: ([0-9.]+) s loading, 2.0 s kept for saving and evaluating, ([0-9.]+) s training.*/\1/p' "$tmp/t.log")
+check "reconstruct --time logs its split and ends within the budget (or loading plus the 1 s minimum of training)" \
+  '[[ -n "$loading" ]] && python3 -c "import sys; sys.exit(0 if $wall <= max(3.0, $loading + 1.0) + 2.5 else 1)"'
 err="$("$cli" reconstruct "$lego" --out "$tmp/x.ply" --time soon 2>&1)"; rc=$?
 check "bad --time exits 1 naming the option" '[[ $rc -eq 1 ]] && grep -q -- "--time: expected a positive duration" <<<"$err"'
 

@@ -33,6 +33,7 @@ std::string describe_options(const TrainConfig& c) {
   put("max_gaussians", double(c.densify.max_gaussians)), put("extent", c.extent);
   put("coarse_factor", c.coarse_factor), put("coarse_fraction", c.coarse_fraction), put("seed", double(c.seed));
   if (c.time_budget_seconds > 0) put("time_budget_seconds", c.time_budget_seconds);  // absent: older checkpoints match
+  if (c.random_background) put("random_background", 1);  // absent: older checkpoints match
   return out;
 }
 
@@ -158,6 +159,8 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
   // 2. Forward, loss, backward.
   RasterSettings rs;
   rs.background = c.background;
+  if (c.random_background)
+    for (int ch = 0; ch < 3; ++ch) rs.background[ch] = float(t.rng.uniform());
   rs.sh_degree = info.sh_degree = active_sh_degree(t);
   render_forward(t.params, view.camera, rs, t.forward);
   const Image& img = t.forward.image;

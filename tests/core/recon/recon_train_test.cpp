@@ -216,6 +216,39 @@ TEST(ReconTrain, MaskedPixelsTakeNoLoss) {
   EXPECT_TRUE(same_bits(before.sh, t.params.sh));
 }
 
+// Photos of an opaque white wall: on a white training background, transparency is as good as white
+// paint, so the fit stays see-through; on a random background every step it has to turn opaque.
+TEST(ReconTrain, RandomBackgroundMakesWhatThePhotosSeeOpaque) {
+  std::vector<r::TrainView> wall;
+  for (const Camera& cam : cine::test::ring_cameras(3, 32)) wall.push_back({"wall", cam, cine::Image(32, 32, 3, 1.f)});
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  auto fit = [&](bool random_background, double* alpha) {
+    r::TrainConfig c = tiny_config(150);
+    c.random_background = random_background;
+    r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), wall, c);
+    r::TrainLoopOptions o;
+    o.progress_every = 0;
+    EXPECT_TRUE(r::train(t, wall, o).ok());
+    const SplatScene s = r::exported_scene(t);
+    r::ForwardState st;
+    r::RasterSettings rs;
+    rs.sh_degree = r::active_sh_degree(t);
+    *alpha = 0;
+    for (const auto& v : wall) {
+      r::render_forward(s, v.camera, rs, st);
+      for (float T : st.final_T) *alpha += (1.0 - T) / double(st.final_T.size() * wall.size());
+    }
+    return r::evaluate(s, wall, Vec3f(0, 0, 0), -1, false).mean_psnr;  // the wall shown on black
+  };
+  double alpha_fixed = 0, alpha_random = 0;
+  const double on_black_fixed = fit(false, &alpha_fixed), on_black_random = fit(true, &alpha_random);
+  std::printf("mean opacity of the render: white background %.3f, random %.3f; on black %.2f / %.2f dB\n", alpha_fixed,
+              alpha_random, on_black_fixed, on_black_random);
+  EXPECT_GT(alpha_random, alpha_fixed + 0.1);
+  EXPECT_GT(on_black_random, on_black_fixed + 1.0);
+}
+
 TEST(ReconTrain, L1SsimLossAlsoFits) {
   const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
   cine::Aabb box;

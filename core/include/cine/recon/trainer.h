@@ -36,6 +36,11 @@ enum class PhotoLoss { l2, l1_ssim };
 struct TrainConfig {
   int iterations = 7000;
   Vec3f background = Vec3f::Ones();
+  // Each step renders on a uniformly random colour instead of `background` (3DGS's --random_background,
+  // nerfstudio's "random"): transparency can then never pass for the scenery, so what the photos see
+  // must be made opaque. Only for opaque photos (captures without alpha; masked pixels are fine, they
+  // take no loss): an image composited on `background` would teach the wrong colour there.
+  bool random_background = false;
   PhotoLoss loss = PhotoLoss::l2;
   float ssim_weight = 0.2f;    // λ of (1−λ)·L1 + λ·D-SSIM
   float shape_lambda = 0.f;    // λ of eq. 5
