@@ -2,8 +2,8 @@
 # Peer comparison: OpenSplat (github.com/pierotofy/OpenSplat) in CPU mode on the same lego views,
 # resolution, hold-out split and initial point count as bench_long_recon; scored by our own
 # `cinesplat-cli eval` on the held-out views. OpenSplat is fetched and built OUTSIDE the repository
-# (default /tmp/opensplat) against Debian's libtorch-dev and libopencv-dev; none of its code is
-# committed here.
+# (default /tmp/opensplat) by scripts/opensplat_build.sh; none of its code is committed here.
+# COLMAP captures (house23, the phone-style capture): scripts/peer_opensplat_capture.sh.
 #   scripts/peer_opensplat.sh [--size 200] [--iterations 600] [--points 10000] [--work /tmp/opensplat]
 #                             [--opensplat-args "..."] [--no-ours]
 # OpenSplat trains at full size throughout, with its 30k-iteration schedule scaled to --iterations
@@ -30,46 +30,8 @@ lego="$root/../shared/data/nerf_synthetic/lego"
 [[ -f "$lego/transforms_train.json" ]] || { echo "peer_opensplat: $lego absent" >&2; exit 1; }
 downscale=$((800 / size))
 
-# 1. Dependencies (Debian packages) and sources.
-need=()
-for p in libtorch-dev libopencv-dev cmake g++ git python3 ffmpeg; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
-done
-if ((${#need[@]})); then
-  sudo=""; [[ $(id -u) -eq 0 ]] || sudo="sudo"
-  $sudo apt-get install -y -qq --no-install-recommends "${need[@]}"
-fi
-mkdir -p "$work"
-if [[ ! -d "$work/src/.git" ]]; then
-  git clone "${OPENSPLAT_GIT:-https://github.com/pierotofy/OpenSplat}" "$work/src"
-fi
-# 2. Build (CPU only: no CUDA toolkit -> OpenSplat's CMake falls back to CPU). Its FetchContent
-#    dependencies are provided locally so the build needs no network at configure time: nanoflann
-#    v1.5.5 and cxxopts v3.2.0 cloned at their tags (NANOFLANN_GIT / CXXOPTS_GIT override the URLs),
-#    nlohmann_json from Debian's nlohmann-json3-dev through a tiny interface-target shim.
-deps="$work/deps"
-mkdir -p "$deps"
-[[ -d "$deps/nanoflann" ]] || git clone -q --branch v1.5.5 "${NANOFLANN_GIT:-https://github.com/jlblancoc/nanoflann}" "$deps/nanoflann"
-[[ -d "$deps/cxxopts" ]] || git clone -q --branch v3.2.0 "${CXXOPTS_GIT:-https://github.com/jarro2783/cxxopts}" "$deps/cxxopts"
-mkdir -p "$deps/nlohmann_json"
-cat > "$deps/nlohmann_json/CMakeLists.txt" <<'CM'
-cmake_minimum_required(VERSION 3.16)
-project(nlohmann_json_shim CXX)
-add_library(nlohmann_json INTERFACE)
-add_library(nlohmann_json::nlohmann_json ALIAS nlohmann_json)
-CM
-if [[ ! -x "$work/build/opensplat" ]]; then
-  torch_dir=$(python3 - <<'PY'
-import glob
-c = glob.glob('/usr/lib/*/cmake/Torch') + glob.glob('/usr/share/cmake/Torch') + glob.glob('/usr/lib/cmake/Torch')
-print(c[0] if c else '')
-PY
-)
-  cmake -S "$work/src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DGPU_RUNTIME=CPU ${torch_dir:+-DTorch_DIR=$torch_dir} \
-    -DFETCHCONTENT_SOURCE_DIR_NANOFLANN="$deps/nanoflann" -DFETCHCONTENT_SOURCE_DIR_CXXOPTS="$deps/cxxopts" \
-    -DFETCHCONTENT_SOURCE_DIR_NLOHMANN_JSON="$deps/nlohmann_json" -DFETCHCONTENT_FULLY_DISCONNECTED=ON
-  cmake --build "$work/build" -j"$(nproc)"
-fi
+# 1-2. Dependencies, sources and the CPU build (scripts/opensplat_build.sh).
+"$root/scripts/opensplat_build.sh" "$work"
 
 # 3. The same training views (every 8th of the given views held out), as a nerfstudio project with
 #    images already downscaled and composited on white, and the same random initial points.

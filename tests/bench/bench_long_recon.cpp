@@ -1,8 +1,14 @@
 // Held-out PSNR against wall time for CPU reconstruction of NeRF-synthetic lego (every 8th given view
-// held out). Long: skipped by scripts/bench.sh unless asked for by name.
-//   bench_long_recon [--json PATH] [--size 200] [--minutes 10] [--iterations N] [--eval-every S]
-//                    [--init-points N] [--loss l2|l1ssim] [--dataset PATH] [--grad-threshold G]
-// Training time excludes the evaluations (the clock stops while held-out views are scored).
+// held out), or of any dataset (--dataset, e.g. a COLMAP capture). Long: skipped by scripts/bench.sh
+// unless asked for by name.
+//   bench_long_recon [--json PATH] [--size 200] [--downscale N] [--minutes 10] [--timed 0|1]
+//                    [--iterations N] [--eval-every S] [--init-points N] [--loss l2|l1ssim]
+//                    [--dataset PATH] [--grad-threshold G] [--coarse-fraction F] [--random-background 0|1]
+// --size picks the downscale 800/size (lego); --downscale gives it directly. --timed 1 runs the
+// trainer's time-budget schedule (reconstruct --time) on --minutes instead of an iteration count.
+// Training time excludes the evaluations (the clock stops while held-out views are scored); the
+// JSON also gives the wall time since the program started (loading included) at each point and at
+// the end of training, which is what scripts/peer_opensplat_capture.sh compares a peer against.
 // Prints the curve and the point reached at 5, 10 and 30 minutes; writes them to JSON.
 #include <chrono>
 #include <cstdio>
@@ -23,10 +29,14 @@
 int main(int argc, char** argv) {
   namespace r = cine::recon;
   std::string json_path, dataset_path, loss = "l2";
-  int size = 200, iterations = 0;
+  using clock = std::chrono::steady_clock;
+  const auto program_start = clock::now();
+  const auto wall = [&] { return std::chrono::duration<double>(clock::now() - program_start).count(); };
+  int size = 200, iterations = 0, downscale = 0;
   double minutes = 10, eval_every = 30;
+  bool timed = false, random_background = false;
   size_t init_points = 0;
-  float grad_threshold = 0.f;
+  float grad_threshold = 0.f, coarse_fraction = -1.f;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--json") json_path = v;
@@ -38,12 +48,16 @@ int main(int argc, char** argv) {
     else if (a == "--loss") loss = v;
     else if (a == "--dataset") dataset_path = v;
     else if (a == "--grad-threshold") grad_threshold = float(std::atof(v.c_str()));
+    else if (a == "--downscale") downscale = std::atoi(v.c_str());
+    else if (a == "--timed") timed = v == "1";
+    else if (a == "--random-background") random_background = v == "1";
+    else if (a == "--coarse-fraction") coarse_fraction = float(std::atof(v.c_str()));
     else { std::fprintf(stderr, "bench_long_recon: unknown option %s\n", a.c_str()); return 2; }
   }
   if (dataset_path.empty()) dataset_path = cine::test::shared_data("nerf_synthetic/lego").string();
   if (dataset_path.empty()) { std::printf("bench_long_recon: ../shared/data/nerf_synthetic/lego absent, skipped\n"); return 0; }
   cine::DatasetOptions dopt;
-  dopt.downscale = std::max(1, 800 / size);
+  dopt.downscale = downscale > 0 ? downscale : std::max(1, 800 / size);
   auto ds = cine::load_dataset(dataset_path, dopt);
   if (!ds) { std::fprintf(stderr, "%s\n", ds.message().c_str()); return 1; }
   const r::ViewSplit split = r::split_views(ds->views.size(), 8);
@@ -59,17 +73,22 @@ int main(int argc, char** argv) {
   c.background = ds->background;
   c.densify_grad_threshold = grad_threshold;
   c.loss = loss == "l1ssim" ? r::PhotoLoss::l1_ssim : r::PhotoLoss::l2;
+  if (coarse_fraction >= 0.f) c.coarse_fraction = coarse_fraction;
+  c.random_background = random_background;
+  if (timed) c.time_budget_seconds = minutes * 60.0;
   r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train, init_points, 1), *train, c);
-  std::printf("bench_long_recon: lego %dx%d, %zu train / %zu held-out views, %d iterations, budget %.1f min, %d threads\n",
-              w, train->front().camera.height, train->size(), test->size(), iterations, minutes, cine::thread_count());
-
-  using clock = std::chrono::steady_clock;
+  std::printf("bench_long_recon: %s %dx%d, %zu train / %zu held-out views, %s, budget %.1f min, %d threads\n",
+              dataset_path.c_str(), w, train->front().camera.height, train->size(), test->size(),
+              timed ? "timed schedule" : (std::to_string(iterations) + " iterations").c_str(), minutes, cine::thread_count());
+  const double load_seconds = wall();
+  double train_end_wall = 0;
   double trained_s = 0, next_eval = eval_every;
   auto last = clock::now();
   nlohmann::json curve = nlohmann::json::array();
   auto record = [&](const r::Trainer& tr) {
     const r::Evaluation e = r::evaluate(tr.params, *test, c.background, r::active_sh_degree(tr), false);
-    curve.push_back({{"seconds", trained_s}, {"iteration", tr.iteration}, {"psnr", e.mean_psnr}, {"gaussians", tr.params.size()}});
+    curve.push_back({{"seconds", trained_s}, {"wall_seconds", wall()}, {"iteration", tr.iteration}, {"psnr", e.mean_psnr},
+                     {"ssim", e.mean_ssim}, {"gaussians", tr.params.size()}});
     std::printf("  t %7.1f s  iteration %6d  held-out PSNR %6.2f dB  gaussians %zu\n", trained_s, tr.iteration, e.mean_psnr,
                 tr.params.size());
     std::fflush(stdout);
@@ -81,7 +100,7 @@ int main(int argc, char** argv) {
   o.after_step = [&](const r::Trainer& tr, const r::StepInfo&) {
     const auto now = clock::now();
     trained_s += std::chrono::duration<double>(now - last).count();
-    if (trained_s >= next_eval || trained_s >= minutes * 60.0 || tr.iteration == tr.config.iterations) {
+    if (trained_s >= next_eval || trained_s >= minutes * 60.0 || r::run_finished(tr)) {
       record(tr);
       while (next_eval <= trained_s) next_eval += eval_every;
       if (trained_s >= minutes * 60.0) stop = true;
@@ -89,11 +108,14 @@ int main(int argc, char** argv) {
     last = clock::now();  // evaluation time is not training time
   };
   if (auto s = r::train(t, *train, o); !s) { std::fprintf(stderr, "%s\n", s.message().c_str()); return 1; }
+  train_end_wall = wall();
+  // A timed run ends on the trainer's clock (which the evaluations count against), possibly between points.
+  if (curve.empty() || curve.back()["iteration"].get<int>() != t.iteration) record(t);
   const r::Evaluation final_eval = r::evaluate(t.params, *test, c.background, r::active_sh_degree(t), true);
   nlohmann::json marks = nlohmann::json::object();
   // The point at m minutes: the last evaluation within m minutes of training; a run that finished
   // its iterations sooner holds its final point from then on.
-  const bool finished = t.iteration == c.iterations;
+  const bool finished = r::run_finished(t);
   for (double m : {5.0, 10.0, 30.0}) {
     if (m > minutes + 1e-9) break;  // beyond the budget asked for
     nlohmann::json best = nullptr;
@@ -114,7 +136,10 @@ int main(int argc, char** argv) {
                         {"threads", cine::thread_count()}, {"iterations", t.iteration}, {"train_seconds", trained_s},
                         {"iterations_per_second", t.iteration / std::max(trained_s, 1e-9)},
                         {"final_psnr", final_eval.mean_psnr}, {"final_ssim", final_eval.mean_ssim},
-                        {"gaussians", t.params.size()}, {"curve", curve}, {"at", marks}};
+                        {"gaussians", t.params.size()}, {"curve", curve}, {"at", marks}, {"timed", timed},
+                        {"downscale", dopt.downscale}, {"load_seconds", load_seconds}, {"train_end_wall_seconds", train_end_wall},
+                        {"loss", loss}, {"coarse_fraction", c.coarse_fraction}, {"densify_threshold", grad_threshold},
+                        {"random_background", random_background}};
     if (auto s = cine::write_file_atomic(json_path, j.dump(2) + "\n"); !s) { std::fprintf(stderr, "%s\n", s.message().c_str()); return 1; }
   }
   return 0;
