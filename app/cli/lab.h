@@ -12,6 +12,7 @@
 #include "cine/physics/affine_posing.h"
 #include "cine/physics/graph.h"
 #include "cine/physics/loop.h"
+#include "cine/physics/relaxed_posing.h"
 #include "cine/physics/skinning.h"
 #include "cine/project/project.h"
 #include "cine/result.h"
@@ -58,11 +59,13 @@ Result<std::vector<LabScene>> load_lab_scenes(const LabOptions& options, std::ve
 
 // How a trajectory's poses move a scene's Gaussians: rigidly with their cluster, or skinned (the
 // blend of neighbouring cluster transforms) when `skin` is set; with `affine` set the cluster poses
-// are first replaced by their affine fits (cine/physics/affine_posing.h).
+// are first replaced by their affine fits (cine/physics/affine_posing.h); with `relax` set the
+// per-Gaussian relaxation follows (cine/physics/relaxed_posing.h).
 struct Posing {
   const PhysicsModel* model = nullptr;
   const SkinningWeights* skin = nullptr;
   const AffineFit* affine = nullptr;
+  const RelaxFit* relax = nullptr;
 };
 void pose_scene(const SplatScene& rest, const Posing& how, const std::vector<ClusterPose>& poses, float* positions,
                 float* rotations);

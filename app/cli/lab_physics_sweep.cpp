@@ -19,6 +19,7 @@ struct SweepPoint {
   ModelInputs inputs;
   bool skinned = false;
   bool affine = false;  // cluster poses replaced by their affine fits before posing
+  int relax = -1;       // >= 0: relaxed posing with this many Jacobi sweeps
   double sigma_voxels = 0.25;
   bool is_default = false;
 };
@@ -32,9 +33,10 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
   const ModelInputs base = scene.project.model;
   const bool base_skinned = scene.project.posing.blended();
   const bool base_affine = scene.project.posing.mode == PosingMode::affine;
+  const int base_relax = scene.project.posing.mode == PosingMode::relaxed ? scene.project.posing.relax.iterations : -1;
   std::vector<SweepPoint> points;
   auto add = [&](std::string group, std::string label, auto change) {
-    SweepPoint p{std::move(group), std::move(label), base, base_skinned, base_affine};
+    SweepPoint p{std::move(group), std::move(label), base, base_skinned, base_affine, base_relax};
     p.sigma_voxels = scene.project.posing.skinning.sigma_voxels;
     change(p);
     points.push_back(std::move(p));
@@ -64,19 +66,40 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
     add("posing", "skinned, sigma " + std::to_string(sigma).substr(0, 4) + " voxel", [&](SweepPoint& p) {
       p.skinned = true;
       p.affine = false;
+      p.relax = -1;
       p.sigma_voxels = sigma;
     });
-  if (base_skinned) add("posing", "rigid", [](SweepPoint& p) { p.skinned = p.affine = false; });
+  if (base_skinned) add("posing", "rigid", [](SweepPoint& p) {
+    p.skinned = p.affine = false;
+    p.relax = -1;
+  });
   add("posing", "affine, unblended", [](SweepPoint& p) {
     p.skinned = false;
     p.affine = true;
+    p.relax = -1;
   });
   for (double sigma : quick ? std::vector<double>{0.5, 1.0} : std::vector<double>{0.25, 0.5, 1.0, 2.0})
     add("posing", "affine, skinned sigma " + std::to_string(sigma).substr(0, 4) + " voxel", [&](SweepPoint& p) {
       p.skinned = true;
       p.affine = true;
+      p.relax = -1;
       p.sigma_voxels = sigma;
     });
+  // Relaxed posing (cine/physics/relaxed_posing.h): block-Jacobi sweeps of the per-Gaussian network
+  // from the rigid poses, and from the skinned blend (what `posing.mode: relaxed` does).
+  add("posing", "relaxed from rigid, 2 sweeps", [](SweepPoint& p) {
+    p.skinned = p.affine = false;
+    p.relax = 2;
+  });
+  for (double sigma : quick ? std::vector<double>{0.5, 1.0} : std::vector<double>{0.5, 1.0})
+    for (int it : quick ? std::vector<int>{2} : std::vector<int>{1, 2, 4, 8})
+      add("posing", "relaxed, sigma " + std::to_string(sigma).substr(0, 4) + " voxel, " + std::to_string(it) + " sweeps",
+          [&](SweepPoint& p) {
+            p.skinned = true;
+            p.affine = false;
+            p.sigma_voxels = sigma;
+            p.relax = it;
+          });
   add("graph", "global (all pairs)", [](SweepPoint& p) { p.inputs.graph.mode = GraphMode::global; });
   for (int k : quick ? std::vector<int>{4} : std::vector<int>{4, 12, 16})
     add("graph", "kNN k = " + std::to_string(k), [&](SweepPoint& p) { p.inputs.graph.k = k; });
@@ -139,13 +162,15 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
                         {"steps_per_frame", p.inputs.physics.steps_per_frame},
                         {"integrator", integrator_name(p.inputs.physics.integrator)},
                         {"force_sampling", sampling_name(p.inputs.physics.sampling)},
-                        {"posing", p.affine ? "affine" : p.skinned ? "skinned" : "rigid"}, {"sigma_voxels", p.sigma_voxels},
+                        {"posing", p.relax >= 0 ? "relaxed" : p.affine ? "affine" : p.skinned ? "skinned" : "rigid"},
+                        {"relax_iterations", p.relax}, {"sigma_voxels", p.sigma_voxels},
                         {"graph_mode", p.inputs.graph.mode == GraphMode::global ? "global" : "knn"},
                         {"graph_k", p.inputs.graph.k}};
     std::vector<double> build_s, sim_s, pose_s, sim_cpu, pose_cpu;
     Result<PhysicsModel> model = fail("not built");
     SkinningWeights skin;
     AffineFit affine;
+    RelaxFit relax;
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
       model = build_physics_model(sub, p.inputs);
@@ -160,6 +185,14 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
         auto f = affine_fit(*model);
         if (!f) model = fail(f.message());
         else affine = std::move(*f);
+      }
+      if (model && p.relax >= 0) {
+        RelaxParams rp;
+        rp.iterations = p.relax;
+        rp.neighbours = p.inputs.graph.k;
+        auto f = relax_fit(sub, *model, rp);
+        if (!f) model = fail(f.message());
+        else relax = std::move(*f);
       }
       build_s.push_back(seconds_since(t0));
       if (!model) break;
@@ -192,7 +225,7 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
       out["points"].push_back(j);
       continue;
     }
-    const Posing posing{&*model, p.skinned ? &skin : nullptr, p.affine ? &affine : nullptr};
+    const Posing posing{&*model, p.skinned ? &skin : nullptr, p.affine ? &affine : nullptr, p.relax >= 0 ? &relax : nullptr};
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
       c0 = process_cpu_seconds();

@@ -15,7 +15,9 @@ void pose_scene(const SplatScene& rest, const Posing& how, const std::vector<Clu
     affine_cluster_poses(*how.affine, poses.data(), fitted.data());
     use = fitted.data();
   }
-  if (how.skin)
+  if (how.relax)
+    apply_relaxed_poses(*how.relax, rest.positions.data(), rest.rotations.data(), how.skin, use, positions, rotations);
+  else if (how.skin)
     apply_skinned_poses(rest.size(), rest.positions.data(), rest.rotations.data(), *how.skin, use, positions, rotations);
   else
     apply_cluster_poses(rest.size(), rest.positions.data(), rest.rotations.data(), how.model->clustering.label.data(),

@@ -69,6 +69,12 @@ def check_physics(sweep, where):
     counts = [p.get("clusters") for p in points if p.get("group") == "resolution" and number(p.get("clusters"))]
     check(len(counts) >= 4 and min(counts) < 100 and max(counts) == sweep.get("gaussians"),
           f"{where}: the resolution sweep goes from < 100 clusters to per-Gaussian")
+    # The relaxed posing (cine/physics/relaxed_posing.h) is there and lowers the rigid default's local error.
+    default = next((p for p in points if p.get("default")), {})
+    relaxed = [p["local_error_pct"] for p in points if p.get("posing") == "relaxed" and number(p.get("local_error_pct"))]
+    check(bool(relaxed), f"{where}: relaxed posing points measured")
+    if default.get("posing") == "rigid" and number(default.get("local_error_pct")) and relaxed:
+        check(min(relaxed) < default["local_error_pct"], f"{where}: relaxed posing lowers the rigid default's local error")
     for i, p in enumerate(points):
         w = f"{where}/points/{i} ({p.get('label')})"
         keys(p, POINT, w)

@@ -36,8 +36,9 @@ constexpr ParameterSpec kSpecs[] = {
     {"/loop/frames", "loop frames", K::integer, 2, 480, false, nullptr, "reader: 2..100000", "Loop"},
     {"/loop/fps", "fps", K::real, 1, 60, false, nullptr, "reader: (0, 1000]", "Loop"},
     {"/loop/mode", "loop mode", K::choice, 0, 0, false, "blend|pingpong|forward", "", "Loop"},
-    {"/posing/mode", "posing", K::choice, 0, 0, false, "rigid|skinned|affine", "", "Loop"},
+    {"/posing/mode", "posing", K::choice, 0, 0, false, "rigid|skinned|affine|relaxed", "", "Loop"},
     {"/posing/sigma_voxels", "skinning width", K::real, 0.05, 4.0, false, nullptr, "voxels; reader: (0, 100]", "Loop"},
+    {"/posing/iterations", "relax sweeps", K::integer, 0, 16, false, nullptr, "relaxed posing; reader: 0..100", "Loop"},
 };
 }  // namespace
 

@@ -37,6 +37,7 @@ Status build_model(Cinemagraph& c) {
   c.playback = gathered(c.scene, c.order.source);
   c.skin = {};
   c.affine = {};
+  c.relax = {};
   if (c.project.posing.blended()) {
     auto skin = skinning_weights(c.scene, c.model, c.project.posing.skinning);
     if (!skin) return fail(label_of(c), ": /posing: ", skin.message());
@@ -46,6 +47,13 @@ Status build_model(Cinemagraph& c) {
     auto fit = affine_fit(c.model);
     if (!fit) return fail(label_of(c), ": /posing: ", fit.message());
     c.affine = std::move(*fit);
+  }
+  if (c.project.posing.mode == PosingMode::relaxed) {
+    RelaxParams rp = c.project.posing.relax;
+    rp.neighbours = c.project.model.graph.k;
+    auto fit = relax_fit(c.playback, c.model, rp, &c.order.source);
+    if (!fit) return fail(label_of(c), ": /posing: ", fit.message());
+    c.relax = std::move(*fit);
   }
   c.build_s = seconds_since(t0);
   return ok_status();
@@ -84,6 +92,11 @@ void pose_frame(const Cinemagraph& c, int frame, SplatScene& out) {
     fitted.resize(c.loop.poses[size_t(frame)].size());
     affine_cluster_poses(c.affine, poses, fitted.data());
     poses = fitted.data();
+  }
+  if (c.project.posing.mode == PosingMode::relaxed) {
+    apply_relaxed_poses(c.relax, c.playback.positions.data(), c.playback.rotations.data(), &c.skin, poses,
+                        out.positions.data(), out.rotations.data());
+    return;
   }
   if (c.project.posing.blended()) {
     apply_skinned_poses(c.playback.size(), c.playback.positions.data(), c.playback.rotations.data(), c.skin, poses,

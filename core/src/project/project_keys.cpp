@@ -239,11 +239,15 @@ const ParamTable<PosingSettings>& posing_keys() {
       {{.key = "mode",
         .doc = "each Gaussian follows its own cluster, or a blend of its own and neighbouring clusters' transforms "
                "([physics.md](physics.md) choice 2), or the same blend of each cluster's affine fit to its graph "
-               "neighbours' motion (bends and stretches with them; [lab.md](lab.md) local error)",
-        .names = {"rigid", "skinned", "affine"}},
+               "neighbours' motion (bends and stretches with them; [lab.md](lab.md) local error), or the skinned "
+               "blend relaxed by a few sweeps of the per-Gaussian elastic network (the lowest local error; "
+               "[physics.md](physics.md) choice 2)",
+        .names = {"rigid", "skinned", "affine", "relaxed"}},
        KEY(mode)},
-      {{.key = "sigma_voxels", .doc = "the skinned or affine blend's kernel width in voxels", .range = in(0, 100, true)},
+      {{.key = "sigma_voxels", .doc = "the skinned, affine or relaxed blend's kernel width in voxels", .range = in(0, 100, true)},
        KEY(skinning.sigma_voxels)},
+      {{.key = "iterations", .doc = "relaxed: block-Jacobi sweeps of the per-Gaussian network per frame", .range = in(0, 100)},
+       KEY(relax.iterations)},
   };
   return t;
 }

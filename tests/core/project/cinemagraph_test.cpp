@@ -55,6 +55,41 @@ TEST(Cinemagraph, StagesComposeAndAreDeterministic) {
   EXPECT_NE(cine::describe_model(*c).find("600 Gaussians in"), std::string::npos);
 }
 
+// Relaxed posing in the playback order (the regrouped scene) is the file order's relaxation, gathered.
+TEST(Cinemagraph, RelaxedPosingInPlaybackOrderMatchesTheFileOrder) {
+  const auto path = write_small_project(cine::test::scratch_dir("cinemagraph_relaxed"));
+  auto c = cine::load_cinemagraph(path);
+  ASSERT_TRUE(c) << c.message();
+  c->project.posing.mode = cine::PosingMode::relaxed;
+  c->project.posing.skinning.sigma_voxels = 0.5;
+  ASSERT_TRUE(cine::build_model(*c));
+  ASSERT_TRUE(cine::simulate(*c));
+  ASSERT_EQ(c->relax.gaussian_count, c->scene.size());
+  cine::SplatScene posed = c->playback;
+  cine::pose_frame(*c, 6, posed);
+
+  auto skin = cine::skinning_weights(c->scene, c->model, c->project.posing.skinning);
+  ASSERT_TRUE(skin) << skin.message();
+  auto fit = cine::relax_fit(c->scene, c->model, c->project.posing.relax);
+  ASSERT_TRUE(fit) << fit.message();
+  const size_t n = c->scene.size();
+  std::vector<float> pos(3 * n), rot(4 * n), skinned(3 * n);
+  const auto& poses = c->loop.poses[6];
+  cine::apply_relaxed_poses(*fit, c->scene.positions.data(), c->scene.rotations.data(), &*skin, poses.data(), pos.data(), rot.data());
+  cine::apply_skinned_poses(n, c->scene.positions.data(), c->scene.rotations.data(), *skin, poses.data(), skinned.data(), rot.data());
+  double worst = 0, relaxed_vs_skinned = 0, motion = 0;
+  for (size_t j = 0; j < n; ++j)
+    for (int a = 0; a < 3; ++a) {
+      const size_t i = c->order.source[j];
+      worst = std::max(worst, double(std::abs(posed.positions[3 * j + a] - pos[3 * i + a])));
+      relaxed_vs_skinned = std::max(relaxed_vs_skinned, double(std::abs(pos[3 * i + a] - skinned[3 * i + a])));
+      motion = std::max(motion, double(std::abs(pos[3 * i + a] - c->scene.positions[3 * i + a])));
+    }
+  ASSERT_GT(motion, 0.0);
+  EXPECT_LT(worst, 1e-4 * motion);  // the neighbours' summation order may differ
+  EXPECT_GT(relaxed_vs_skinned, 1e-3 * motion) << "the sweeps should move the skinned blend";
+}
+
 TEST(Cinemagraph, FramesOverrideAndCancel) {
   const auto path = write_small_project(cine::test::scratch_dir("cinemagraph_cancel"));
   auto c = cine::run_project(path, 8);

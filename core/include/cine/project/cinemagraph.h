@@ -9,6 +9,7 @@
 #include "cine/physics/affine_posing.h"
 #include "cine/physics/cluster_order.h"
 #include "cine/physics/loop.h"
+#include "cine/physics/relaxed_posing.h"
 #include "cine/physics/skinning.h"
 #include "cine/project/project.h"
 #include "cine/scene.h"
@@ -24,6 +25,7 @@ struct Cinemagraph {
   SplatScene playback;  // the scene in that order, what renderers get
   SkinningWeights skin; // in playback order; empty when the project's posing is "rigid"
   AffineFit affine;     // per cluster; empty unless the project's posing is "affine"
+  RelaxFit relax;       // in playback order; empty unless the project's posing is "relaxed"
   LoopTrajectory loop;
   double build_s = 0, simulate_s = 0;  // wall time of the last build_model / simulate
 };

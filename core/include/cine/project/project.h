@@ -11,6 +11,7 @@
 #include "cine/physics/loop.h"
 #include "cine/result.h"
 #include "cine/physics/sim.h"
+#include "cine/physics/relaxed_posing.h"
 #include "cine/physics/skinning.h"
 
 namespace cine {
@@ -52,11 +53,13 @@ struct ExportSettings {
 // How the simulated cluster poses move the Gaussians (docs/physics.md, choice 2).
 // rigid (default): each Gaussian follows its own cluster; skinned: a blend of its own and the
 // neighbouring clusters' transforms (cine/physics/skinning.h); affine: the same blend of the
-// clusters' affine fits to their neighbours' motion (cine/physics/affine_posing.h).
-enum class PosingMode { rigid, skinned, affine };
+// clusters' affine fits to their neighbours' motion (cine/physics/affine_posing.h); relaxed: the
+// skinned blend, then a few sweeps of the per-Gaussian elastic network (cine/physics/relaxed_posing.h).
+enum class PosingMode { rigid, skinned, affine, relaxed };
 struct PosingSettings {
   PosingMode mode = PosingMode::rigid;
-  SkinningParams skinning;  // kernel width of the blend when skinned or affine
+  SkinningParams skinning;  // kernel width of the blend when skinned, affine or relaxed
+  RelaxParams relax;        // relaxed: sweeps per frame (the Gaussian graph's k is the model's graph.k)
   bool blended() const { return mode != PosingMode::rigid; }
 };
 
