@@ -31,7 +31,9 @@ TEST(PaintedFitReuse, SameInputsTakeTheFitAndGiveTheSameBits) {
     auto reused = cine::compile_fields({stronger}, {&*first, nullptr});
     auto fresh = cine::compile_fields({stronger});
     ASSERT_TRUE(reused && fresh);
-    if (fit == cine::PaintedFit::mlp) EXPECT_EQ(reused->fields[0].mlp, first->fields[0].mlp);
+    if (fit == cine::PaintedFit::mlp) {
+      EXPECT_EQ(reused->fields[0].mlp, first->fields[0].mlp);
+    }
     for (const cine::Vec3d& p : {cine::Vec3d(0.3, 0.2, 0), cine::Vec3d(0.7, 1.0, 0.1)})
       EXPECT_EQ(reused->eval(p, 0.0), fresh->eval(p, 0.0)) << cine::painted_fit_name(fit);
     // A moved arrow is a new fit.
