@@ -22,8 +22,9 @@ void expect_editor_layout(const fs::path& png) {
   ASSERT_EQ(im->width, 1280);
   ASSERT_EQ(im->height, 800);
   auto dark = [](float r, float g, float b) { return r < 0.2f && g < 0.2f && b < 0.2f; };
-  // Side panels (ImGui's dark windows) left and right of the viewport.
-  EXPECT_GT(fraction(*im, 5, 620, 330, 660, dark), 0.8) << png;
+  // Side panels (ImGui's dark windows) left and right of the viewport; on the left, the strip right
+  // of the widgets' labels (the widgets themselves fill the panel's height).
+  EXPECT_GT(fraction(*im, 250, 590, 320, 670, dark), 0.8) << png;
   EXPECT_GT(fraction(*im, 950, 620, 1275, 660, dark), 0.8) << png;
   // The viewport shows the plant on its white background: white and green pixels.
   auto white = [](float r, float g, float b) { return r > 0.95f && g > 0.95f && b > 0.95f; };

@@ -68,15 +68,15 @@ TEST(EditorView, ViewModesArrowEditsFramingAndFly) {
                                      "tool none\n"
                                      "save " << d << "/painted.cine.json\n"
                                      "drag-arrow 0 head 0 -80\n"
-                                     "drag-arrow 1 tail -60 60\n"  // selects arrow 1
+                                     "drag-arrow 1 tail 200 0\n"  // selects arrow 1; its tail moves clear of the crown, onto the background
                                      "save " << d << "/edited.cine.json\n"
                                      "screenshot " << d << "/edited.png\n"
                                      "key delete\n"
                                      "save " << d << "/deleted.cine.json\n"
                                      "undo\n"
                                      "save " << d << "/undone.cine.json\n"
-                                     // A right click on arrow 1 (its tail at 600,360): the menu's Delete.
-                                     "drag-arrow 1 tail 0 0 right\nclick 640 392\n"
+                                     // A right click on arrow 1 (its tail at 860,300): the menu's Delete.
+                                     "drag-arrow 1 tail 0 0 right\nclick 900 332\n"
                                      "save " << d << "/context.cine.json\n"
                                      "undo\n"
                                      "screenshot " << d << "/home.png\n"
@@ -122,9 +122,10 @@ TEST(EditorView, ViewModesArrowEditsFramingAndFly) {
   EXPECT_GT((edited[0].force - painted[0].force).norm(), 0.01);
   EXPECT_GT((edited[1].position - painted[1].position).norm(), 0.01);
   EXPECT_LT((edited[1].force - painted[1].force).norm(), 1e-6);
-  // The selected arrow is drawn in the selection's yellow at its new tail (pressed at 660,300, moved by -60,60).
+  // The selected arrow is drawn in the selection's yellow at its new tail (pressed at 660,300, moved by 200,0;
+  // clear of the foliage, which would draw it dimmed behind the leaves).
   auto yellow = [](float r, float g, float b) { return r > 0.9f && g > 0.8f && g < 0.93f && b < 0.35f; };
-  EXPECT_GT(fraction(shot(dir / "edited.png"), 594, 354, 607, 367, yellow), 0.02);
+  EXPECT_GT(fraction(shot(dir / "edited.png"), 854, 294, 867, 307, yellow), 0.02);
   // Delete removes the selected arrow; undo brings it back.
   const auto deleted = arrows(read("deleted.cine.json")), undone = arrows(read("undone.cine.json"));
   ASSERT_EQ(deleted.size(), 1u);

@@ -103,6 +103,8 @@ TEST(RelaxedPosing, OneFreeGaussianOnAnAnchoredOneMatchesTheClosedForm) {
   cine::ModelInputs in;
   in.per_gaussian = true;
   in.graph.k = 1;
+  // The closed form is for k as an absolute stiffness (per_mass would scale it by each mass).
+  in.physics.coefficients = cine::CoefficientReading::absolute;
   cine::AnchorRegion a;
   a.shape = cine::AnchorRegion::Shape::sphere;
   a.center = p0;
