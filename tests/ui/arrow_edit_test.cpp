@@ -6,22 +6,13 @@
 #include <gtest/gtest.h>
 
 #include "cine/ui/editor_state.h"
+#include "two_gaussian_state.h"
 
 namespace {
 
 using namespace cine::ui;
 
-EditorState with_scene() {
-  EditorState s;
-  auto scene = std::make_shared<cine::SplatScene>();
-  scene->positions = {-1, -1, -1, 1, 1, 1};
-  scene->log_scales.assign(6, -3.f);
-  scene->rotations = {1, 0, 0, 0, 1, 0, 0, 0};
-  scene->opacity_logits = {0, 0};
-  scene->sh.assign(6, 0.f);
-  s.scene = scene;
-  return s;
-}
+EditorState with_scene() { return cine::test::two_gaussian_state(); }
 
 const cine::FieldSpec& painted(const EditorState& s) { return s.doc.project.model.fields.at(0); }
 

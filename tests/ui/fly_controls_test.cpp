@@ -2,6 +2,7 @@
 // and turns the view the way the mouse moved; W/A/S/D/Q/E move eye and target together at a speed
 // scaled to the scene (shift faster, a stalled frame clamped); framing fits a selection's region.
 #include "cine/ui/fly_controls.h"
+#include "two_gaussian_state.h"
 
 #include <gtest/gtest.h>
 
@@ -127,14 +128,8 @@ TEST(FlyControls, FramingASelectionFitsItsRegionFromTheSameDirection) {
 }
 
 TEST(FlyControls, FrameSelectionFramesTheSelectedRegionAndNothingWithoutOne) {
-  cine::ui::EditorState s;
-  auto scene = std::make_shared<cine::SplatScene>();
-  scene->positions = {-1, -1, -1, 1, 1, 1};
-  scene->log_scales.assign(6, -3.f);
-  scene->rotations = {1, 0, 0, 0, 1, 0, 0, 0};
-  scene->opacity_logits = {0, 0};
-  scene->sh.assign(6, 0.f);
-  s.scene = scene;
+  cine::ui::EditorState s = cine::test::two_gaussian_state();
+  const auto& scene = s.scene;
   s.view.orbit = cine::OrbitCamera::framing(scene->bounds(), 100, 100);
   s.view.viewport_w = s.view.viewport_h = 100;
   cine::AnchorRegion a;

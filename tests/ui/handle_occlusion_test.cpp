@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "cine/ui/field_handles.h"
+#include "two_gaussian_state.h"
 
 namespace {
 
@@ -24,14 +25,7 @@ int max_alpha(const DepthAt& depth_at) {
   io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
   ImGui::NewFrame();
 
-  EditorState s;
-  auto scene = std::make_shared<cine::SplatScene>();
-  scene->positions = {-1, -1, -1, 1, 1, 1};
-  scene->log_scales.assign(6, -3.f);
-  scene->rotations = {1, 0, 0, 0, 1, 0, 0, 0};
-  scene->opacity_logits = {0, 0};
-  scene->sh.assign(6, 0.f);
-  s.scene = scene;
+  EditorState s = cine::test::two_gaussian_state();
   cine::FieldSpec spiral;  // centre, axis, region sphere: dots, an arrow, circles
   spiral.type = cine::FieldType::spiral;
   spiral.region.global = false;

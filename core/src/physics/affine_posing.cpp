@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cine/parallel.h"
+#include "physics/pose_displacement.h"
 
 namespace cine {
 
@@ -51,28 +52,19 @@ Result<AffineFit> affine_fit(const PhysicsModel& model, const AffineFitParams& p
   return f;
 }
 
-namespace {
-Vec3d displacement(const ClusterPose& P, const double* c) {
-  Vec3d u;
-  for (int r = 0; r < 3; ++r)
-    u[r] = double(P.d[3 * r]) * c[0] + double(P.d[3 * r + 1]) * c[1] + double(P.d[3 * r + 2]) * c[2] + double(P.t[r]);
-  return u;
-}
-}  // namespace
-
 void affine_cluster_poses(const AffineFit& f, const ClusterPose* rigid, ClusterPose* out) {
   parallel_for(f.cluster_count, 256, [&](size_t b, size_t e) {
     for (size_t k = b; k < e; ++k) {
       out[k] = rigid[k];
       if (f.fixed[k]) continue;
       const double* ck = &f.com[3 * k];
-      const Vec3d uk = displacement(rigid[k], ck);
+      const Vec3d uk = pose_displacement(rigid[k], ck);
       Eigen::Matrix3d B;
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) B(r, c) = f.lambda[k] * double(rigid[k].d[3 * r + c]);
       for (uint32_t s = f.start[k]; s < f.start[k + 1]; ++s) {
         const uint32_t j = f.neighbour[s];
-        const Vec3d du = displacement(rigid[j], &f.com[3 * size_t(j)]) - uk;
+        const Vec3d du = pose_displacement(rigid[j], &f.com[3 * size_t(j)]) - uk;
         const Vec3d r(f.offset[3 * size_t(s)], f.offset[3 * size_t(s) + 1], f.offset[3 * size_t(s) + 2]);
         B += du * r.transpose();
       }

@@ -5,6 +5,7 @@
 
 #include "cine/parallel.h"
 #include "cine/physics/mass.h"
+#include "physics/pose_displacement.h"
 
 namespace cine {
 
@@ -92,15 +93,6 @@ Result<RelaxFit> relax_fit(const SplatScene& rest, const PhysicsModel& model, co
 
 namespace {
 
-// u = D p + t: a pose's displacement of the rest point p.
-Vec3d pose_displacement(const ClusterPose& P, const double* p) {
-  Vec3d u;
-  for (int r = 0; r < 3; ++r)
-    u[r] = double(P.d[3 * r]) * p[0] + double(P.d[3 * r + 1]) * p[1] + double(P.d[3 * r + 2]) * p[2] + double(P.t[r]);
-  return u;
-}
-
-// phi_c (3 per cluster): the cluster's elastic force per unit weight and k, in scene units.
 std::vector<float> cluster_targets(const RelaxFit& f, const ClusterPose* poses) {
   const size_t K = f.cluster_count;
   std::vector<Vec3d> u(K), phi(K);
