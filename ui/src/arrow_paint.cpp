@@ -41,12 +41,7 @@ float segment_distance(const Eigen::Vector2f& p, const Eigen::Vector2f& a, const
 
 Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& head, double extent, uint64_t gesture) {
   return {"Paint arrow", [tail, head, extent, gesture](EditorState& s) {
-            // Force per world unit of arrow, following the project's reading and density
-            // (cine/physics/force_scale.h): an arrow deflects the scene by a fifth of its length.
-            const PhysicsParams& physics = s.doc.project.model.physics;
-            const double strength =
-                painted_arrow_strength(physics, s.scene ? mean_gaussian_mass(*s.scene, physics.mass) : 0.0);
-            edit("Paint arrow", [tail, head, extent, strength](Project& p) {
+            edit("Paint arrow", [tail, head, extent, scene = s.scene](Project& p) {
               auto& fields = p.model.fields;
               auto it = std::find_if(fields.begin(), fields.end(),
                                      [](const FieldSpec& f) { return f.type == FieldType::painted; });
@@ -54,7 +49,12 @@ Action add_painted_arrow(const Eigen::Vector3f& tail, const Eigen::Vector3f& hea
                 FieldSpec f;
                 f.type = FieldType::painted;
                 f.fit = PaintedFit::rbf;  // fits in microseconds: the live preview stays live
-                f.strength = strength;
+                // Force per world unit of arrow, following the project's reading and density
+                // (cine/physics/force_scale.h): an arrow deflects the scene by a fifth of its
+                // length. Only a new field needs it: the masses are a pass over the whole scene,
+                // which every arrow of a stroke would otherwise repeat.
+                const PhysicsParams& physics = p.model.physics;
+                f.strength = painted_arrow_strength(physics, scene ? mean_gaussian_mass(*scene, physics.mass) : 0.0);
                 f.rbf_radius = 0.12 * extent;
                 fields.push_back(f);
                 it = fields.end() - 1;
