@@ -8,6 +8,13 @@ add_library(cine_imgui_backends STATIC
 target_include_directories(cine_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
 # Debian builds imgui against the system stb_truetype, which lives in libstb.
 target_link_libraries(cine_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw)
+# Debian's imgui 1.86 gl3w loader (imgui_impl_opengl3_loader.h) lists 54 GL names but declares
+# `ptr[53]`, so load_procs writes ptr[53]: out of the array's bounds, inside the union (its struct has
+# 54 members); fixed upstream in 1.87. The bounds check is off for this one third-party file only
+# (a `bounds:` line in ubsan.supp did not silence it under GCC 12); our code keeps every check.
+if(CINE_SANITIZE MATCHES "undefined")
+  set_source_files_properties(${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bounds)
+endif()
 
 file(GLOB_RECURSE CINE_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cine_ui STATIC ${CINE_UI_SOURCES})

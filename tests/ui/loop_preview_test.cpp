@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <thread>
 
@@ -95,8 +96,11 @@ TEST(LoopPreview, FitsThePaintedFieldInTheBackgroundAndCancelsIt) {
   // A long fit (new arrows) is under way and says so; a newer submission cancels it.
   p.model.fields = {mlp_field(100000)};
   preview.submit(scene, p, "blob.cine.json", 2);
+  // Polled against a deadline, not a count of sleeps: under a sanitizer on a loaded machine the
+  // model's set-up before the fit takes seconds. The 100000-iteration fit outlasts any deadline here.
   bool seen_fitting = false;
-  for (int i = 0; i < 2000 && !seen_fitting; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!seen_fitting && std::chrono::steady_clock::now() < deadline) {
     seen_fitting = preview.status().fitting;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
