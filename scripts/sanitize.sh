@@ -20,7 +20,10 @@ case "$kind" in
     export CINE_BUILD_DIR=build-asan
     export CINE_CMAKE_ARGS="-DCINE_SANITIZE=address,undefined $common"
     export CINE_TARGETS=""
-    ctest_filter=()
+    # All but cli_lab_quick: that is a measurement (`lab --quick`, ~200 s plain) which instrumented
+    # passes its 10-minute limit; what it runs (cluster, estimate, simulate, render, the charts' JSON)
+    # the core and cli tests run here too.
+    ctest_filter=(-E '^cli_lab_quick$')
     ;;
   tsan)
     export CINE_BUILD_DIR=build-tsan

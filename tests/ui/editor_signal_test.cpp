@@ -65,8 +65,13 @@ TEST(EditorSignal, SigtermDuringExportKeepsTheOldVideoAndTheUnsavedChanges) {
   }
   // Until the export is under way (its temporary beside out.mp4) and some frames are in.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
-  while (!has_temporary(dir) && std::chrono::steady_clock::now() < deadline)
+  // An editor that dies on start ends xvfb-run: that fails at once instead of at the deadline.
+  bool ended = false;
+  while (!has_temporary(dir) && !ended && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ended = waitpid(xvfb_run, nullptr, WNOHANG) == xvfb_run;
+  }
+  if (ended) FAIL() << "the editor ended before its export started: " << slurp(log);
   const pid_t editor = editor_under(xvfb_run);
   if (!has_temporary(dir) || editor == 0) {
     kill(xvfb_run, SIGKILL);
