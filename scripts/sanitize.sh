@@ -29,7 +29,9 @@ case "$kind" in
     export CINE_BUILD_DIR=build-tsan
     export CINE_CMAKE_ARGS="-DCINE_SANITIZE=thread $common"
     export CINE_TARGETS="cine_core_tests cine_ui_tests"
-    ctest_filter=(-L '^(core|ui)$')
+    # Not KillDuringWrite.*: they SIGKILL single-threaded writer processes (no thread of ours runs),
+    # and a process forked from a TSan one writes ~50x slower, so they take minutes each; asan runs them.
+    ctest_filter=(-L '^(core|ui)$' -E '^KillDuringWrite[.]')
     ;;
   *) echo "sanitize: unknown kind '$kind' (expected asan or tsan)" >&2; exit 2 ;;
 esac

@@ -10,6 +10,16 @@ set(CINE_TEST_DEFINES
   CINE_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
   CINE_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
 
+# cine::test::build_slowdown(): ASan+UBSan runs this suite about 3x slower than Release, TSan about
+# 10x (rounded up here); only test_support.cpp sees the number, so changing it rebuilds one file.
+set(CINE_BUILD_SLOWDOWN 1)
+if(CINE_SANITIZE MATCHES "thread")
+  set(CINE_BUILD_SLOWDOWN 20)
+elseif(CINE_SANITIZE)
+  set(CINE_BUILD_SLOWDOWN 5)
+endif()
+set_source_files_properties(support/test_support.cpp PROPERTIES COMPILE_DEFINITIONS CINE_BUILD_SLOWDOWN=${CINE_BUILD_SLOWDOWN})
+
 function(cine_test_suite name label glob_dir)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${glob_dir}/*.cpp)
   if(NOT sources)

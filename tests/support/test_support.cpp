@@ -33,4 +33,6 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+double build_slowdown() { return CINE_BUILD_SLOWDOWN; }
+
 }  // namespace cine::test

@@ -19,6 +19,11 @@ std::filesystem::path scratch_dir(const std::string& name);
 // Median of a list of timings (seconds); the list is copied.
 double median(std::vector<double> values);
 
+// How many times slower than Release this build runs: 1, or more in the sanitizer builds, which
+// instrument every memory access. The few tests that give a run a wall-clock budget multiply it by
+// this, so they check the behaviour of the budget, not the speed of the build.
+double build_slowdown();
+
 }  // namespace cine::test
 
 // Skips the current test with a message naming the missing file when the shared data is absent.

@@ -39,8 +39,9 @@ int run(const std::string& cmd, const fs::path& log) { return std::system((cmd +
 
 int run_script(const fs::path& project, const fs::path& script, const fs::path& log) {
   // A hung session (a dialog left open) fails instead of hanging the suite.
-  return run("timeout 240 xvfb-run -a -s \"-screen 0 1280x800x24\" " CINE_EDITOR_BINARY " " + project.string() + " --script " +
-                 script.string(),
+  const int limit = static_cast<int>(240 * cine::test::build_slowdown());
+  return run("timeout " + std::to_string(limit) + " xvfb-run -a -s \"-screen 0 1280x800x24\" " CINE_EDITOR_BINARY " " +
+                 project.string() + " --script " + script.string(),
              log);
 }
 

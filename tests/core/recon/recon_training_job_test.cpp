@@ -63,7 +63,10 @@ TEST(ReconTrainingJob, TimedRunReportsTheTimeLeftAndEndsOnTime) {
   CINE_REQUIRE_SHARED(lego, "nerf_synthetic/lego");
   const auto out = cine::test::scratch_dir("training_job_timed") / "timed.ply";
   r::ReconstructOptions o = lego_options(lego, 0);
-  o.config.time_budget_seconds = 1.0;
+  // One second of a Release build; the budget covers loading too, which an instrumented build
+  // spends it all on.
+  const double budget = 1.0 * cine::test::build_slowdown();
+  o.config.time_budget_seconds = budget;
   r::TrainingJob job(o, out, 40);
   // While training, the time left falls from the budget towards 0 as the fraction rises.
   double first_left = -1, last_left = -1, last_fraction = 0;
@@ -81,11 +84,11 @@ TEST(ReconTrainingJob, TimedRunReportsTheTimeLeftAndEndsOnTime) {
   int snapshots = 0;
   const r::TrainingProgress p = wait(job, snapshots);
   ASSERT_EQ(p.stage, Stage::done) << p.message;
-  EXPECT_DOUBLE_EQ(p.time_budget_seconds, 1.0);
+  EXPECT_DOUBLE_EQ(p.time_budget_seconds, budget);
   EXPECT_EQ(p.iterations, 0);  // no iteration count: the clock ends the run
   EXPECT_GT(p.iteration, 0);
   EXPECT_DOUBLE_EQ(p.fraction, 1.0);
-  EXPECT_LE(first_left, 1.0);
+  EXPECT_LE(first_left, budget);
   EXPECT_GT(first_left, last_left);
   EXPECT_GE(last_left, 0.0);
 }
