@@ -80,22 +80,24 @@ PropertyMap map_3dgs_properties(const ply::Element& vertex, SplatScene& scene) {
   const int K = scene.sh_per_channel();
   PropertyMap m;
   m.used.assign(vertex.properties.size(), false);
-  auto map_to = [&](const std::string& name, float* base, size_t stride) {
+  // Offsets, not pointers: with 0 vertices the arrays are empty and data() + offset would offset a
+  // null pointer (undefined; found by fuzz_ply).
+  auto map_to = [&](const std::string& name, std::vector<float>& array, size_t offset, size_t stride) {
     const int p = vertex.find(name);
     if (p < 0) return;
-    m.targets.push_back({size_t(p), base, stride});
+    m.targets.push_back({size_t(p), array.empty() ? nullptr : array.data() + offset, stride});
     m.used[size_t(p)] = true;
   };
   for (int a = 0; a < 3; ++a) {
-    map_to(std::string(1, char('x' + a)), scene.positions.data() + a, 3);
-    map_to("scale_" + std::to_string(a), scene.log_scales.data() + a, 3);
-    map_to("f_dc_" + std::to_string(a), scene.sh.data() + a * K, size_t(3 * K));
+    map_to(std::string(1, char('x' + a)), scene.positions, size_t(a), 3);
+    map_to("scale_" + std::to_string(a), scene.log_scales, size_t(a), 3);
+    map_to("f_dc_" + std::to_string(a), scene.sh, size_t(a * K), size_t(3 * K));
   }
-  for (int a = 0; a < 4; ++a) map_to("rot_" + std::to_string(a), scene.rotations.data() + a, 4);
-  map_to("opacity", scene.opacity_logits.data(), 1);
+  for (int a = 0; a < 4; ++a) map_to("rot_" + std::to_string(a), scene.rotations, size_t(a), 4);
+  map_to("opacity", scene.opacity_logits, 0, 1);
   for (int r = 0; r < 3 * (K - 1); ++r) {
     const int c = r / (K - 1), k = 1 + r % (K - 1);
-    map_to("f_rest_" + std::to_string(r), scene.sh.data() + c * K + k, size_t(3 * K));
+    map_to("f_rest_" + std::to_string(r), scene.sh, size_t(c * K + k), size_t(3 * K));
   }
   return m;
 }
