@@ -30,7 +30,7 @@ case "$kind" in
     export CINE_CMAKE_ARGS="-DCINE_SANITIZE=thread $common"
     export CINE_TARGETS="cine_core_tests cine_ui_tests"
     # Not KillDuringWrite.*: they SIGKILL single-threaded writer processes (no thread of ours runs),
-    # and a process forked from a TSan one writes ~50x slower, so they take minutes each; asan runs them.
+    # and forked from a TSan process each takes minutes (the .splat one 313 s); asan runs them.
     ctest_filter=(-L '^(core|ui)$' -E '^KillDuringWrite[.]')
     ;;
   *) echo "sanitize: unknown kind '$kind' (expected asan or tsan)" >&2; exit 2 ;;
