@@ -32,6 +32,8 @@ downscale=$((800 / size))
 
 # 1-2. Dependencies, sources and the CPU build (scripts/opensplat_build.sh).
 "$root/scripts/opensplat_build.sh" "$work"
+# shellcheck source=scripts/opensplat_background.sh
+source "$root/scripts/opensplat_background.sh"
 
 # 3. The same training views (every 8th of the given views held out), as a nerfstudio project with
 #    images already downscaled and composited on white, and the same random initial points.
@@ -84,6 +86,7 @@ secs=$(python3 -c "print($end - $start)")
 [[ -f "$work/opensplat_${size}.ply" ]] || { echo "peer_opensplat: OpenSplat wrote no PLY (see $work/opensplat_${size}.log)" >&2; exit 1; }
 mkdir -p "$root/out/bench"
 "$root/build/app/cinesplat-cli" eval "$work/opensplat_${size}.ply" "$lego" --split train --holdout 8 \
+  --background "$OPENSPLAT_BACKGROUND" \
   --downscale "$downscale" --output "$root/out/bench/peer_opensplat.json" | tail -1
 python3 - "$root/out/bench/peer_opensplat.json" "$secs" "$iterations" <<'PY'
 import json, sys

@@ -45,6 +45,8 @@ model="$dataset/sparse/0"; [[ -f "$model/images.bin" ]] || model="$dataset/spars
 cli="$root/build/app/cinesplat-cli" bench="$root/build/bench/bench_long_recon"
 [[ -x "$cli" && -x "$bench" ]] || { echo "peer_opensplat_capture: build cinesplat-cli and bench_long_recon first" >&2; exit 1; }
 ((with_opensplat)) && "$root/scripts/opensplat_build.sh" "$work"
+# shellcheck source=scripts/opensplat_background.sh
+source "$root/scripts/opensplat_background.sh"
 
 # 1. OpenSplat's project: the training images only.
 run="$work/$name"
@@ -112,10 +114,13 @@ if [[ -n "$ospid" ]]; then
 fi
 kill "$sampler" 2>/dev/null || true
 
-# 3. Score OpenSplat's snapshots written within the limit, and write the verdict.
+# 3. Score OpenSplat's snapshots written within the limit, and write the verdict. Each is rendered on
+#    the background it trained on (its PLY does not record it;
+#    scripts/opensplat_background.sh), as ours are on theirs.
 for ply in "$run"/snap/os*.ply; do
   [[ -f "$ply" ]] || continue
-  "$cli" eval "$ply" "$dataset" --holdout 8 --downscale "$downscale" --output "${ply%.ply}.eval.json" > /dev/null
+  "$cli" eval "$ply" "$dataset" --holdout 8 --downscale "$downscale" --background "$OPENSPLAT_BACKGROUND" \
+    --output "${ply%.ply}.eval.json" > /dev/null
 done
 python3 - "$out" "$run" "$t0" "$limit" "$os_stopped" "$osits" "$name" "$dataset" "$downscale" "$minutes" "$niceness" "$with_opensplat" <<'PY'
 import glob, json, os, re, sys
@@ -137,7 +142,7 @@ for p in sorted(glob.glob(out + "/ours_*.json")):
     j = json.load(open(p))
     ours[os.path.basename(p)[5:-5]] = j
 res = {"capture": name, "dataset": dataset, "downscale": int(down), "budget_minutes": float(minutes), "nice": int(niceness),
-       "same_wall_seconds": limit, "load_average_1min": {"mean": sum(load) / max(1, len(load)), "min": min(load, default=0),
+       "same_wall_seconds": limit, "opensplat_eval_background": os.environ.get("OPENSPLAT_BACKGROUND", ""), "load_average_1min": {"mean": sum(load) / max(1, len(load)), "min": min(load, default=0),
        "max": max(load, default=0), "samples": len(load)}, "cores": os.cpu_count(),
        "opensplat": {"run": with_os == "1", "iterations_planned": osits, "stopped_at_limit": stopped == "1", "snapshots": snaps,
                      "result": within[-1] if within else None},

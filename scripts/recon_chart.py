@@ -41,7 +41,8 @@ for r in runs:
                                          "densify_threshold", "train_end_wall_seconds") if k in o}
         ours[label]["curve"] = curve
     kept.append({k: r[k] for k in ("capture", "downscale", "budget_minutes", "nice", "same_wall_seconds",
-                                   "load_average_1min", "cores")} | {"opensplat": r["opensplat"], "ours": ours})
+                                   "opensplat_eval_background", "load_average_1min", "cores") if k in r}
+                | {"opensplat": r["opensplat"], "ours": ours})
 os.makedirs(os.path.dirname(args.json), exist_ok=True)
 with open(args.json, "w") as f:
     json.dump({"chart": "recon", "made_by": "scripts/peer_opensplat_capture.sh, scripts/recon_chart.py",

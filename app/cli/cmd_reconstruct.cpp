@@ -35,8 +35,10 @@ void run(const Options& o) {
   r::ReconstructOptions ro;
   ro.dataset = o.dataset;
   ro.dataset_options.downscale = o.downscale;
-  if (auto st = cine::args::override_colour("--background", o.background, ro.dataset_options.background); !st)
-    return cine::cli::report_error(st.message());
+  ro.mean_background = o.background == "mean";
+  if (!ro.mean_background)
+    if (auto st = cine::args::override_colour("--background", o.background, ro.dataset_options.background); !st)
+      return cine::cli::report_error(st.message());
   if (o.loss != "l2" && o.loss != "l1ssim") return cine::cli::report_error("--loss: expected l2 or l1ssim, found '" + o.loss + "'");
   for (auto [option, text, use] : {std::tuple{"--masks", &o.masks, &ro.dataset_options.masks},
                                    std::tuple{"--alpha", &o.alpha, &ro.dataset_options.alpha}}) {
@@ -136,7 +138,8 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--alpha", o->alpha, "Transparent pixels of RGBA images: background (composited, default) or ignore (no loss)");
   cmd->add_option("--downscale", o->downscale, "Integer image downscale factor")->check(CLI::PositiveNumber);
   cmd->add_option("--holdout", o->holdout, "Hold out every N-th view for evaluation (0 = none)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--background", o->background, "Background colour r,g,b (default: the dataset's)");
+  cmd->add_option("--background", o->background,
+                  "Background colour r,g,b, or mean: the training photos' mean colour (opaque captures) (default: the dataset's)");
   cmd->add_flag("--random-background", o->random_background,
                "Train each step on a random background colour (opaque photos only: forces opaque scenery)");
   cmd->add_option("--loss", o->loss, "Photometric loss: l2 (paper) or l1ssim (3DGS)");

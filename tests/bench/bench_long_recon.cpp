@@ -4,6 +4,7 @@
 //   bench_long_recon [--json PATH] [--size 200] [--downscale N] [--minutes 10] [--timed 0|1]
 //                    [--iterations N] [--eval-every S] [--init-points N] [--loss l2|l1ssim]
 //                    [--dataset PATH] [--grad-threshold G] [--coarse-fraction F] [--random-background 0|1]
+//                    [--background r,g,b|mean]
 // --size picks the downscale 800/size (lego); --downscale gives it directly. --timed 1 runs the
 // trainer's time-budget schedule (reconstruct --time) on --minutes instead of an iteration count.
 // Training time excludes the evaluations (the clock stops while held-out views are scored); the
@@ -28,7 +29,7 @@
 
 int main(int argc, char** argv) {
   namespace r = cine::recon;
-  std::string json_path, dataset_path, loss = "l2";
+  std::string json_path, dataset_path, loss = "l2", background;
   using clock = std::chrono::steady_clock;
   const auto program_start = clock::now();
   const auto wall = [&] { return std::chrono::duration<double>(clock::now() - program_start).count(); };
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
     else if (a == "--downscale") downscale = std::atoi(v.c_str());
     else if (a == "--timed") timed = v == "1";
     else if (a == "--random-background") random_background = v == "1";
+    else if (a == "--background") background = v;
     else if (a == "--coarse-fraction") coarse_fraction = float(std::atof(v.c_str()));
     else { std::fprintf(stderr, "bench_long_recon: unknown option %s\n", a.c_str()); return 2; }
   }
@@ -71,6 +73,14 @@ int main(int argc, char** argv) {
   r::TrainConfig c;
   c.iterations = iterations;
   c.background = ds->background;
+  if (background == "mean") {
+    c.background = r::mean_colour(*train);
+  } else if (!background.empty()) {
+    if (std::sscanf(background.c_str(), "%f,%f,%f", &c.background.x(), &c.background.y(), &c.background.z()) != 3) {
+      std::fprintf(stderr, "bench_long_recon: --background: expected r,g,b or mean, found '%s'\n", background.c_str());
+      return 2;
+    }
+  }
   c.densify_grad_threshold = grad_threshold;
   c.loss = loss == "l1ssim" ? r::PhotoLoss::l1_ssim : r::PhotoLoss::l2;
   if (coarse_fraction >= 0.f) c.coarse_fraction = coarse_fraction;
@@ -139,7 +149,8 @@ int main(int argc, char** argv) {
                         {"gaussians", t.params.size()}, {"curve", curve}, {"at", marks}, {"timed", timed},
                         {"downscale", dopt.downscale}, {"load_seconds", load_seconds}, {"train_end_wall_seconds", train_end_wall},
                         {"loss", loss}, {"coarse_fraction", c.coarse_fraction}, {"densify_threshold", grad_threshold},
-                        {"random_background", random_background}};
+                        {"random_background", random_background},
+                        {"background", {c.background.x(), c.background.y(), c.background.z()}}};
     if (auto s = cine::write_file_atomic(json_path, j.dump(2) + "\n"); !s) { std::fprintf(stderr, "%s\n", s.message().c_str()); return 1; }
   }
   return 0;

@@ -34,6 +34,20 @@ Result<std::vector<TrainView>> load_views(const Dataset& dataset, const std::vec
   return views;
 }
 
+Vec3f mean_colour(const std::vector<TrainView>& views) {
+  double sum[3] = {0, 0, 0}, total = 0;  // in view and pixel order: the same bits at any thread count
+  for (const auto& v : views) {
+    const size_t n = size_t(v.image.width) * v.image.height;
+    for (size_t i = 0; i < n; ++i) {
+      const double w = v.weight.empty() ? 1.0 : v.weight.pixels[i];
+      for (int c = 0; c < 3; ++c) sum[c] += w * v.image.pixels[i * v.image.channels + c];
+      total += w;
+    }
+  }
+  if (total <= 0) return Vec3f::Constant(0.5f);
+  return Vec3f(float(sum[0] / total), float(sum[1] / total), float(sum[2] / total));
+}
+
 SplatScene initial_scene(const Dataset& dataset, const std::vector<TrainView>& views, size_t random_points,
                          uint64_t seed) {
   if (!dataset.points.empty()) return scene_from_points(dataset.points, dataset.point_colors, 0);

@@ -22,7 +22,7 @@ Result<Reconstruction> prepare_reconstruction(const ReconstructOptions& o) {
   r.train = std::move(*train);
   r.test = std::move(*test);
   TrainConfig config = o.config;
-  config.background = ds->background;
+  config.background = o.mean_background ? mean_colour(r.train) : ds->background;
   const int width = r.train.front().camera.width;
   const size_t points = o.init_points > 0 ? o.init_points : default_init_points(width);
   r.from_sparse_points = !ds->points.empty();
@@ -33,6 +33,11 @@ Result<Reconstruction> prepare_reconstruction(const ReconstructOptions& o) {
                 r.train.front().camera.height, r.trainer.params.size(), r.from_sparse_points ? "sparse points" : "random",
                 r.trainer.extent);
   r.summary = line;
+  if (o.mean_background) {  // the PLY does not keep it: scoring or rendering it elsewhere needs it
+    std::snprintf(line, sizeof line, "; background %.4f,%.4f,%.4f (the photos' mean colour)", config.background.x(),
+                  config.background.y(), config.background.z());
+    r.summary += line;
+  }
   // What loading did to the images (the editor shows this line while it trains).
   size_t undistorted = 0, masked = 0;
   for (const DatasetView& v : ds->views) undistorted += v.undistortion.has_value(), masked += !v.mask_path.empty();

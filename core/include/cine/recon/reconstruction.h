@@ -18,6 +18,9 @@ struct ReconstructOptions {
   DatasetOptions dataset_options;  // downscale, background (the dataset's own when not set)
   int holdout = 8;                 // every N-th view held out for evaluation; 0 = none
   TrainConfig config;              // its background is set to the dataset's
+  // Train on the training photos' mean colour (mean_colour) instead: --background mean, for opaque
+  // captures whose held-out views see scenery the photos barely cover (house23: +1.4 dB).
+  bool mean_background = false;
   size_t init_points = 0;          // random initial points; 0 = by image width (below)
 };
 
