@@ -346,6 +346,29 @@ def adaptive_table(lab):
     return "\n".join(lines)
 
 
+LOCAL_GOAL_PCT, PLAYBACK_GOAL_X = 20.0, 3.0  # issue 12: local error <= 20% at <= 3x the rigid playback cost
+
+
+def local_goal_table(lab):
+    """Issue 12's local-error goal, per scene and model: the local error of the sweep (subsample)
+    beside the playback costs on the whole scene (lab_playback.cpp), relative to the rigid model."""
+    lines = ["| scene | model | local % (subsample) | position % | pose ms / frame (whole scene) | x rigid | "
+             "simulate ms / frame | x rigid | loop poses MB / frame | meets local <= 20% at <= 3x rigid posing |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    sweeps = {s["scene"]: s for s in lab["physics"]}
+    for pb in lab.get("playback", []):
+        points = {p["label"]: p for p in sweeps.get(pb["scene"], {}).get("points", [])}
+        for m in pb["models"]:
+            p = points.get(m["sweep_label"], {})
+            local = p.get("local_error_pct")
+            meets = finite(local) and local <= LOCAL_GOAL_PCT and m["pose_vs_rigid"] <= PLAYBACK_GOAL_X
+            lines.append(f"| {pb['scene']} ({pb['gaussians']}) | {m['name']} | {fmt(local, '.1f')} | "
+                         f"{fmt(p.get('rms_error_pct'), '.2f')} | {m['pose_cpu_ms_per_frame']:.2f} | "
+                         f"{m['pose_vs_rigid']:.2f} | {m['simulate_cpu_ms_per_frame']:.1f} | {m['simulate_vs_rigid']:.1f} | "
+                         f"{m['loop_pose_bytes_per_frame'] / 1e6:.2f} | {'yes' if meets else 'no'} |")
+    return "\n".join(lines)
+
+
 def stability_table(stab):
     lines = ["| integrator | map | largest stable k at x1 (measured) | accurate | analytic | largest stable k per multiplier " +
              " / ".join(f"{m:g}" for m in stab["multipliers"]) + " |", "| --- | --- | --- | --- | --- | --- |"]
@@ -415,6 +438,8 @@ def main():
         tables = {"machine": machine_line(lab) + f"; lab wall time {lab['wall_seconds']:.0f} s",
                   "physics": "\n\n".join(physics_table(s) for s in lab["physics"]),
                   "summary": summary_table(lab), "estimate": estimate_table(lab), "adaptive": adaptive_table(lab)}
+        if "playback" in lab:
+            tables["local_goal"] = local_goal_table(lab)
         if "stability" in lab:
             tables["stability"] = stability_table(lab["stability"])
         if "render" in lab:

@@ -1,4 +1,4 @@
-// cinesplat-cli lab [--quick|--full] --out DIR [--assets DIR] [--only physics,stability,render]:
+// cinesplat-cli lab [--quick|--full] --out DIR [--assets DIR] [--only physics,playback,stability,render]:
 // runs the lab's sweeps (app/cli/lab.h, docs/lab.md) and writes their raw results to DIR/lab.json;
 // scripts/lab.sh then draws the charts from it.
 #include <ctime>
@@ -14,7 +14,7 @@ namespace {
 
 struct LabArgs {
   bool quick = false, full = false;
-  std::string out, assets = "assets", only = "physics,stability,render";
+  std::string out, assets = "assets", only = "physics,playback,stability,render";
 };
 
 std::string utc_now() {
@@ -46,6 +46,13 @@ void run_lab(const LabArgs& args) {
       out["physics"].push_back(lab::physics_error_sweep(s, options));
       if (out["physics"].back().contains("error")) return report_error("lab: " + out["physics"].back()["error"].get<std::string>());
     }
+  if (wants("playback")) {
+    out["playback"] = nlohmann::json::array();
+    for (const lab::LabScene& s : *scenes) {
+      out["playback"].push_back(lab::playback_costs(s, options));
+      if (out["playback"].back().contains("error")) return report_error("lab: playback: " + out["playback"].back()["error"].get<std::string>());
+    }
+  }
   if (wants("stability") && !scenes->empty()) {
     out["stability"] = lab::stability_maps(scenes->front(), options);  // the demo plant
     if (out["stability"].contains("error")) return report_error("lab: " + out["stability"]["error"].get<std::string>());
@@ -77,7 +84,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_flag("--full", args->full, "The full sweeps for docs/lab.md (under an hour)");
   cmd->add_option("--out,-o", args->out, "Folder for lab.json")->required();
   cmd->add_option("--assets", args->assets, "The project's assets folder (default ./assets)");
-  cmd->add_option("--only", args->only, "Comma-separated parts to run: physics, stability, render (default all)");
+  cmd->add_option("--only", args->only, "Comma-separated parts to run: physics, playback, stability, render (default all)");
   cmd->callback([args] { run_lab(*args); });
 });
 

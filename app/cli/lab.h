@@ -51,6 +51,7 @@ struct LabScene {
   size_t full_count = 0;   // Gaussians in the scene file
   size_t stride = 1;       // every stride-th Gaussian kept
   SplatScene scene;        // the subsample
+  SplatScene full;         // every Gaussian of the file (the playback costs)
   std::string field_setup; // the project's "lab_note": what drives it and why
 };
 // The demo plant and the shared-data scenes of assets/lab/ (those whose data is absent are left out,
@@ -83,6 +84,11 @@ TrajectoryErrors trajectory_errors(const SplatScene& rest, const Graph& pairs, c
 // Physics error against cost on one scene: per point simulation and build time, RMS position,
 // local (neighbour-pair) and loop-seam error against the per-Gaussian small-step reference.
 nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& options);
+
+// Playback on the whole scene (lab_playback.cpp): pose update and simulation per frame, and the
+// poses a loop stores per frame, of the project's rigid model beside the skinned, relaxed and
+// per-Gaussian models of the sweep (`sweep_label` names the sweep point with each one's errors).
+nlohmann::json playback_costs(const LabScene& scene, const LabOptions& options);
 
 // Stability maps: per integrator, the step multiplier k x stiffness (and x damping) multiplier grid,
 // each cell stable / diverged / inaccurate, with the analytic prediction of stability_report.

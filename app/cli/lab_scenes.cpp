@@ -47,6 +47,7 @@ Result<std::vector<LabScene>> load_lab_scenes(const LabOptions& options, std::ve
     std::vector<uint32_t> keep;
     for (size_t g = 0; g < full->size(); g += scene.stride) keep.push_back(uint32_t(g));
     scene.scene = gathered(*full, keep);
+    scene.full = std::move(*full);
     scenes.push_back(std::move(scene));
   }
   return scenes;

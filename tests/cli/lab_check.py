@@ -103,6 +103,22 @@ def check_physics(sweep, where):
     check(len(ok) >= len(points) - 4, f"{where}: at most the explicit-integrator points diverge")
 
 
+def check_playback(pb, sweeps):
+    where = f"playback/{pb.get('scene')}"
+    keys(pb, ["scene", "gaussians", "frames", "repeats", "models"], where)
+    models = pb.get("models", [])
+    check(len(models) >= 4 and models[0].get("pose_vs_rigid") == 1.0, f"{where}: rigid first, then the other models")
+    labels = {p.get("label") for p in sweeps.get(pb.get("scene"), {}).get("points", [])}
+    for m in models:
+        w = f"{where}/{m.get('name')}"
+        keys(m, ["name", "sweep_label", "clusters", "build_seconds", "simulate_cpu_ms_per_frame", "pose_cpu_ms_per_frame",
+                 "pose_wall_ms_per_frame", "loop_pose_bytes_per_frame", "pose_vs_rigid", "simulate_vs_rigid"], w)
+        check(m.get("sweep_label") in labels, f"{w}: the sweep has its point {m.get('sweep_label')!r}")
+        check(number(m.get("pose_cpu_ms_per_frame")) and m["pose_cpu_ms_per_frame"] > 0, f"{w}: posing timed")
+    per_g = [m for m in models if m.get("clusters") == pb.get("gaussians")]
+    check(len(per_g) == 1, f"{where}: one per-Gaussian model on the whole scene")
+
+
 def check_stability(stab):
     keys(stab, ["scene", "gaussians", "base_step", "simulated_seconds", "inaccurate_bound_pct", "reference_step",
                 "stiffness", "damping", "k", "multipliers", "maps"], "stability")
@@ -158,7 +174,7 @@ def main():
     out = sys.argv[1]
     lab = json.load(open(os.path.join(out, "lab.json"), encoding="utf-8"))
     keys(lab, ["format", "version", "mode", "started_utc", "machine", "wall_seconds", "skipped", "physics",
-               "stability", "render"], "lab.json")
+               "playback", "stability", "render"], "lab.json")
     keys(lab.get("machine", {}), ["nproc", "cpu_model", "load_average_start", "load_average_end"], "machine")
     check(lab.get("format") == "cinesplat-lab" and lab.get("version") == 1, "lab.json: format and version")
     finite_everywhere(lab, "lab.json")
@@ -167,6 +183,10 @@ def main():
     check(len(scenes) + len(lab.get("skipped", [])) >= 3, "physics: three scenes (or the absent ones named in skipped)")
     for i, s in enumerate(lab.get("physics", [])):
         check_physics(s, f"physics/{s.get('scene', i)}")
+    sweeps = {s.get("scene"): s for s in lab.get("physics", [])}
+    check([p.get("scene") for p in lab.get("playback", [])] == scenes, "playback: every physics scene")
+    for pb in lab.get("playback", []):
+        check_playback(pb, sweeps)
     check_stability(lab.get("stability", {}))
     check_render(lab.get("render", {}))
     charts = open(os.path.join(out, "charts.txt"), encoding="utf-8").read().split()
@@ -180,7 +200,7 @@ def main():
             check_png(path)
     if len(sys.argv) > 2:
         doc = open(sys.argv[2], encoding="utf-8").read()
-        for name in ("machine", "physics", "estimate", "adaptive", "stability", "render_failures", "render_scaling"):
+        for name in ("machine", "physics", "estimate", "adaptive", "local_goal", "stability", "render_failures", "render_scaling"):
             body = doc.split(f"<!-- lab:{name} -->")[-1].split(f"<!-- /lab:{name} -->")[0]
             check(len(body.strip()) > 20, f"{sys.argv[2]}: table {name} filled")
         check(lab["machine"]["cpu_model"] in doc, f"{sys.argv[2]}: names the machine")

@@ -68,14 +68,24 @@ Result<Clustering> adaptive_clustering(const SplatScene& scene, const ClusterPar
   double base = params.voxel_size > 0 ? params.voxel_size : std::max(1e-6, double(scene.bounds().size().norm()) / 20.0);
   Result<Clustering> best = fail("adaptive clustering: not run");
   double best_gap = 1e300;
-  // The count falls roughly as the voxel's 2.5th power (surfaces to volumes): a few secant-like steps.
-  for (int round = 0; round < 6; ++round) {
+  // The count falls roughly as the voxel's 2.5th power (surfaces to volumes): secant-like steps until
+  // the target is bracketed, then bisection in log(base) between the nearest bases on either side.
+  // The count is a step function of the base, so secant steps alone can overshoot back and forth.
+  double finer = 0, coarser = 0;  // bases known to give more / fewer clusters than the target
+  for (int round = 0; round < 16; ++round) {
     auto c = cluster_levels(scene, params, anchored, level, base);
     if (!c) return c.error();
     const double count = std::max(1, c->cluster_count), gap = std::abs(count / double(target_count) - 1.0);
     if (gap < best_gap) best_gap = gap, best = std::move(c);
     if (best_gap <= 0.03 || target_count == 0) break;
-    base *= std::pow(count / double(target_count), 1.0 / 2.5);
+    if (count > double(target_count)) finer = finer > 0 ? std::max(finer, base) : base;
+    else coarser = coarser > 0 ? std::min(coarser, base) : base;
+    if (finer > 0 && coarser > 0) {
+      if (coarser / finer < 1.0 + 1e-6) break;  // the step between two counts: nothing nearer to find
+      base = std::sqrt(finer * coarser);
+    } else {
+      base *= std::pow(count / double(target_count), 1.0 / 2.5);
+    }
   }
   return best;
 }

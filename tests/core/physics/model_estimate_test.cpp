@@ -129,27 +129,31 @@ TEST(ModelEstimate, AutoChoosesTheCheapestCandidateUnderTheBound) {
 TEST(AdaptiveClustering, FinerWhereTheMotionStrainsAtTheUniformCount) {
   cine::ModelInputs in = cantilever_inputs();
   in.clustering.voxel_size = 0.15;
-  // Calibrated under the absolute reading (the strain field's shape this slab gives); under
-  // per_mass the count balance misses 6% here: an open point of issue 12's adaptive mode.
-  in.physics.coefficients = cine::CoefficientReading::absolute;
-  auto uniform = cine::build_physics_model(slab(), in);
-  ASSERT_TRUE(uniform);
-  in.clustering.adaptive = true;
-  auto adaptive = cine::build_physics_model(slab(), in);
-  ASSERT_TRUE(adaptive) << adaptive.message();
-  const double ku = double(uniform->cluster_count()), ka = double(adaptive->cluster_count());
-  EXPECT_NEAR(ka / ku, 1.0, 0.06) << ku << " uniform, " << ka << " adaptive";
-  // Where nothing moves (the held end) clusters are coarser than the uniform ones; determinism.
-  auto mean_size = [&](const cine::PhysicsModel& m, bool held) {
-    double members = 0, clusters = 0;
-    for (size_t k = 0; k < m.cluster_count(); ++k)
-      if (bool(m.pinned[k]) == held) members += double(m.clustering.size_of(int(k))), clusters += 1;
-    return members / std::max(1.0, clusters);
-  };
-  EXPECT_GT(mean_size(*adaptive, true), mean_size(*uniform, true));
-  auto again = cine::build_physics_model(slab(), in);
-  ASSERT_TRUE(again);
-  EXPECT_EQ(again->clustering.label, adaptive->clustering.label);
+  // Both readings of the coefficients: per_mass (the default) and absolute give the slab different
+  // strain fields, hence different level maps, and the count must balance under each.
+  for (cine::CoefficientReading reading : {cine::CoefficientReading::per_mass, cine::CoefficientReading::absolute}) {
+    SCOPED_TRACE(reading == cine::CoefficientReading::per_mass ? "per_mass" : "absolute");
+    in.physics.coefficients = reading;
+    in.clustering.adaptive = false;
+    auto uniform = cine::build_physics_model(slab(), in);
+    ASSERT_TRUE(uniform);
+    in.clustering.adaptive = true;
+    auto adaptive = cine::build_physics_model(slab(), in);
+    ASSERT_TRUE(adaptive) << adaptive.message();
+    const double ku = double(uniform->cluster_count()), ka = double(adaptive->cluster_count());
+    EXPECT_NEAR(ka / ku, 1.0, 0.06) << ku << " uniform, " << ka << " adaptive";
+    // Where nothing moves (the held end) clusters are coarser than the uniform ones; determinism.
+    auto mean_size = [&](const cine::PhysicsModel& m, bool held) {
+      double members = 0, clusters = 0;
+      for (size_t k = 0; k < m.cluster_count(); ++k)
+        if (bool(m.pinned[k]) == held) members += double(m.clustering.size_of(int(k))), clusters += 1;
+      return members / std::max(1.0, clusters);
+    };
+    EXPECT_GT(mean_size(*adaptive, true), mean_size(*uniform, true));
+    auto again = cine::build_physics_model(slab(), in);
+    ASSERT_TRUE(again);
+    EXPECT_EQ(again->clustering.label, adaptive->clustering.label);
+  }
   // A strain of the wrong length is an error naming it.
   in.adaptive_strain = {1.f, 2.f};
   auto bad = cine::build_physics_model(slab(), in);

@@ -5,8 +5,9 @@
 // with its size cubed, so the size that minimises the summed error at a fixed count goes as
 // g^(-2/5). Each Gaussian takes the level (voxel factor 2, 2^(1/2), 1, 2^(-1/2), 1/2, 2^(-3/2))
 // nearest to (g / g_median)^(-2/5) (g_median over the Gaussians that move), each level is clustered
-// on its own (cine/physics/cluster.h) and the base voxel is adjusted until the count is within 3%
-// of the target.
+// on its own (cine/physics/cluster.h) and the base voxel is adjusted (secant steps, then bisection
+// once the target is bracketed) until the count is within 3% of the target, or as near as the
+// count's steps allow.
 #include <cstdint>
 #include <vector>
 
