@@ -7,7 +7,8 @@
 // simulated frames from rest with and without the fallback.
 // Scenes: the demo plant (its project's gusty wind; a spiral about the stem) and the shared-data
 // donut (45,624 Gaussians of a real capture, skipped when absent) under a spiral about its axis,
-// a wind whose region's falloff edge crosses it, and noise with cells of about a cluster.
+// a wind whose region's falloff edge crosses it, and noise with cells of about a cluster; the
+// lab's donut and guitar (docs/lab.md) with their projects' fields (skipped when absent).
 // Usage: bench_force_sums [--json out.json] [--runs N]
 #include <algorithm>
 #include <chrono>
@@ -121,6 +122,23 @@ int main(int argc, char** argv) {
   } else {
     std::printf("donut: %s absent, skipped\n", donut_path.c_str());
   }
+  // The lab's other scenes with their projects' fields (assets/lab; docs/lab.md).
+  std::vector<cine::SplatScene> lab_scenes;
+  lab_scenes.reserve(2);
+  for (const char* name : {"donut", "guitar"}) {
+    const auto path = cine::test::source_path(std::string("assets/lab/") + name + ".cine.json");
+    auto p = cine::read_project(path);
+    if (!p) return std::printf("%s\n", p.message().c_str()), 1;
+    const auto scene_path = cine::project_relative(path, p->scene);
+    if (!std::filesystem::exists(scene_path)) {
+      std::printf("%s: %s absent, skipped\n", name, scene_path.c_str());
+      continue;
+    }
+    auto sc = cine::read_splat_file(scene_path);
+    if (!sc) return std::printf("%s\n", sc.message().c_str()), 1;
+    lab_scenes.push_back(std::move(*sc));
+    cases.push_back({std::string(name) + ", its lab project", &lab_scenes.back(), p->model});
+  }
   nlohmann::json out;
   const std::vector<double> other_times = {0.3, 2.2, 3.7, 5.1, 7.3, 9.9};
   for (const Case& c : cases) {
@@ -132,9 +150,10 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     cine::mark_nonlinear_clusters(*m);
     const double mark_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    size_t marked = 0, gaussians = 0, marked_gaussians = 0;
+    size_t marked = 0, parts = 0, gaussians = 0, marked_gaussians = 0;
     for (size_t k : clusters) {
-      marked += m->exact_sum[k];
+      marked += m->exact_sum[k] != cine::kSumSigmaPoints;
+      parts += m->exact_sum[k] == cine::kSumParts;
       gaussians += m->clustering.size_of(int(k));
       if (m->exact_sum[k]) marked_gaussians += m->clustering.size_of(int(k));
     }
@@ -154,28 +173,43 @@ int main(int argc, char** argv) {
     const double ta = force_pass_seconds(*m, clusters, Sum::adaptive, runs);
     const double tp = force_pass_seconds(*m, clusters, Sum::per_gaussian, runs);
     // What a simulation pays: 48 frames from rest (implicit Euler), sigma points alone vs fallback.
+    cine::RunResult moved;
     auto loop_seconds = [&](const cine::PhysicsModel& model) {
       std::vector<double> v;
       for (int r = 0; r < std::max(1, runs / 3); ++r) {
         const auto l0 = Clock::now();
-        const auto run = cine::run_frames(model, cine::rest_state(model), 48);
+        auto run = cine::run_frames(model, cine::rest_state(model), 48);
         v.push_back(std::chrono::duration<double>(Clock::now() - l0).count());
         if (!run.ok) std::printf("%s: %s\n", c.name.c_str(), run.message.c_str());
+        moved = std::move(run);
       }
       return cine::test::median(v);
     };
     cine::PhysicsModel sigma_only = *m;
     sigma_only.exact_sum.assign(m->cluster_count(), 0);
     const double ls = loop_seconds(sigma_only), la = loop_seconds(*m);
-    std::printf("%-34s %5zu clusters (%zu Gaussians): %zu marked (%.1f%% of the Gaussians); worst error sigma points %.2f%%, "
-                "with fallback %.3f%% (check times) / %.3f%% (other times) [target <= 1%%: %s]; force pass sigma %.3g ms, "
-                "fallback %.3g ms (%.2fx) [target <= 1.5x: %s], per-Gaussian %.3g ms (%.1fx); marking %.3g ms; 48 frames %.3g s vs %.3g s sigma only (%.2fx)\n",
-                c.name.c_str(), clusters.size(), gaussians, marked, 100.0 * double(marked_gaussians) / double(std::max<size_t>(1, gaussians)),
-                100 * sigma_worst, 100 * adaptive_check, 100 * adaptive_other,
-                std::max(adaptive_check, adaptive_other) <= 0.01 ? "met" : "MISSED", 1e3 * ts, 1e3 * ta, ta / ts,
-                ta <= 1.5 * ts ? "met" : "MISSED", 1e3 * tp, tp / ts, 1e3 * mark_s, la, ls, la / ls);
-    out[c.name] = {{"clusters", clusters.size()}, {"marked", marked}, {"sigma_worst", sigma_worst},
-                   {"fallback_worst_check_times", adaptive_check}, {"fallback_worst_other_times", adaptive_other},
+    // In motion: the fallback against the per-Gaussian sums at the simulated states (x, R) of
+    // frames 12, 24, 36 and 48 (the marking saw the clusters at rest only).
+    double moved_worst = 0;
+    for (size_t f : {size_t(11), size_t(23), size_t(35), size_t(47)}) {
+      if (f >= moved.states.size()) break;
+      const cine::SimState& st = moved.states[f];
+      for (size_t k : clusters) {
+        const Eigen::Matrix3d R = st.rotation[k].toRotationMatrix();
+        const auto sum = cine::external_sum(*m, k, st.position[k], R, st.time);
+        const auto e = cine::force_sum_error(*m, k, st.position[k], R, st.time, sum);
+        moved_worst = std::max({moved_worst, e.force, e.torque});
+      }
+    }
+    std::printf("%-34s %5zu clusters (%zu Gaussians): %zu marked (%zu split into parts; %.1f%% of the Gaussians); worst error sigma points %.2f%%, "
+                "with fallback %.3f%% (check times) / %.3f%% (other times, in motion: %.3f%%) [target <= 1%%: %s]; force pass sigma %.3g ms, "
+                "fallback %.3g ms (%.2fx) [target <= 1.5x: %s], per-Gaussian %.3g ms (%.1fx); marking %.3g ms; 48 frames %.3g s vs %.3g s sigma only (%.2fx) [target <= 1.5x: %s]\n",
+                c.name.c_str(), clusters.size(), gaussians, marked, parts, 100.0 * double(marked_gaussians) / double(std::max<size_t>(1, gaussians)),
+                100 * sigma_worst, 100 * adaptive_check, 100 * adaptive_other, 100 * moved_worst,
+                std::max({adaptive_check, adaptive_other, moved_worst}) <= 0.01 ? "met" : "MISSED", 1e3 * ts, 1e3 * ta, ta / ts,
+                ta <= 1.5 * ts ? "met" : "MISSED", 1e3 * tp, tp / ts, 1e3 * mark_s, la, ls, la / ls, la <= 1.5 * ls ? "met" : "MISSED");
+    out[c.name] = {{"clusters", clusters.size()}, {"marked", marked}, {"parts", parts}, {"sigma_worst", sigma_worst},
+                   {"fallback_worst_check_times", adaptive_check}, {"fallback_worst_other_times", adaptive_other}, {"fallback_worst_in_motion", moved_worst},
                    {"sigma_s", ts}, {"fallback_s", ta}, {"per_gaussian_s", tp}, {"mark_s", mark_s},
                    {"frames48_fallback_s", la}, {"frames48_sigma_s", ls}};
   }

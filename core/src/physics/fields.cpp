@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "cine/rng.h"
+#include "physics/noise_lattice.h"
 
 namespace cine {
 namespace {
@@ -20,87 +21,6 @@ constexpr double kBakeTolerance = 0.05;
 double smoothstep01(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3.0 - 2.0 * x);
-}
-double fade(double x) { return x * x * x * (x * (x * 6.0 - 15.0) + 10.0); }  // quintic, C2
-
-// Hash of a lattice cell (x, y, z, t), the seed and a channel; `salt` keeps the lattices of
-// different noise kinds independent.
-uint64_t lattice_hash(int64_t x, int64_t y, int64_t z, int64_t t, uint64_t seed, uint64_t salt, int channel) {
-  uint64_t h = mix64(seed ^ salt);
-  h = mix64(h ^ uint64_t(x));
-  h = mix64(h ^ uint64_t(y));
-  h = mix64(h ^ uint64_t(z));
-  h = mix64(h ^ uint64_t(t));
-  return mix64(h ^ uint64_t(channel));
-}
-
-// Lattice value in [-1, 1] for integer coordinates, seed and channel.
-double lattice(int64_t x, int64_t y, int64_t z, int64_t t, uint64_t seed, int channel) {
-  return 2.0 * to_unit_double(lattice_hash(x, y, z, t, seed, 0x5bd1e995ull, channel)) - 1.0;
-}
-
-// Lattice time index wrapped to [0, cells) when cells > 0 (a lattice that repeats in time).
-int64_t wrap_cell(int64_t t, int64_t cells) {
-  if (cells <= 0) return t;
-  const int64_t r = t % cells;
-  return r < 0 ? r + cells : r;
-}
-// The number of temporal lattice cells in one period of a field at `frequency` (0: no wrap).
-int64_t period_cells(double period, double frequency) {
-  return period > 0 ? int64_t(std::llround(period * frequency)) : 0;
-}
-
-// Value noise, zero mean (lattice values symmetric in [-1, 1]), smooth in space and, if
-// `smooth_time`, in time; else constant within each unit time interval. The time lattice wraps
-// after `cells` cells when cells > 0.
-double value_noise(const Vec3d& p, double t, uint64_t seed, int channel, bool smooth_time, int64_t cells) {
-  const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z()), ft = std::floor(t);
-  const int64_t ix = int64_t(fx), iy = int64_t(fy), iz = int64_t(fz), it = int64_t(ft);
-  const double ux = fade(p.x() - fx), uy = fade(p.y() - fy), uz = fade(p.z() - fz);
-  const double ut = smooth_time ? fade(t - ft) : 0.0;
-  double acc_t[2] = {0, 0};
-  for (int dt = 0; dt < (smooth_time ? 2 : 1); ++dt) {
-    double acc = 0;
-    for (int dz = 0; dz < 2; ++dz)
-      for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx) {
-          const double w = (dx ? ux : 1 - ux) * (dy ? uy : 1 - uy) * (dz ? uz : 1 - uz);
-          acc += w * lattice(ix + dx, iy + dy, iz + dz, wrap_cell(it + dt, cells), seed, channel);
-        }
-    acc_t[dt] = acc;
-  }
-  return smooth_time ? (1 - ut) * acc_t[0] + ut * acc_t[1] : acc_t[0];
-}
-
-// Standard normal lattice value: Box-Muller on a generator seeded by the lattice hash (cine/rng.h),
-// so the same (cell, seed, channel) gives the same bits everywhere. A different salt from lattice():
-// the Gaussian noise is not a transform of the uniform one's values.
-double lattice_normal(int64_t x, int64_t y, int64_t z, int64_t t, uint64_t seed, int channel) {
-  return Rng(lattice_hash(x, y, z, t, seed, 0x27d4eb2f165667c5ull, channel)).normal();
-}
-
-// Gaussian noise: the same quintic-weighted interpolation of i.i.d. N(0, 1) lattice values as
-// value_noise, divided by sqrt(sum of squared weights), so the value at every point and time is
-// exactly N(0, 1) (a plain interpolation would have its variance drop to 1/64 at cell centres).
-// The weights are C2 and their squared sum is >= 1/64, so the field stays C2 in space and, if
-// `smooth_time`, in time. The time lattice wraps after `cells` cells when cells > 0.
-double gaussian_noise(const Vec3d& p, double t, uint64_t seed, int channel, bool smooth_time, int64_t cells) {
-  const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z()), ft = std::floor(t);
-  const int64_t ix = int64_t(fx), iy = int64_t(fy), iz = int64_t(fz), it = int64_t(ft);
-  const double ux = fade(p.x() - fx), uy = fade(p.y() - fy), uz = fade(p.z() - fz);
-  const double ut = smooth_time ? fade(t - ft) : 0.0;
-  double acc = 0, w2 = 0;
-  for (int dt = 0; dt < (smooth_time ? 2 : 1); ++dt) {
-    const double wt = smooth_time ? (dt ? ut : 1 - ut) : 1.0;
-    for (int dz = 0; dz < 2; ++dz)
-      for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx) {
-          const double w = wt * (dx ? ux : 1 - ux) * (dy ? uy : 1 - uy) * (dz ? uz : 1 - uz);
-          acc += w * lattice_normal(ix + dx, iy + dy, iz + dz, wrap_cell(it + dt, cells), seed, channel);
-          w2 += w * w;
-        }
-  }
-  return acc / std::sqrt(w2);
 }
 
 // lattice(0, 0, 0, t, seed, channel) in two parts: the hash up to the time coordinate depends

@@ -5,116 +5,172 @@
 #include <cmath>
 
 #include "cine/parallel.h"
+#include "cine/physics/field_points.h"
 
 namespace cine {
 
 namespace {
 
-// Groups of 6 sigma points (offsets in the rest frame), one weight per group.
-ForceTorque points_sum(const PhysicsModel& m, const Vec3d* offset, const double* weight, size_t groups, const Vec3d& x,
-                       const Eigen::Matrix3d& R, double t) {
+// Force and torque of the fields at the points x + r_i (r_i = R offset(i)), each force times the
+// weight of its group of `group` points (1 without weights), summed in order; the fields evaluated
+// together (eval_fields_at_points).
+template <class Offset>
+ForceTorque sum_at_points(const PhysicsModel& m, size_t n, Offset&& offset, const double* weight, int group,
+                          const Vec3d& x, const Eigen::Matrix3d& R, double t) {
+  thread_local std::vector<Vec3d> r, p, f;
+  r.resize(n), p.resize(n), f.resize(n);
+  for (size_t i = 0; i < n; ++i) r[i] = R * offset(i), p[i] = x + r[i];
+  eval_fields_at_points(m.fields, p.data(), n, t, f.data());
   ForceTorque s;
-  for (size_t g = 0; g < groups; ++g)
-    for (int j = 0; j < 6; ++j) {
-      const Vec3d r = R * offset[6 * g + j];
-      const Vec3d f = weight[g] * m.fields.eval(x + r, t);
-      s.force += f;
-      s.torque += r.cross(f);
-    }
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3d fi = weight ? Vec3d(weight[i / group] * f[i]) : f[i];
+    s.force += fi;
+    s.torque += r[i].cross(fi);
+  }
   return s;
 }
 
-// 6 sigma points of a set of offsets from its count, sum and second moment.
-void sigma_points(double count, const Vec3d& sum, const Eigen::Matrix3d& moment, Vec3d* out, double& weight) {
-  const Vec3d mean = sum / count;
-  const Eigen::Matrix3d C = moment / count - mean * mean.transpose();
+// Groups of 6 sigma points (offsets in the rest frame), one weight per group.
+ForceTorque groups_sum(const PhysicsModel& m, const Vec3d* offset, const double* weight, size_t groups, const Vec3d& x,
+                       const Eigen::Matrix3d& R, double t) {
+  return sum_at_points(m, 6 * groups, [&](size_t i) { return offset[i]; }, weight, 6, x, R, t);
+}
+
+// Cluster k's j-th member's offset, rest frame.
+Vec3d member_offset(const PhysicsModel& m, size_t k, size_t j) {
+  const uint32_t i = m.clustering.members[m.clustering.member_start[k] + j];
+  return Eigen::Map<const Eigen::Vector3f>(&m.rest_offset[3 * i]).cast<double>();
+}
+size_t member_count(const PhysicsModel& m, size_t k) {
+  return m.clustering.member_start[k + 1] - m.clustering.member_start[k];
+}
+
+// Count, sum and second moment of a set of offsets.
+struct Moments {
+  double n = 0;
+  Vec3d sum = Vec3d::Zero();
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+};
+
+// 6 sigma points of a set of offsets from its moments.
+void sigma_points(const Moments& s, Vec3d* out, double& weight) {
+  const Vec3d mean = s.sum / s.n;
+  const Eigen::Matrix3d C = s.moment / s.n - mean * mean.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
   for (int a = 0; a < 3; ++a) {
     const Vec3d d = std::sqrt(3.0 * std::max(0.0, eig.eigenvalues()[a])) * eig.eigenvectors().col(a);
     out[2 * a] = mean + d;
     out[2 * a + 1] = mean - d;
   }
-  weight = count / 6.0;
+  weight = s.n / 6.0;
 }
 
-// Cluster k's members split by the side of each principal axis of their offsets (about the
-// mean): the octants' sigma points (empty octants dropped).
-void octant_points(const PhysicsModel& m, size_t k, std::vector<Vec3d>& offset, std::vector<double>& weight) {
+// Cluster k's members by octant: the side of each principal axis of their offsets (about the
+// mean; axis 0 the shortest) as bits 0-2.
+void octant_moments(const PhysicsModel& m, size_t k, Moments (&octant)[8]) {
   const double cnt = m.bodies.count[k];
   const Vec3d mean = m.bodies.offset_sum[k] / cnt;
   const Eigen::Matrix3d C = m.bodies.offset_moment[k] / cnt - mean * mean.transpose();
   const Eigen::Matrix3d axes = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors();
-  double n[8] = {};
-  Vec3d sum[8];
-  Eigen::Matrix3d moment[8];
-  for (int o = 0; o < 8; ++o) sum[o].setZero(), moment[o].setZero();
-  for (uint32_t j = m.clustering.member_start[k]; j < m.clustering.member_start[k + 1]; ++j) {
-    const uint32_t i = m.clustering.members[j];
-    const Vec3d r = Eigen::Map<const Eigen::Vector3f>(&m.rest_offset[3 * i]).cast<double>();
+  for (size_t j = 0; j < member_count(m, k); ++j) {
+    const Vec3d r = member_offset(m, k, j);
     const Vec3d a = axes.transpose() * (r - mean);
-    const int o = (a.x() >= 0) | ((a.y() >= 0) << 1) | ((a.z() >= 0) << 2);
-    n[o] += 1, sum[o] += r, moment[o] += r * r.transpose();
+    Moments& o = octant[(a.x() >= 0) | ((a.y() >= 0) << 1) | ((a.z() >= 0) << 2)];
+    o.n += 1, o.sum += r, o.moment += r * r.transpose();
+  }
+}
+
+// The parts a split along the principal axes in `axes` (bits 0-2) makes of the octants: the
+// sigma points of each non-empty part.
+void split_points(const Moments (&octant)[8], int axes, std::vector<Vec3d>& offset, std::vector<double>& weight) {
+  Moments part[8];
+  for (int o = 0; o < 8; ++o) {
+    Moments& p = part[o & axes];
+    p.n += octant[o].n, p.sum += octant[o].sum, p.moment += octant[o].moment;
   }
   offset.clear(), weight.clear();
-  for (int o = 0; o < 8; ++o) {
-    if (n[o] == 0) continue;
+  for (int g = 0; g < 8; ++g) {
+    if (part[g].n == 0) continue;
     offset.resize(offset.size() + 6);
     weight.push_back(0);
-    sigma_points(n[o], sum[o], moment[o], &offset[offset.size() - 6], weight.back());
+    sigma_points(part[g], &offset[offset.size() - 6], weight.back());
   }
+}
+
+// The per-Gaussian sums of cluster k at (x, R) and the largest they could be (force_sum_error).
+struct Reference {
+  ForceTorque exact;
+  double f_scale = 0, tau_scale = 0;
+};
+Reference reference(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
+  const size_t n = member_count(m, k);
+  thread_local std::vector<Vec3d> r, p, f;
+  r.resize(n), p.resize(n), f.resize(n);
+  for (size_t j = 0; j < n; ++j) r[j] = R * member_offset(m, k, j), p[j] = x + r[j];
+  eval_fields_at_points(m.fields, p.data(), n, t, f.data());
+  Reference ref;
+  for (size_t j = 0; j < n; ++j) {
+    ref.exact.force += f[j];
+    ref.exact.torque += r[j].cross(f[j]);
+    ref.f_scale += f[j].norm();
+    ref.tau_scale += r[j].norm() * f[j].norm();
+  }
+  return ref;
+}
+ForceSumError sum_error(const Reference& ref, const ForceTorque& sum) {
+  ForceSumError e;
+  if (ref.f_scale > 0) e.force = (sum.force - ref.exact.force).norm() / ref.f_scale;
+  if (ref.tau_scale > 0) e.torque = (sum.torque - ref.exact.torque).norm() / ref.tau_scale;
+  return e;
+}
+
+// The splits a marked cluster tries, in order.
+const std::vector<int>& split_axes_tried() {
+  // Axis bits (0 the shortest principal axis): the longest alone, then the others, pairs, all.
+  static const std::vector<int> axes = {4, 2, 1, 6, 5, 3, 7};
+  return axes;
 }
 
 }  // namespace
 
 ForceTorque sigma_point_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
-  return points_sum(m, &m.sample_offset[6 * k], &m.sample_weight[k], 1, x, R, t);
-}
-
-ForceTorque octant_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
-  if (m.octant_start.size() != m.cluster_count() + 1) return {};
-  const uint32_t b = m.octant_start[k], e = m.octant_start[k + 1];
-  if (b == e) return {};
-  return points_sum(m, &m.octant_offset[6 * size_t(b)], &m.octant_weight[b], e - b, x, R, t);
-}
-
-ForceTorque per_gaussian_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
+  // The plain sum, point by point (what the fallback's cost is measured against).
   ForceTorque s;
-  for (uint32_t j = m.clustering.member_start[k]; j < m.clustering.member_start[k + 1]; ++j) {
-    const uint32_t i = m.clustering.members[j];
-    const Vec3d r = R * Eigen::Map<const Eigen::Vector3f>(&m.rest_offset[3 * i]).cast<double>();
-    const Vec3d f = m.fields.eval(x + r, t);
+  for (int j = 0; j < 6; ++j) {
+    const Vec3d r = R * m.sample_offset[6 * k + j];
+    const Vec3d f = m.sample_weight[k] * m.fields.eval(x + r, t);
     s.force += f;
     s.torque += r.cross(f);
   }
   return s;
 }
 
+ForceTorque parts_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
+  if (m.octant_start.size() != m.cluster_count() + 1) return {};
+  const uint32_t b = m.octant_start[k], e = m.octant_start[k + 1];
+  if (b == e) return {};
+  return groups_sum(m, &m.octant_offset[6 * size_t(b)], &m.octant_weight[b], e - b, x, R, t);
+}
+
+ForceTorque per_gaussian_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
+  return sum_at_points(m, member_count(m, k), [&](size_t j) { return member_offset(m, k, j); }, nullptr, 1, x, R, t);
+}
+
 ForceTorque external_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
   if (m.params.sampling == ForceSampling::per_gaussian) return per_gaussian_sum(m, k, x, R, t);
   switch (m.exact_sum.empty() ? kSumSigmaPoints : m.exact_sum[k]) {
     case kSumPerGaussian: return per_gaussian_sum(m, k, x, R, t);
-    case kSumOctants: return octant_sum(m, k, x, R, t);
+    case kSumParts: return parts_sum(m, k, x, R, t);
     default: return sigma_point_sum(m, k, x, R, t);
   }
 }
 
 ForceSumError force_sum_error(const PhysicsModel& m, size_t k, double t, const ForceTorque& sum) {
-  ForceTorque exact;
-  double f_scale = 0, tau_scale = 0;
-  const Vec3d x = m.bodies.com[k];
-  for (uint32_t j = m.clustering.member_start[k]; j < m.clustering.member_start[k + 1]; ++j) {
-    const uint32_t i = m.clustering.members[j];
-    const Vec3d r = Eigen::Map<const Eigen::Vector3f>(&m.rest_offset[3 * i]).cast<double>();
-    const Vec3d f = m.fields.eval(x + r, t);
-    exact.force += f;
-    exact.torque += r.cross(f);
-    f_scale += f.norm();
-    tau_scale += r.norm() * f.norm();
-  }
-  ForceSumError e;
-  if (f_scale > 0) e.force = (sum.force - exact.force).norm() / f_scale;
-  if (tau_scale > 0) e.torque = (sum.torque - exact.torque).norm() / tau_scale;
-  return e;
+  return sum_error(reference(m, k, m.bodies.com[k], Eigen::Matrix3d::Identity(), t), sum);
+}
+ForceSumError force_sum_error(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t,
+                              const ForceTorque& sum) {
+  return sum_error(reference(m, k, x, R, t), sum);
 }
 
 const std::vector<double>& nonlinearity_check_times() {
@@ -129,27 +185,39 @@ void mark_nonlinear_clusters(PhysicsModel& m, double tolerance) {
   m.octant_offset.clear(), m.octant_weight.clear();
   if (m.params.sampling != ForceSampling::sigma_points || m.fields.empty()) return;
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const std::vector<double>& times = nonlinearity_check_times();
   std::vector<std::vector<Vec3d>> offset(K);
   std::vector<std::vector<double>> weight(K);
   parallel_for(K, 16, [&](size_t b, size_t e) {
+    std::vector<Reference> ref(times.size());
     for (size_t k = b; k < e; ++k) {
       if (m.pinned[k] || !m.influenced[k]) continue;
+      for (size_t i = 0; i < times.size(); ++i) ref[i] = reference(m, k, m.bodies.com[k], I, times[i]);
       auto within = [&](auto&& sum) {
-        for (double t : nonlinearity_check_times()) {
-          const ForceSumError err = force_sum_error(m, k, t, sum(t));
+        for (size_t i = 0; i < times.size(); ++i) {
+          const ForceSumError err = sum_error(ref[i], sum(times[i]));
           if (std::max(err.force, err.torque) > tolerance) return false;
         }
         return true;
       };
       if (within([&](double t) { return sigma_point_sum(m, k, m.bodies.com[k], I, t); })) continue;
-      // Not linear across the cluster: its octants' 48 points, when they reach the per-Gaussian
-      // sums (a cluster that merely straddles an edge or sits beside an axis), else every Gaussian.
-      octant_points(m, k, offset[k], weight[k]);
-      const bool octants_suffice = within([&](double t) {
-        return points_sum(m, offset[k].data(), weight[k].data(), weight[k].size(), m.bodies.com[k], I, t);
-      });
-      m.exact_sum[k] = octants_suffice ? kSumOctants : kSumPerGaussian;
-      if (!octants_suffice) offset[k].clear(), weight[k].clear();
+      // Not linear across the cluster: the fewest sigma points of parts (halves, quadrants, octants
+      // along its principal axes) that reach the per-Gaussian sums (a cluster that merely straddles
+      // an edge or sits beside an axis), while fewer points than Gaussians; else every Gaussian.
+      Moments octant[8];
+      octant_moments(m, k, octant);
+      m.exact_sum[k] = kSumPerGaussian;
+      for (int axes : split_axes_tried()) {
+        split_points(octant, axes, offset[k], weight[k]);
+        if (offset[k].size() >= member_count(m, k)) continue;
+        if (within([&](double t) {
+              return groups_sum(m, offset[k].data(), weight[k].data(), weight[k].size(), m.bodies.com[k], I, t);
+            })) {
+          m.exact_sum[k] = kSumParts;
+          break;
+        }
+      }
+      if (m.exact_sum[k] == kSumPerGaussian) offset[k].clear(), weight[k].clear();
     }
   });
   for (size_t k = 0; k < K; ++k) {

@@ -216,6 +216,18 @@ TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
     if (fields[0].type != cine::FieldType::noise) {
       EXPECT_LT(marked, m->cluster_count() / 2);  // only where needed
     }
+    // Where the sigma points of a split reach the sums, the fewest parts that do: a cluster that
+    // straddles the region's edge or the spiral's axis needs a split along one or two axes only.
+    size_t split_in_at_most_four = 0;
+    for (size_t k = 0; k < m->cluster_count(); ++k)
+      if (m->exact_sum[k] == cine::kSumParts) {
+        const uint32_t parts = m->octant_start[k + 1] - m->octant_start[k];
+        EXPECT_LT(6 * parts, m->clustering.size_of(int(k)));  // fewer points than Gaussians
+        split_in_at_most_four += parts <= 4;
+      }
+    if (fields[0].type != cine::FieldType::noise) {
+      EXPECT_GT(split_in_at_most_four, 0u) << int(fields[0].type);
+    }
     // The simulation's own forces use the fallback.
     const auto f = cine::cluster_forces(*m, cine::rest_state(*m));
     for (size_t k = 0; k < m->cluster_count(); ++k) {
@@ -223,8 +235,8 @@ TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
       if (m->exact_sum[k] == cine::kSumPerGaussian) {
         EXPECT_LT((f.external[k] - exact.force).norm(), 1e-12 + 1e-9 * exact.force.norm());
       }
-      if (m->exact_sum[k] == cine::kSumOctants) {  // the octants' 48 points
-        EXPECT_EQ(f.external[k], cine::octant_sum(*m, k, m->bodies.com[k], Mat3::Identity(), 0.0).force);
+      if (m->exact_sum[k] == cine::kSumParts) {  // the parts' sigma points
+        EXPECT_EQ(f.external[k], cine::parts_sum(*m, k, m->bodies.com[k], Mat3::Identity(), 0.0).force);
       }
     }
   }
