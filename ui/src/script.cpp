@@ -31,6 +31,7 @@ const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"screenshot", {1, 1}},  {"tool", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
     {"export", {0, 2}},      {"view-mode", {1, 1}},  {"fly", {6, 6}},         {"drag-arrow", {4, 5}},
     {"brush-freeze", {3, 4}}, {"brush-stroke", {5, 6}}, {"drag-slider", {2, 16}}, {"spacing", {1, 1}},
+    {"wheel", {3, 3}},
 };
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
@@ -110,7 +111,7 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
     if (brush && c.args.size() == (c.verb == "brush-freeze" ? 4u : 6u) && c.args.back() != "erase")
       return fail(label, ":", line_no, ": ", c.verb, ": expected 'erase' or nothing after the radius, found '",
                   c.args.back(), "'");
-    for (const char* v : {"click", "drag", "fly", "brush-freeze", "brush-stroke"})
+    for (const char* v : {"click", "drag", "fly", "brush-freeze", "brush-stroke", "wheel"})
       if (c.verb == v)
         for (size_t i = 0; i < (brush ? (c.verb == "brush-freeze" ? 3u : 5u) : 4u) && i < c.args.size(); ++i) {
           try {
@@ -343,6 +344,15 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       slider_probe_ = 0;
       const float frac = std::clamp(number(a[0]), 0.f, 1.f), y = 0.5f * (lo.y + hi.y);
       drag({0.5f * (lo.x + hi.x), y}, {lo.x + frac * (hi.x - lo.x), y}, 0, 8);
+    } else if (c.verb == "wheel") {
+      // The mouse moved to X Y, then the wheel turned STEPS notches there (positive: zoom in).
+      InputFrame f;
+      f.mouse = Eigen::Vector2f(number(a[0]), number(a[1]));
+      input_.push_back(f);  // hover
+      f.wheel = number(a[2]);
+      input_.push_back(f);
+      f.wheel = 0;
+      input_.push_back(f);
     } else if (c.verb == "view-mode") {
       for (int m = 0; m < kViewModeCount; ++m)
         if (a[0] == view_mode_key(ViewMode(m))) out.push_back(set_view_mode(ViewMode(m)));
