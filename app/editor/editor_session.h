@@ -48,6 +48,10 @@ struct PlaybackStats {
   double render_ms = 0, play_s = 0;
   long busy_frames = 0, busy_ui_frames = 0;
   double busy_s = 0;
+  // Pictures rendered while a slider, handle or arrow end was held, and the size of the last of
+  // them; the size of the last one rendered with the mouse free.
+  long drag_renders = 0;
+  int drag_w = 0, drag_h = 0, still_w = 0, still_h = 0;
 };
 
 struct EditorSession {
@@ -90,6 +94,7 @@ struct EditorSession {
   ui::ViewProjection view;
   RenderKey last_render;
   bool camera_moving = false;  // the camera changed last frame
+  bool editing_drag = false;   // the mouse holds a slider, handle or arrow end this frame
   PlaybackStats stats;
 
   // The per-user tool settings: where they live (empty: not kept) and what the file holds now.

@@ -5,6 +5,7 @@
 
 #include "cine/ui/field_handles.h"
 #include "cine/ui/orbit_controls.h"
+#include "cine/ui/preview_resolution.h"
 #include "cine/ui/viewport_overlay.h"
 #include "editor_session.h"
 
@@ -28,10 +29,12 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
   const ImGuiIO& io = ImGui::GetIO();
   const ViewportRect rect = viewport_rect(window_w, window_h);
   state.view.viewport_w = int(rect.w), state.view.viewport_h = int(rect.h);
-  // While the camera moves the picture renders at half the preview size, and refines when still.
-  const float scale = s.camera_moving ? 0.5f * state.view.preview_scale : state.view.preview_scale;
-  const int rw = std::max(16, int(rect.w * scale));
-  const int rh = std::max(16, int(rect.h * scale));
+  // While the camera moves, or a slider, handle or arrow end is held, the picture renders at half
+  // the preview size; it refines when still.
+  ui::UiState& ui = s.ui;
+  s.editing_drag = ui.drag.active || ui.stroke.editing || (ImGui::IsAnyItemActive() && io.MouseDown[0]);
+  const ui::RenderSize size = ui::preview_render_size(rect.w, rect.h, state.view.preview_scale, {s.camera_moving, s.editing_drag});
+  const int rw = size.width, rh = size.height;
   ui::ViewProjection& vp = s.view;
   vp.camera = state.view.orbit.camera(rw, rh);
   vp.origin = Eigen::Vector2f(rect.x, rect.y);
@@ -46,7 +49,6 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
     return s.frame_view->depth_at(int(std::floor(px.x())), int(std::floor(px.y())));
   };
   viewport_overlay(s, rect.x, rect.y, depth_at, bg);
-  ui::UiState& ui = s.ui;
   const bool on_handle = ui::viewport_handles(state, ui.hidden_fields, ui.drag, ui.next_gesture, vp, depth_at, bg, actions);
   const bool in_view = rect.contains(io.MousePos);
   const bool painting = ui::paint_arrows(state, ui.arrow_tool, ui.arrows, !on_handle, ui.stroke, ui.next_gesture, vp, depth_at,
@@ -68,6 +70,10 @@ void viewport_input(EditorSession& s, int window_w, int window_h, Actions& actio
     if (pan) input.pan_dx = io.MouseDelta.x, input.pan_dy = io.MouseDelta.y, input.view_height = rect.h;
     else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) input.drag_dx = io.MouseDelta.x, input.drag_dy = io.MouseDelta.y;
     input.wheel = io.MouseWheel;
+    if (input.wheel != 0) {  // toward the surface under the cursor (off the splats: the ray at the target's depth)
+      const Eigen::Vector2f mouse(io.MousePos.x, io.MousePos.y);
+      input.zoom_point = ui::zoom_point_under(vp, mouse, depth_at(mouse), state.view.orbit.target);
+    }
     s.camera_moving = ui::apply_orbit_input(state.view.orbit, input);
   }
   // Right drag looks around, W/A/S/D/Q/E fly while it is held (handles and arrows take only the left button).

@@ -40,6 +40,13 @@ void print_first_frame_latency(EditorSession& s) {
   s.submit_time.erase(s.submit_time.begin(), t);
 }
 
+// --stats: the size of each picture, while an edit drags and with the mouse free.
+void note_render(EditorSession& s) {
+  PlaybackStats& st = s.stats;
+  if (s.editing_drag) ++st.drag_renders, st.drag_w = s.frame_view->width(), st.drag_h = s.frame_view->height();
+  else if (!s.camera_moving) st.still_w = s.frame_view->width(), st.still_h = s.frame_view->height();
+}
+
 // Loop frames of an unchanged view are rendered once, then shown from memory.
 void show_loop_frame(EditorSession& s, const RenderKey& key) {
   ui::FrameView& view = *s.frame_view;
@@ -50,6 +57,7 @@ void show_loop_frame(EditorSession& s, const RenderKey& key) {
   pose_frame(c, frame, s.posed);
   view.render(s.mode_picture.of(c, s.playing->change, key.mode, s.posed, frame), key.camera, key.background);
   view.keep(frame);
+  note_render(s);
   if (s.ui.playing) s.stats.render_ms += view.last_render_ms(), ++s.stats.rendered;
 }
 
@@ -72,6 +80,7 @@ void render_viewport(EditorSession& s) {
     show_loop_frame(s, key);
   } else {
     s.frame_view->render(*s.state.scene, camera, key.background);
+    note_render(s);
   }
   s.last_render = key;
   if (s.playing && s.first_frame_pending) {
@@ -82,7 +91,12 @@ void render_viewport(EditorSession& s) {
 
 void print_playback_stats(const EditorSession& s) {
   const PlaybackStats& st = s.stats;
-  if (!s.args.stats || st.frames == 0) return;
+  if (!s.args.stats) return;
+  if (st.drag_renders > 0)
+    std::printf("cinesplat: stats: %ld pictures rendered while a slider or handle was held, at %dx%d; with the mouse free "
+                "%dx%d\n",
+                st.drag_renders, st.drag_w, st.drag_h, st.still_w, st.still_h);
+  if (st.frames == 0) return;
   std::printf("cinesplat: stats: playback %.1f fps over %ld frames, %ld of them rendered (%.1f ms each at %dx%d), "
               "the others shown from memory\n",
               st.play_s > 0 ? st.frames / st.play_s : 0.0, st.frames, st.rendered,

@@ -1,0 +1,54 @@
+// The viewport's render size while the picture is in motion (cine/ui/preview_resolution.h): half
+// the preview size while the camera moves or the mouse holds a slider or handle, the full preview
+// size when it lets go; and end to end under Xvfb, a dragged Parameters slider renders its
+// pictures at half the size of those rendered with the mouse free (--stats). Skips without xvfb-run.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "cine/ui/preview_resolution.h"
+#include "editor_run.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using cine::ui::preview_render_size;
+
+TEST(PreviewResolution, HalfWhileTheCameraMovesOrADragIsHeldFullWhenStill) {
+  const auto still = preview_render_size(600, 400, 0.5f, {});
+  EXPECT_EQ(still.width, 300);
+  EXPECT_EQ(still.height, 200);
+  for (const cine::ui::PreviewMotion m : {cine::ui::PreviewMotion{true, false}, cine::ui::PreviewMotion{false, true},
+                                          cine::ui::PreviewMotion{true, true}}) {
+    const auto moving = preview_render_size(600, 400, 0.5f, m);
+    EXPECT_EQ(moving.width, 150);
+    EXPECT_EQ(moving.height, 100);
+  }
+  const auto full = preview_render_size(600, 400, 1.f, {false, true});
+  EXPECT_EQ(full.width, 300);
+  EXPECT_EQ(preview_render_size(10, 10, 0.25f, {true, true}).width, 16) << "never below 16 pixels";
+}
+
+TEST(PreviewResolution, ASliderDragRendersAtHalfTheStillSize) {
+  if (!cine::test::have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed; the editor's end-to-end test needs it";
+  const fs::path dir = cine::test::plant_dir("preview_resolution");
+  std::ofstream(dir / "drag.txt") << "wait-preview\npause\nframe 10\n"
+                                     "drag-slider 0.75 C_k\n"
+                                     "wait-preview\nwait 5\n"
+                                     "quit!\n";
+  ASSERT_EQ(cine::test::run_editor((dir / "plant.cine.json").string() + " --script " + (dir / "drag.txt").string() + " --stats",
+                                   dir / "drag.log"),
+            0)
+      << cine::test::slurp(dir / "drag.log");
+  const std::string log = cine::test::slurp(dir / "drag.log");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"((\d+) pictures rendered while a slider or handle was held, at (\d+)x(\d+); with the mouse free (\d+)x(\d+))")))
+      << log;
+  EXPECT_GE(std::stoi(m[1]), 1);
+  const int dw = std::stoi(m[2]), dh = std::stoi(m[3]), sw = std::stoi(m[4]), sh = std::stoi(m[5]);
+  EXPECT_GT(sw, 100) << "the still picture was rendered after the release";
+  EXPECT_NEAR(dw, sw / 2, 1);
+  EXPECT_NEAR(dh, sh / 2, 1);
+}
+
+}  // namespace
