@@ -118,6 +118,15 @@ Eigen::Vector2f StrokePath::at(float s) const {
   return points.back();
 }
 
+ArrowSpan stroke_arrow(const ViewProjection& view, const DepthAt& depth_at, const Eigen::Vector2f& a, float tail_depth,
+                       const Eigen::Vector2f& b, bool on_surface) {
+  const Eigen::Vector3f tail = view.to_world(a, tail_depth), flat = view.to_world(b, tail_depth);
+  if (on_surface && depth_at)
+    if (const std::optional<float> z = depth_at(b); z && std::abs(*z - tail_depth) <= 2.f * (flat - tail).norm())
+      return {tail, view.to_world(b, *z)};
+  return {tail, flat};
+}
+
 std::optional<ArrowGrab> grab_arrow(const Project& p, const ViewProjection& view, const Eigen::Vector2f& mouse,
                                     float max_px) {
   std::optional<ArrowGrab> best;
@@ -297,7 +306,7 @@ bool paint_arrows(const EditorState& s, bool tool_on, const ArrowTool& tool, boo
     for (; float(stroke.samples + 1) * spacing <= stroke.path.length(); ++stroke.samples) {
       const Eigen::Vector2f a = stroke.path.at(float(stroke.samples) * spacing), b = stroke.path.at(float(stroke.samples + 1) * spacing);
       if (const std::optional<float> z = depth_at(a))  // a tail off the scene places nothing there
-        stroke.placed.push_back({view.to_world(a, *z), view.to_world(b, *z)});
+        stroke.placed.push_back(stroke_arrow(view, depth_at, a, *z, b, tool.on_surface));
     }
     for (size_t i = 1; i < stroke.path.points.size(); ++i)
       draw->AddLine(im(stroke.path.points[i - 1]), im(stroke.path.points[i]), IM_COL32(160, 255, 170, 110), 1.f);
@@ -306,7 +315,7 @@ bool paint_arrows(const EditorState& s, bool tool_on, const ArrowTool& tool, boo
       stroke.active = false;
       // A stroke shorter than the spacing: one arrow from the press to the release.
       if (stroke.placed.empty() && stroke.path.length() > 2.f)
-        stroke.placed.push_back({stroke.tail, view.to_world(mouse, stroke.depth)});
+        stroke.placed.push_back(stroke_arrow(view, depth_at, stroke.path.points.front(), stroke.depth, mouse, tool.on_surface));
       if (stroke.placed.empty()) out.push_back(show_message("The stroke placed no arrows: drag along the splats", true));
       else out.push_back(add_painted_arrows(stroke.placed, extent, next_gesture++));
       stroke.placed.clear(), stroke.path.points.clear();

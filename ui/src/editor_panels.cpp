@@ -206,7 +206,7 @@ std::vector<Action> main_menu(const EditorState& s, UiState& ui) {
                      {".cine.json"}, false);
       ui.pick = UiState::Pick::save_as;
     }
-    ImGui::MenuItem("Export...", nullptr, &ui.show_export, s.has_document());
+    ImGui::MenuItem("Export...", "Ctrl+E", &ui.show_export, s.has_document());
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) {
       if (s.dirty()) ui.confirm_quit = true;
@@ -329,6 +329,7 @@ std::vector<Action> shortcuts(const EditorState& s, UiState& ui) {
     ui.picker.show("Open scene or project", s.path.empty() ? fs::current_path() : s.path.parent_path(), kOpenSuffixes, true);
     ui.pick = UiState::Pick::open;
   }
+  if (io.KeyCtrl && pressed('E') && s.has_document()) ui.show_export = true;
   if (io.KeyCtrl && pressed('Q')) (s.dirty() ? ui.confirm_quit : ui.quit) = true;
   if (!io.KeyCtrl && pressed(' ')) ui.playing = !ui.playing;
   if (!io.KeyCtrl && !io.KeyShift && pressed('F')) out.push_back({"", [](EditorState& st) { st.view.orbit = st.view.home; }});
@@ -438,6 +439,10 @@ std::vector<Action> fields_panel(const EditorState& s, UiState& ui) {
       ImGui::SetNextItemWidth(170);
       ImGui::SliderFloat("spacing px", &ui.arrows.spacing, kArrowSpacingMin, kArrowSpacingMax, "%.0f",
                          ImGuiSliderFlags_AlwaysClamp | ImGuiSliderFlags_Logarithmic);
+      ImGui::SameLine();
+      ImGui::Checkbox("on surface", &ui.arrows.on_surface);
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("each arrow's head on the splats under the stroke (off: in the view plane at its tail's depth)");
     }
   }
   if (ImGui::Checkbox("Freeze brush (B)", &ui.brush.on) && ui.brush.on) ui.arrow_tool = false;

@@ -45,13 +45,26 @@ Eigen::Vector3f constrained_point(const ViewProjection& view, const Eigen::Vecto
                                   ArrowAxis axis, float depth);
 
 // Arrows along a stroke: window points at every `spacing` pixels of its path, the arrow from each
-// to the next (tails on the surface, heads in the view plane at the tail's depth).
+// to the next (tails on the surface; heads on the surface too, stroke_arrow, or in the view plane
+// at the tail's depth).
 struct StrokePath {
   std::vector<Eigen::Vector2f> points;  // the mouse positions of the stroke, in order
   // Window point at arc length `s` pixels along the path (the last point beyond its end).
   Eigen::Vector2f at(float s) const;
   float length() const;
 };
+
+// View depth of the surface under a window point, or nullopt where there is none.
+using DepthAt = std::function<std::optional<float>(const Eigen::Vector2f& window)>;
+
+// The stroke's arrow from window point `a` (its tail on the surface, at view depth `tail_depth`)
+// to window point `b`. With `on_surface` the head is the surface point under `b` (the depth
+// pick), so a stroke along a leaf that turns away from the camera follows it, where that surface
+// continues the tail's: its depth within twice the arrow's view-plane length of the tail's (a
+// slope under 63 degrees, not a leaf far behind). Otherwise, or off the splats, the head is in the
+// view plane at the tail's depth.
+ArrowSpan stroke_arrow(const ViewProjection& view, const DepthAt& depth_at, const Eigen::Vector2f& a, float tail_depth,
+                       const Eigen::Vector2f& b, bool on_surface);
 
 // Which end of an arrow a press grabbed.
 enum class ArrowEnd { tail, head };
@@ -74,7 +87,8 @@ Eigen::Vector3f arrow_end(const Project& p, const ArrowGrab& g);
 // The arrow tool's settings: one arrow per drag, or a stroke that places arrows at a spacing.
 struct ArrowTool {
   bool stroke = false;
-  float spacing = 40.f;  // window pixels between the arrows of a stroke
+  float spacing = 40.f;     // window pixels between the arrows of a stroke
+  bool on_surface = true;   // a stroke's arrows follow the splat surface (stroke_arrow)
 };
 constexpr float kArrowSpacingMin = 8.f, kArrowSpacingMax = 400.f;
 
@@ -96,9 +110,6 @@ struct ArrowStroke {
   uint64_t gesture = 0;
   ArrowGrab context;  // the arrow a right click opened the context menu of
 };
-
-// View depth of the surface under a window point, or nullopt where there is none.
-using DepthAt = std::function<std::optional<float>(const Eigen::Vector2f& window)>;
 
 // True if world point `p` lies behind the surface the frame shows at its window position (by
 // more than 3% of the depth: an arrow painted on the surface lies on it); false off the scene or
