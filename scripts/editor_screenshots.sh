@@ -2,9 +2,12 @@
 # Regenerates the editor screenshots in docs/images/ (docs/editor.md shows them) by scripted
 # sessions under Xvfb on the demo plant project, and prints the preview timings of the session
 # (the numbers docs/editor.md quotes). Needs a built editor (scripts/setup.sh) and xvfb-run.
-#   scripts/editor_screenshots.sh [BUILD_DIR]
+#   scripts/editor_screenshots.sh [--stats] [BUILD_DIR]
+# --stats: only the timing session (no screenshots), for a quick re-measurement.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+stats_only=0
+if [[ "${1:-}" == "--stats" ]]; then stats_only=1; shift; fi
 build="${1:-$root/build}"
 editor="$build/app/cinesplat"
 out="$root/docs/images"
@@ -18,6 +21,7 @@ run() {  # run SCRIPT_TEXT: one scripted session on the plant project, with timi
   xvfb-run -a -s "-screen 0 1280x800x24" "$editor" "$tmp/plant.cine.json" --script "$tmp/script.txt" --stats
 }
 
+screenshots() {
 # The window on opening: parameters, viewport with the wind arrow and the pot's anchor box, timeline.
 run "wait-preview
 frame 18
@@ -104,6 +108,15 @@ wait-preview
 screenshot $out/editor-brush.png
 quit!"
 
+# The Export dialog (Ctrl+E) with a slow orbit chosen for the camera.
+run "wait-preview
+frame 18
+set /export/camera/mode \"orbit\"
+key ctrl+e
+wait 3
+screenshot $out/editor-export.png
+quit!"
+
 # The in-window file picker (Ctrl+O).
 run "wait-preview
 key ctrl+o
@@ -119,6 +132,9 @@ quit
 wait 3
 screenshot $out/editor-quit.png
 quit!"
+}
+if (( ! stats_only )); then screenshots; fi
+
 # Timings: five parameter changes on a playing, fully rendered loop (each waits for its loop and
 # a full pass of playback), then playback from memory. Medians of the --stats lines.
 timing="wait-preview
@@ -155,4 +171,4 @@ awk '/-> first frame/ && /update/ {print $11}' "$tmp/timing.log" | head -5 | sor
   awk '{v[NR]=$1} END {if (NR) printf "editor_screenshots: C_k change -> first frame of the new loop, median of %d: %.3f s\n", NR, v[int((NR+1)/2)]}'
 grep -E "stats: (playback|while)" "$tmp/timing.log" | sed 's/^cinesplat: stats:/editor_screenshots:/'
 echo "editor_screenshots: load average $(cut -d' ' -f1-3 /proc/loadavg) (after the timing session)"
-echo "editor_screenshots: wrote $(ls "$out"/editor-*.png | wc -l) screenshots to $out"
+if (( ! stats_only )); then echo "editor_screenshots: wrote $(ls "$out"/editor-*.png | wc -l) screenshots to $out"; fi
