@@ -27,7 +27,15 @@ werror=OFF
 [[ "${CI:-}" == "true" ]] && werror=ON
 read -r -a extra_args <<< "${CINE_CMAKE_ARGS:-}"
 stamp="werror=$werror ${CINE_CMAKE_ARGS:-}"
-if [[ ! -f "$build_dir/build.ninja" ]] || [[ "$(cat "$build_dir/.configured" 2>/dev/null)" != "$stamp" ]]; then
+configured="$(cat "$build_dir/.configured" 2>/dev/null || true)"
+# A local run (CI unset) keeps a folder that a CI=true run configured with -Werror: the flag only
+# adds checks, and switching it changes every compile line, so ./test.sh after `CI=true
+# scripts/setup.sh` would rebuild everything (and miss ccache). The reverse must reconfigure:
+# CI's build has to see every warning as an error.
+if [[ "${CI:-}" != "true" && "$configured" == "werror=ON ${CINE_CMAKE_ARGS:-}" ]]; then
+  werror=ON stamp="$configured"
+fi
+if [[ ! -f "$build_dir/build.ninja" ]] || [[ "$configured" != "$stamp" ]]; then
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINE_WERROR="$werror" "${extra_args[@]}"
   echo "$stamp" > "$build_dir/.configured"
 fi
