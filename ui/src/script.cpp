@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -31,7 +33,28 @@ const std::map<std::string, std::pair<size_t, size_t>> kVerbs = {
     {"screenshot", {1, 1}},  {"tool", {1, 1}},  {"save", {0, 1}},       {"quit", {0, 0}},        {"quit!", {0, 0}},
     {"export", {0, 2}},      {"view-mode", {1, 1}},  {"fly", {6, 6}},         {"drag-arrow", {4, 5}},
     {"brush-freeze", {3, 4}}, {"brush-stroke", {5, 6}}, {"drag-slider", {2, 16}}, {"spacing", {1, 1}},
+    {"repeat", {1, 1}},      {"end", {0, 0}},        {"mark", {1, 1}},
 };
+
+// repeat's argument: a count ("20") or a duration with its unit ("90s", "30m", "1.5h").
+struct RepeatSpec {
+  int count = 0;        // > 0: this many passes
+  double seconds = 0;   // else: passes until this much time has gone since the first began
+};
+std::optional<RepeatSpec> repeat_spec(const std::string& text) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    const std::string unit = text.substr(used);
+    if (v <= 0) return std::nullopt;
+    if (unit.empty()) return v == std::floor(v) && v < 1e9 ? std::optional<RepeatSpec>({int(v), 0}) : std::nullopt;
+    const double scale = unit == "s" ? 1 : unit == "m" ? 60 : unit == "h" ? 3600 : 0;
+    if (scale == 0) return std::nullopt;
+    return RepeatSpec{0, v * scale};
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
 
 const std::map<std::string, Handle::Kind> kHandleKinds = {
     {"region_center", Handle::Kind::region_center}, {"region_radius", Handle::Kind::region_radius},
@@ -63,6 +86,7 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
   std::vector<ScriptCommand> out;
   std::istringstream in(text);
   int line_no = 0;
+  std::vector<size_t> open_repeats;  // indices of the repeats not yet closed by an end
   for (std::string line; std::getline(in, line);) {
     ++line_no;
     if (auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
@@ -126,8 +150,19 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
         return fail(label, ":", line_no, ": drag-slider: expected a fraction of the slider's width, found '", c.args[0], "'");
       }
     }
+    if (c.verb == "repeat" && !repeat_spec(c.args[0]))
+      return fail(label, ":", line_no, ": repeat: expected a count (20) or a duration (90s, 30m, 1.5h), found '", c.args[0], "'");
+    if (c.verb == "repeat") open_repeats.push_back(out.size());
+    if (c.verb == "end") {
+      if (open_repeats.empty()) return fail(label, ":", line_no, ": end: no repeat to end");
+      c.partner = open_repeats.back();
+      out[open_repeats.back()].partner = out.size();
+      open_repeats.pop_back();
+    }
     out.push_back(std::move(c));
   }
+  if (!open_repeats.empty())
+    return fail(label, ":", out[open_repeats.back()].line, ": repeat: no end closes it");
   return out;
 }
 
@@ -214,6 +249,11 @@ void ScriptDriver::fail(const ScriptCommand& c, const std::string& why) {
 
 std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const Frame& frame) {
   std::vector<Action> out;
+  const Clock::time_point now = Clock::now();  // step runs once a frame: the frame times `mark` reports
+  if (last_frame_ && frame_ms_.size() < kMaxFrameTimes)
+    frame_ms_.push_back(std::chrono::duration<float, std::milli>(now - *last_frame_).count());
+  last_frame_ = now;
+  ++frames_;
   if (!input_.empty() || screenshot_) return out;  // the last command's input is still being fed
   if (wait_frames_ > 0) {
     --wait_frames_;
@@ -400,6 +440,32 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       (s.dirty() ? ui.confirm_quit : ui.quit) = true;
     } else if (c.verb == "quit!") {
       ui.quit = true;
+    } else if (c.verb == "repeat") {
+      repeats_.try_emplace(next_, Repeat{0, now});  // a fresh entry unless a pass is under way
+    } else if (c.verb == "end") {
+      Repeat& r = repeats_[c.partner];
+      const RepeatSpec spec = *repeat_spec(commands_[c.partner].args[0]);
+      ++r.passes;
+      const bool again = spec.count > 0 ? r.passes < spec.count
+                                        : std::chrono::duration<double>(now - r.start).count() < spec.seconds;
+      if (again) {
+        next_ = c.partner + 1;
+        return out;  // at least a frame a pass, so an empty block cannot spin inside one frame
+      }
+      repeats_.erase(c.partner);
+    } else if (c.verb == "mark") {
+      // A line for scripts/soak.sh: the session's time and frames, and the median frame time since
+      // the last mark (a growing frame time shows as growing medians of the same block).
+      std::vector<float> ms = frame_ms_;
+      float median = 0;
+      if (!ms.empty()) {
+        std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+        median = ms[ms.size() / 2];
+      }
+      std::printf("cinesplat: mark %s: %.1f s, frame %ld, median frame %.2f ms over %zu frames\n", a[0].c_str(),
+                  std::chrono::duration<double>(now - session_start_).count(), frames_, median, frame_ms_.size());
+      std::fflush(stdout);
+      frame_ms_.clear();
     }
     ++next_;
     if (!out.empty() && c.verb != "set") break;  // actions that add refer to the state after them: one a frame

@@ -7,9 +7,11 @@
 // add-field, set, save) apply the Action the menu item or widget would. The commands are listed in
 // docs/editor.md.
 #include <Eigen/Core>
+#include <chrono>
 #include <deque>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +29,7 @@ struct ScriptCommand {
   std::string verb;
   std::vector<std::string> args;
   int line = 0;
+  size_t partner = 0;  // repeat: the index of its end; end: the index of its repeat
 };
 
 // Reads and checks a script: one command a line, '#' starts a comment. Errors name the line.
@@ -74,8 +77,23 @@ class ScriptDriver {
   // The right button held at `at` for `frames` frames, moving by `look` in all, with `keys` held.
   void fly(const Eigen::Vector2f& at, const Eigen::Vector2f& look, const std::vector<int>& keys, bool shift, int frames);
 
+  // A `repeat` block being run: passes done and when its first began.
+  struct Repeat {
+    int passes = 0;
+    std::chrono::steady_clock::time_point start;
+  };
+  using Clock = std::chrono::steady_clock;
+
   std::vector<ScriptCommand> commands_;
   size_t next_ = 0;
+  std::map<size_t, Repeat> repeats_;  // by the index of the repeat command
+  // `mark`: frame times since the last mark (bounded: a mark clears it, and it keeps at most
+  // kMaxFrameTimes), and the session's start for the marks' time stamps.
+  static constexpr size_t kMaxFrameTimes = 1 << 16;
+  std::vector<float> frame_ms_;
+  std::optional<Clock::time_point> last_frame_;
+  Clock::time_point session_start_ = Clock::now();
+  long frames_ = 0;
   std::deque<InputFrame> input_;
   InputFrame last_;
   int wait_frames_ = 0;
