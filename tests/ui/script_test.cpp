@@ -16,6 +16,26 @@ TEST(Script, ParsesCommandsAndSkipsComments) {
   EXPECT_EQ((*s)[3].line, 6);
 }
 
+// repeat ... end blocks are matched when read (each knows the other's index); counts and durations
+// are checked there too.
+TEST(Script, RepeatBlocksAreMatchedWhenRead) {
+  auto s = cine::ui::parse_script("repeat 3\nrepeat 30m\nmark a\nend\nwait 1\nend\nquit!\n", "s.txt");
+  ASSERT_TRUE(s) << s.message();
+  EXPECT_EQ((*s)[0].partner, 5u);
+  EXPECT_EQ((*s)[5].partner, 0u);
+  EXPECT_EQ((*s)[1].partner, 3u);
+  EXPECT_EQ((*s)[3].partner, 1u);
+  auto stray = cine::ui::parse_script("wait 1\nend\n", "s.txt");
+  ASSERT_FALSE(stray);
+  EXPECT_NE(stray.message().find("s.txt:2: end: no repeat to end"), std::string::npos) << stray.message();
+  auto open = cine::ui::parse_script("repeat 2\nwait 1\n", "s.txt");
+  ASSERT_FALSE(open);
+  EXPECT_NE(open.message().find("s.txt:1: repeat: no end closes it"), std::string::npos) << open.message();
+  for (const char* bad : {"repeat 0\nend\n", "repeat 2.5\nend\n", "repeat 10d\nend\n", "repeat soon\nend\n"})
+    EXPECT_FALSE(cine::ui::parse_script(bad, "s.txt")) << bad;
+  EXPECT_TRUE(cine::ui::parse_script("repeat 1.5h\nend\n", "s.txt"));
+}
+
 TEST(Script, ErrorsNameTheLine) {
   auto unknown = cine::ui::parse_script("open a.ply\nteleport 1 2\n", "s.txt");
   ASSERT_FALSE(unknown);
