@@ -62,6 +62,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)  # .spz is a gzip stream (Debian's zlib1g-dev)
+find_package(zstd REQUIRED)  # .spz version 4 is zstd streams (Debian's libzstd-dev)
 
 # Header-only / plain Debian libraries without CMake configs.
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Interop check: the third-party converter @playcanvas/splat-transform (npm) must read our PLY
 # without complaint. Installs it (once) into a cache folder outside the repository, converts our
-# PLY of ../shared/data/ply/train-1000.ply to .ply, .compressed.ply and .spz with it, reads them back
+# PLY of ../shared/data/ply/train-1000.ply to .ply, .compressed.ply and .spz (versions 3 and 4) with it, reads them back
 # with cinesplat-cli, and has it convert our .spz back to PLY.
 #
 # usage: scripts/check_splat_transform.sh [CLI] [SHARED_DATA_DIR] [SCRATCH_DIR]
@@ -61,6 +61,13 @@ complaints="$(grep -v '^▸ \[' "$tmp/ours.spz.log" | grep -iwE 'warn(ing)?|erro
 cmp -s <(gzip -dc "$tmp/ours.spz") <(gzip -dc "$tmp/theirs.spz") ||
   die "our .spz and splat-transform's .spz of the same PLY differ once inflated (same layout and quantisation expected)"
 echo "ok: splat-transform wrote theirs.spz ($(stat -c %s "$tmp/theirs.spz") bytes) and read ours.spz ($(stat -c %s "$tmp/ours.spz") bytes); inflated, the two are byte-identical"
+# Their default .spz is version 4 (zstd streams): we decode it to the very scene of their version 3.
+timeout 120 "$tool" --no-tty -w "$tmp/ours.ply" "$tmp/theirs-v4.spz" >"$tmp/theirs-v4.spz.log" 2>&1 ||
+  die "splat-transform could not write a version 4 .spz: $(tail -5 "$tmp/theirs-v4.spz.log")"
+"$cli" -q convert "$tmp/theirs-v4.spz" "$tmp/theirs-v4.ply" && "$cli" -q convert "$tmp/theirs.spz" "$tmp/theirs-v3.ply" ||
+  die "cinesplat-cli cannot read splat-transform's version 4 .spz"
+cmp -s "$tmp/theirs-v4.ply" "$tmp/theirs-v3.ply" || die "splat-transform's version 4 and version 3 .spz decode to different scenes"
+echo "ok: splat-transform's version 4 .spz ($(stat -c %s "$tmp/theirs-v4.spz") bytes) decodes to the same PLY bytes as its version 3"
 # Their quantised files, decoded by our reader, and ours decoded by theirs must describe the same
 # scene as the PLY: bounds and mean activated attributes agree to within the formats' quantisation.
 "$cli" -q info --json "$tmp/ours.ply" >"$tmp/ours.json" && "$cli" -q info --json "$tmp/theirs.compressed.ply" >"$tmp/theirs.json" &&

@@ -28,7 +28,7 @@ endfunction()
 cine_test_suite(cine_core_tests core core cine_core)
 # The fuzzers' reader calls, so tests/core/io/fuzz_regression_test.cpp replays seeds and old crashes.
 target_sources(cine_core_tests PRIVATE fuzz/fuzz_targets.cpp fuzz/fuzz_input.cpp)
-target_link_libraries(cine_core_tests PRIVATE ZLIB::ZLIB)  # spz_test.cpp gzips hand-made .spz files
+target_link_libraries(cine_core_tests PRIVATE ZLIB::ZLIB zstd::libzstd_shared)  # spz_test.cpp gzips / zstds hand-made .spz files
 cine_test_suite(cine_gpu_tests gl gpu cine_gpu)
 cine_test_suite(cine_ui_tests ui ui cine_ui)
 # The editor end-to-end test runs the built editor under Xvfb (skips without xvfb-run).

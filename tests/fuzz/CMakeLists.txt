@@ -14,7 +14,8 @@ list(APPEND CINE_FUZZ_CORE_SOURCES ${core}/project/project.cpp ${core}/project/p
 add_library(cine_fuzz_core STATIC ${CINE_FUZZ_CORE_SOURCES})
 target_include_directories(cine_fuzz_core PUBLIC ${CMAKE_SOURCE_DIR}/core/include PRIVATE ${core})
 target_include_directories(cine_fuzz_core SYSTEM PUBLIC ${NANOFLANN_INCLUDE_DIR} ${STB_INCLUDE_DIR})
-target_link_libraries(cine_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads ${STB_LIBRARY} ZLIB::ZLIB)
+target_link_libraries(cine_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads ${STB_LIBRARY} ZLIB::ZLIB
+                      zstd::libzstd_shared)
 target_compile_options(cine_fuzz_core PUBLIC -ffp-contract=off)
 cine_warnings(cine_fuzz_core)
 add_library(cine_fuzz_targets STATIC fuzz_targets.cpp fuzz_input.cpp)

@@ -1,5 +1,6 @@
 #include "fuzz_targets.h"
 
+#include <cstring>
 #include <string_view>
 
 #include <zlib.h>
@@ -62,10 +63,12 @@ int splat(const uint8_t* data, size_t size) {
 }
 
 int spz(const uint8_t* data, size_t size) {
-  // A gzip file goes in as it is; anything else is the inflated stream, gzipped here, so mutations
-  // reach the .spz decoder itself and not only zlib's checks of the compressed bytes.
+  // A gzip file or a version 4 file ("NGSP", version 4: zstd streams behind a plain header) goes in
+  // as it is; anything else is the inflated stream, gzipped here, so mutations reach the .spz
+  // decoder itself and not only zlib's checks of the compressed bytes.
   const bool gzipped = size >= 2 && data[0] == 0x1f && data[1] == 0x8b;
-  auto scene = read_spz(write_file("in.spz", gzipped ? std::string(bytes(data, size)) : gzip(bytes(data, size))));
+  const bool v4 = size >= 8 && std::memcmp(data, "NGSP\x04\0\0\0", 8) == 0;
+  auto scene = read_spz(write_file("in.spz", gzipped || v4 ? std::string(bytes(data, size)) : gzip(bytes(data, size))));
   if (scene && !scene->consistent()) __builtin_trap();
   return 0;
 }

@@ -7,6 +7,7 @@ import json
 import os
 import shutil
 import struct
+import subprocess
 import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -137,6 +138,29 @@ def spz_seeds():
             at += n * size
         cut = struct.pack("<IIIBBBB", 0x5053474E, version, k, degree, bits, flags, 0) + b"".join(parts)
         write("spz", "train_head.spz", gz(cut))
+    # Version 4: the same sections as zstd streams behind the plain 32-byte header and its table
+    # (the `zstd` program compresses; without it these seeds are left as they are).
+    if shutil.which("zstd"):
+        def zst(raw):
+            return subprocess.run(["zstd", "-q", "-c", "-3"], input=raw, stdout=subprocess.PIPE, check=True).stdout
+
+        def v4(n, degree, flags=0, zone=b""):
+            dim = {0: 0, 1: 3, 2: 8, 3: 15, 4: 24}[degree]
+            raw = body(n, 3, degree)
+            sections, at = [], 0
+            for size in [9, 1, 3, 3, 4, 3 * dim]:
+                if size:
+                    sections.append(raw[at:at + n * size])
+                at += n * size
+            streams = [zst(x) for x in sections]
+            header = struct.pack("<IIIBBBBI", 0x5053474E, 4, n, degree, 12, flags, len(streams), 32 + len(zone)) + bytes(12)
+            table = b"".join(struct.pack("<QQ", len(z), len(x)) for z, x in zip(streams, sections))
+            return header + zone + table + b"".join(streams)
+
+        write("spz", "v4_sh0.spz", v4(3, 0))
+        write("spz", "v4_sh1.spz", v4(2, 1))
+        write("spz", "v4_sh3.spz", v4(1, 3))
+        write("spz", "v4_extensions.spz", v4(1, 0, flags=2, zone=struct.pack("<II", 0xADBE0003, 4) + struct.pack("<I", 4)))
 
 
 def colmap_bin_seeds():

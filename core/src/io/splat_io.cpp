@@ -44,7 +44,7 @@ Result<SplatScene> read_splat_file(const std::filesystem::path& path, SplatFileI
   if (looks_spz || ends_with(name, ".spz")) {
     SpzReadInfo spz;
     auto scene = read_spz(path, &spz);
-    if (scene && info) *info = SplatFileInfo{"spz", "gzip, version " + std::to_string(spz.version), false, {}, {}};
+    if (scene && info) *info = SplatFileInfo{"spz", std::string(spz.version >= 4 ? "zstd" : "gzip") + ", version " + std::to_string(spz.version), false, {}, {}};
     return scene;
   }
   if (ends_with(name, ".splat")) {

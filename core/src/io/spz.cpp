@@ -1,12 +1,15 @@
 #include "cine/io/spz.h"
 
 #include <zlib.h>
+#include <zstd.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,10 @@ namespace {
 
 constexpr uint32_t kMagic = 0x5053474e;  // "NGSP" in file order
 constexpr size_t kHeaderBytes = 16;
+constexpr size_t kV4HeaderBytes = 32, kTocEntryBytes = 16;
+// No zstd data inflates to more than this per byte: every block has a 3-byte header and holds at
+// most 128 KiB (ZSTD_BLOCKSIZE_MAX); skippable frames and frame headers inflate to nothing.
+constexpr uint64_t kMaxZstdRatio = (128 * 1024) / 3 + 1;
 constexpr uint64_t kMaxDeflateRatio = 1032;  // no deflate stream inflates to more than ~1032x its size
 constexpr uint8_t kFlagAntialiased = 1, kFlagExtensions = 2;
 constexpr double kColorScale = 0.15;  // Niantic's DC scale: room for colours a little outside [0, 1]
@@ -193,123 +200,281 @@ void unpack_first_three(const uint8_t* b, float* q) {
 
 }  // namespace
 
+namespace {
+
+// The header fields both containers share.
+struct SpzHeader {
+  uint32_t version = 0, count = 0;
+  int degree = 0, fractional_bits = 0;
+  uint8_t flags = 0;
+};
+
+// Bytes per Gaussian of each attribute, in file order: positions, alphas, colours, scales,
+// rotations, SH bands 1.. (the sections of v2/v3's one stream, the streams of v4).
+constexpr int kAttributes = 6;
+const char* const kAttributeNames[kAttributes] = {"position", "alpha", "colour", "scale", "rotation", "SH coefficients"};
+std::array<uint64_t, kAttributes> attribute_bytes(const SpzHeader& h) {
+  return {9, 1, 3, 3, h.version >= 3 ? 4u : 3u, 3 * uint64_t(spz_sh_dim(h.degree))};
+}
+
+Status check_header(const std::string& file, const SpzHeader& h) {
+  if (h.degree > 4) return fail(file, ": header byte 12: SH degree ", h.degree, ", expected 0..4");
+  if (h.fractional_bits > 24) return fail(file, ": header byte 13: ", h.fractional_bits, " fractional bits, expected 0..24");
+  if (h.count == 0) return fail(file, ": the .spz header says it holds no Gaussians");
+  return ok_status();
+}
+
+// Fills `n` bytes of attribute `a` (its next bytes: each attribute is read in order, start to
+// end); returns "" or why it could not, naming the byte offsets.
+using ReadAttribute = std::function<std::string(int a, uint8_t* dst, size_t n)>;
+
+// Decodes every attribute of a checked header, kChunk Gaussians at a time, from `read`.
+Result<SplatScene> decode_attributes(const std::string& file, const SpzHeader& h, const ReadAttribute& read) {
+  const size_t count = h.count;
+  const int kept_degree = std::min(h.degree, 3);
+  if (h.degree > 3)
+    log::warning(file + ": SH degree 4 is read as degree 3 (band 4 dropped; scenes here go up to degree 3)");
+  SplatScene scene;
+  scene.resize(count, kept_degree);
+  const size_t K = size_t(scene.sh_per_channel());
+  const auto sizes = attribute_bytes(h);
+  std::vector<uint8_t> buf(kChunk * std::max<size_t>(9, size_t(sizes[5])));
+  // Reads attribute a for all Gaussians, handing each Gaussian's bytes to decode.
+  auto each = [&](int a, auto&& decode) -> Status {
+    const size_t bytes = size_t(sizes[size_t(a)]);
+    if (bytes == 0) return ok_status();
+    for (size_t first = 0; first < count; first += kChunk) {
+      const size_t n = std::min<size_t>(kChunk, count - first);
+      if (std::string why = read(a, buf.data(), n * bytes); !why.empty())
+        return fail(file, ": ", kAttributeNames[a], " of Gaussian ", first, "..", first + n - 1, ": ", why);
+      for (size_t j = 0; j < n; ++j) decode(first + j, buf.data() + j * bytes);
+    }
+    return ok_status();
+  };
+  Status st = each(0, [&](size_t i, const uint8_t* b) {
+    for (int a = 0; a < 3; ++a) {
+      int32_t v = int32_t(uint32_t(b[3 * a]) | uint32_t(b[3 * a + 1]) << 8 | uint32_t(b[3 * a + 2]) << 16);
+      if (v & 0x800000) v -= 0x1000000;  // 24-bit two's complement
+      const float p = float(std::ldexp(double(v), -h.fractional_bits));
+      scene.positions[3 * i + a] = a == 0 ? p : -p;  // RUB -> RDF
+    }
+  });
+  if (!st) return st.error();
+  st = each(1, [&](size_t i, const uint8_t* b) {
+    const double alpha = std::clamp(b[0] / 255.0, kOpacityEps, 1.0 - kOpacityEps);
+    scene.opacity_logits[i] = float(std::log(alpha / (1.0 - alpha)));
+  });
+  if (!st) return st.error();
+  st = each(2, [&](size_t i, const uint8_t* b) {
+    for (int c = 0; c < 3; ++c) scene.sh[(3 * i + c) * K] = float((b[c] / 255.0 - 0.5) / kColorScale);
+  });
+  if (!st) return st.error();
+  st = each(3, [&](size_t i, const uint8_t* b) {
+    for (int a = 0; a < 3; ++a) scene.log_scales[3 * i + a] = float(b[a] / 16.0 - 10.0);
+  });
+  if (!st) return st.error();
+  st = each(4, [&](size_t i, const uint8_t* b) {
+    if (h.version >= 3) unpack_smallest_three(b, &scene.rotations[4 * i]);
+    else unpack_first_three(b, &scene.rotations[4 * i]);
+  });
+  if (!st) return st.error();
+  st = each(5, [&](size_t i, const uint8_t* b) {
+    for (size_t k = 1; k < K; ++k)
+      for (int c = 0; c < 3; ++c)
+        scene.sh[(3 * i + c) * K + k] = float((b[3 * (k - 1) + c] - 128.0) / 128.0 * kShFlip[k - 1]);
+  });
+  if (!st) return st.error();
+  return scene;
+}
+
+// Version 2 and 3: one gzip stream, the 16-byte header and then the attributes.
+Result<SplatScene> read_gzip_spz(const std::string& file, const std::filesystem::path& path, uint64_t file_size,
+                                 uint32_t trailer_size, SpzReadInfo* info) {
+  GzipIn gz(path);
+  if (!gz.opened()) return fail(file, ": cannot open file");
+  uint8_t b[kHeaderBytes];
+  if (gz.read(b, kHeaderBytes) != kHeaderBytes)
+    return fail(file, ": cannot read the 16-byte .spz header: ", gz.error().empty() ? "the stream ends" : gz.error());
+  if (le32(b) != kMagic) return fail(file, ": inflated data does not start with the .spz magic \"NGSP\"");
+  const SpzHeader h{le32(b + 4), le32(b + 8), b[12], b[13], b[14]};
+  if (h.version == 1) return fail(file, ": .spz version 1 (float16 positions, never released) is not supported");
+  if (h.version != 2 && h.version != 3)
+    return fail(file, ": .spz version ", h.version, " is not supported (expected 2 or 3 in a gzip stream)");
+  if (auto st = check_header(file, h); !st) return st.error();
+  uint64_t per_gaussian = 0;
+  for (uint64_t bytes : attribute_bytes(h)) per_gaussian += bytes;
+  const uint64_t needed = kHeaderBytes + uint64_t(h.count) * per_gaussian;
+  if (needed > file_size * kMaxDeflateRatio)
+    return fail(file, ": header claims ", h.count, " Gaussians (", needed, " bytes inflated), more than a ", file_size,
+                "-byte gzip file can hold (at most ", kMaxDeflateRatio, "x)");
+  // The trailer states the inflated size; where it cannot have wrapped past 2^32 it bounds the
+  // count too (a wrong one is caught by the CRC at the stream's end anyway).
+  if (file_size * kMaxDeflateRatio < (uint64_t(1) << 32) && trailer_size < needed)
+    return fail(file, ": header claims ", h.count, " Gaussians (", needed, " bytes inflated), but the gzip trailer says the ",
+                "stream inflates to ", trailer_size, " bytes");
+  auto scene = decode_attributes(file, h, [&](int, uint8_t* dst, size_t n) -> std::string {
+    const uint64_t at = gz.inflated();
+    if (gz.read(dst, n) == n) return "";
+    return "inflated byte " + std::to_string(gz.inflated()) + " of " + std::to_string(needed) + " (from " +
+           std::to_string(at) + "): " + (gz.error().empty() ? "the gzip stream ends early" : gz.error());
+  });
+  if (!scene) return scene;
+  if (!(h.flags & kFlagExtensions)) {
+    // The stream must end here; reading its end checks gzip's CRC. Extensions (flag 2) would follow
+    // and are not read.
+    uint8_t extra = 0;
+    if (gz.read(&extra, 1) != 0)
+      return fail(file, ": the gzip stream holds more data than the header's ", h.count, " Gaussians need (", needed,
+                  " bytes)");
+    if (!gz.error().empty()) return fail(file, ": ", gz.error());
+  }
+  if (info) *info = SpzReadInfo{h.version, h.fractional_bits, (h.flags & kFlagAntialiased) != 0, h.degree};
+  return scene;
+}
+
+uint64_t le64(const uint8_t* b) { return uint64_t(le32(b)) | uint64_t(le32(b + 4)) << 32; }
+
+// One zstd stream of a v4 file, inflated piece by piece from its byte range; never more than asked.
+class ZstdIn {
+ public:
+  ZstdIn(const std::filesystem::path& path, uint64_t offset, uint64_t size)
+      : in_(path, std::ios::binary), left_(size), offset_(offset), size_(size), buf_(ZSTD_DStreamInSize()), zs_(ZSTD_createDStream()) {
+    in_.seekg(std::streamoff(offset));
+  }
+  ~ZstdIn() { ZSTD_freeDStream(zs_); }
+  ZstdIn(const ZstdIn&) = delete;
+  ZstdIn& operator=(const ZstdIn&) = delete;
+  uint64_t inflated() const { return out_total_; }
+  // Fills n bytes; "" or why not.
+  std::string read(uint8_t* dst, size_t n) {
+    if (!zs_ || !in_) return "cannot read the stream at file byte " + std::to_string(offset_);
+    ZSTD_outBuffer out{dst, n, 0};
+    while (out.pos < out.size) {
+      if (!refill()) return "the file ends inside the zstd stream (truncated file)";
+      const size_t before = out.pos;
+      const size_t rc = ZSTD_decompressStream(zs_, &out, &in_buf_);
+      if (ZSTD_isError(rc)) return "zstd data is corrupt near file byte " + std::to_string(file_byte()) + ": " + ZSTD_getErrorName(rc);
+      if (out.pos == before && in_buf_.pos == in_buf_.size && left_ == 0)
+        return "the zstd stream ends at inflated byte " + std::to_string(out_total_ + out.pos);
+    }
+    out_total_ += n;
+    return "";
+  }
+  // After the last read: true when the stream's bytes hold nothing more (skippable frames aside).
+  bool at_end() {
+    uint8_t extra = 0;
+    ZSTD_outBuffer out{&extra, 1, 0};
+    for (;;) {
+      if (!refill()) return false;
+      const size_t rc = ZSTD_decompressStream(zs_, &out, &in_buf_);
+      if (ZSTD_isError(rc) || out.pos > 0) return false;
+      if (in_buf_.pos == in_buf_.size && left_ == 0) return true;
+    }
+  }
+
+ private:
+  std::ifstream in_;
+  uint64_t left_, offset_, size_, out_total_ = 0;
+  std::vector<uint8_t> buf_;
+  ZSTD_DStream* zs_;
+  ZSTD_inBuffer in_buf_{nullptr, 0, 0};
+
+  // The next piece of the stream's bytes once the last is used up; false if the file ends early.
+  bool refill() {
+    if (in_buf_.pos < in_buf_.size || left_ == 0) return true;
+    const size_t want = size_t(std::min<uint64_t>(left_, buf_.size()));
+    in_.read(reinterpret_cast<char*>(buf_.data()), std::streamsize(want));
+    if (size_t(in_.gcount()) != want) return false;
+    left_ -= want;
+    in_buf_ = ZSTD_inBuffer{buf_.data(), want, 0};
+    return true;
+  }
+  uint64_t file_byte() const { return offset_ + size_ - left_ - (in_buf_.size - in_buf_.pos); }
+};
+
+// Version 4: a plain 32-byte header (the 16 of v3, a stream count and the table's offset), a table
+// of (compressed, inflated) sizes, then one zstd stream per attribute.
+Result<SplatScene> read_zstd_spz(const std::string& file, const std::filesystem::path& path, uint64_t file_size,
+                                 SpzReadInfo* info) {
+  std::ifstream in(path, std::ios::binary);
+  uint8_t b[kV4HeaderBytes];
+  in.read(reinterpret_cast<char*>(b), kV4HeaderBytes);
+  if (!in) return fail(file, ": .spz version 4 file is too short (", file_size, " bytes) to hold its 32-byte header");
+  const SpzHeader h{le32(b + 4), le32(b + 8), b[12], b[13], b[14]};
+  if (h.version != 4)
+    return fail(file, ": .spz version ", h.version, " in a plain \"NGSP\" header is not supported (expected 4; 2 and 3 "
+                "are gzip streams)");
+  if (auto st = check_header(file, h); !st) return st.error();
+  const int streams = b[15];
+  const uint64_t toc = le32(b + 16);
+  const int expected = h.degree > 0 ? kAttributes : kAttributes - 1;  // no SH stream at degree 0 (or an empty one)
+  if (streams != expected && !(h.degree == 0 && streams == kAttributes))
+    return fail(file, ": header byte 15: ", streams, " zstd streams, expected ", expected, " for SH degree ", h.degree);
+  const uint64_t data_start = toc + uint64_t(streams) * kTocEntryBytes;
+  if (toc < kV4HeaderBytes || data_start > file_size)
+    return fail(file, ": header bytes 16-19: the stream table at byte ", toc, " (", streams, " entries) lies outside the ",
+                file_size, "-byte file");
+  in.seekg(std::streamoff(toc));
+  std::vector<uint8_t> table(size_t(streams) * kTocEntryBytes);
+  in.read(reinterpret_cast<char*>(table.data()), std::streamsize(table.size()));
+  if (!in) return fail(file, ": cannot read the stream table at byte ", toc);
+  const auto sizes = attribute_bytes(h);
+  std::array<uint64_t, kAttributes> offset{}, compressed{};
+  uint64_t at = data_start;
+  for (int a = 0; a < streams; ++a) {
+    compressed[size_t(a)] = le64(&table[size_t(a) * kTocEntryBytes]);
+    const uint64_t inflated = le64(&table[size_t(a) * kTocEntryBytes + 8]);
+    const uint64_t want = uint64_t(h.count) * sizes[size_t(a)];
+    if (inflated != want)
+      return fail(file, ": stream table entry ", a, " (", kAttributeNames[a], "): ", inflated, " bytes inflated, but ",
+                  h.count, " Gaussians need ", want);
+    if (compressed[size_t(a)] > file_size - at)
+      return fail(file, ": stream table entry ", a, " (", kAttributeNames[a], "): ", compressed[size_t(a)],
+                  " compressed bytes from byte ", at, " run past the ", file_size, "-byte file");
+    // Checked before anything is allocated: a count the stream's bytes cannot hold is refused here.
+    if (want > compressed[size_t(a)] * kMaxZstdRatio)
+      return fail(file, ": header claims ", h.count, " Gaussians (", want, " bytes of ", kAttributeNames[a],
+                  "), more than ", compressed[size_t(a)], " bytes of zstd data can hold (at most ", kMaxZstdRatio, "x)");
+    offset[size_t(a)] = at;
+    at += compressed[size_t(a)];
+  }
+  std::vector<std::unique_ptr<ZstdIn>> zs;
+  for (int a = 0; a < streams; ++a) zs.push_back(std::make_unique<ZstdIn>(path, offset[size_t(a)], compressed[size_t(a)]));
+  auto scene = decode_attributes(file, h, [&](int a, uint8_t* dst, size_t n) -> std::string {
+    return zs[size_t(a)]->read(dst, n);
+  });
+  if (!scene) return scene;
+  for (int a = 0; a < streams; ++a)
+    if (!zs[size_t(a)]->at_end())
+      return fail(file, ": the ", kAttributeNames[a], " stream holds more data than the header's ", h.count,
+                  " Gaussians need, or is corrupt after them");
+  if (info) *info = SpzReadInfo{h.version, h.fractional_bits, (h.flags & kFlagAntialiased) != 0, h.degree};
+  return scene;
+}
+
+}  // namespace
+
 Result<SplatScene> read_spz(const std::filesystem::path& path, SpzReadInfo* info) {
   const std::string file = path.string();
   std::error_code ec;
   const uint64_t file_size = std::filesystem::file_size(path, ec);
   if (ec) return fail(file, ": cannot open file: ", ec.message());
   uint32_t trailer_size = 0;  // gzip's ISIZE: the inflated size mod 2^32
-  {
-    std::ifstream probe(path, std::ios::binary);
-    unsigned char magic[4] = {0, 0, 0, 0};
-    probe.read(reinterpret_cast<char*>(magic), 4);
-    if (probe && file_size >= 18) {
-      unsigned char t[4];
-      probe.seekg(std::streamoff(file_size - 4));
-      probe.read(reinterpret_cast<char*>(t), 4);
-      trailer_size = le32(t);
-    }
-    if (!probe) return fail(file, ": .spz file is too short (", file_size, " bytes) to hold a header");
-    if (le32(magic) == kMagic)
-      return fail(file, ": .spz version 4 (zstd-compressed, \"NGSP\" header) is not supported; write version 3 "
-                  "(e.g. splat-transform --spz-version 3) or convert to .ply");
-    if (magic[0] != 0x1f || magic[1] != 0x8b)
-      return fail(file, ": not a .spz file (expected a gzip stream, bytes 1f 8b; found ", int(magic[0]), " ",
-                  int(magic[1]), ")");
+  std::ifstream probe(path, std::ios::binary);
+  unsigned char magic[4] = {0, 0, 0, 0};
+  probe.read(reinterpret_cast<char*>(magic), 4);
+  if (probe && file_size >= 18) {
+    unsigned char t[4];
+    probe.seekg(std::streamoff(file_size - 4));
+    probe.read(reinterpret_cast<char*>(t), 4);
+    trailer_size = le32(t);
   }
-  GzipIn gz(path);
-  if (!gz.opened()) return fail(file, ": cannot open file");
-  uint8_t h[kHeaderBytes];
-  if (gz.read(h, kHeaderBytes) != kHeaderBytes)
-    return fail(file, ": cannot read the 16-byte .spz header: ", gz.error().empty() ? "the stream ends" : gz.error());
-  if (le32(h) != kMagic) return fail(file, ": inflated data does not start with the .spz magic \"NGSP\"");
-  const uint32_t version = le32(h + 4), count = le32(h + 8);
-  const int degree = h[12], fractional_bits = h[13];
-  const uint8_t flags = h[14];
-  if (version == 1) return fail(file, ": .spz version 1 (float16 positions, never released) is not supported");
-  if (version != 2 && version != 3)
-    return fail(file, ": .spz version ", version, " is not supported (expected 2 or 3 in a gzip stream)");
-  if (degree > 4) return fail(file, ": header byte 12: SH degree ", degree, ", expected 0..4");
-  if (fractional_bits > 24) return fail(file, ": header byte 13: ", fractional_bits, " fractional bits, expected 0..24");
-  if (count == 0) return fail(file, ": the .spz header says it holds no Gaussians");
-  const size_t rotation_bytes = version >= 3 ? 4 : 3;
-  const size_t sh_dim = size_t(spz_sh_dim(degree));
-  const uint64_t per_gaussian = 9 + 1 + 3 + 3 + rotation_bytes + 3 * sh_dim;
-  const uint64_t needed = kHeaderBytes + uint64_t(count) * per_gaussian;
-  if (needed > file_size * kMaxDeflateRatio)
-    return fail(file, ": header claims ", count, " Gaussians (", needed, " bytes inflated), more than a ", file_size,
-                "-byte gzip file can hold (at most ", kMaxDeflateRatio, "x)");
-
-  // The trailer states the inflated size; where it cannot have wrapped past 2^32 it bounds the
-  // count too (a wrong one is caught by the CRC at the stream's end anyway).
-  if (file_size * kMaxDeflateRatio < (uint64_t(1) << 32) && trailer_size < needed)
-    return fail(file, ": header claims ", count, " Gaussians (", needed, " bytes inflated), but the gzip trailer says the ",
-                "stream inflates to ", trailer_size, " bytes");
-  const int kept_degree = std::min(degree, 3);
-  if (degree > 3)
-    log::warning(file + ": SH degree 4 is read as degree 3 (band 4 dropped; scenes here go up to degree 3)");
-  SplatScene scene;
-  scene.resize(count, kept_degree);
-  const size_t K = size_t(scene.sh_per_channel());
-  std::vector<uint8_t> buf(kChunk * std::max<size_t>(9, 3 * sh_dim));
-  // Reads one attribute for all Gaussians, kChunk at a time, handing each Gaussian's bytes to decode.
-  auto each = [&](const char* what, size_t bytes, auto&& decode) -> Status {
-    if (bytes == 0) return ok_status();
-    for (size_t first = 0; first < count; first += kChunk) {
-      const size_t n = std::min<size_t>(kChunk, count - first);
-      const size_t at = size_t(gz.inflated());
-      if (gz.read(buf.data(), n * bytes) != n * bytes)
-        return fail(file, ": ", what, " of Gaussian ", first + (size_t(gz.inflated()) - at) / bytes,
-                    " (inflated byte ", gz.inflated(), " of ", needed, "): ",
-                    gz.error().empty() ? "the gzip stream ends early" : gz.error());
-      for (size_t j = 0; j < n; ++j) decode(first + j, buf.data() + j * bytes);
-    }
-    return ok_status();
-  };
-  Status st = each("position", 9, [&](size_t i, const uint8_t* b) {
-    for (int a = 0; a < 3; ++a) {
-      int32_t v = int32_t(uint32_t(b[3 * a]) | uint32_t(b[3 * a + 1]) << 8 | uint32_t(b[3 * a + 2]) << 16);
-      if (v & 0x800000) v -= 0x1000000;  // 24-bit two's complement
-      const float p = float(std::ldexp(double(v), -fractional_bits));
-      scene.positions[3 * i + a] = a == 0 ? p : -p;  // RUB -> RDF
-    }
-  });
-  if (!st) return st.error();
-  st = each("alpha", 1, [&](size_t i, const uint8_t* b) {
-    const double alpha = std::clamp(b[0] / 255.0, kOpacityEps, 1.0 - kOpacityEps);
-    scene.opacity_logits[i] = float(std::log(alpha / (1.0 - alpha)));
-  });
-  if (!st) return st.error();
-  st = each("colour", 3, [&](size_t i, const uint8_t* b) {
-    for (int c = 0; c < 3; ++c) scene.sh[(3 * i + c) * K] = float((b[c] / 255.0 - 0.5) / kColorScale);
-  });
-  if (!st) return st.error();
-  st = each("scale", 3, [&](size_t i, const uint8_t* b) {
-    for (int a = 0; a < 3; ++a) scene.log_scales[3 * i + a] = float(b[a] / 16.0 - 10.0);
-  });
-  if (!st) return st.error();
-  st = each("rotation", rotation_bytes, [&](size_t i, const uint8_t* b) {
-    if (version >= 3) unpack_smallest_three(b, &scene.rotations[4 * i]);
-    else unpack_first_three(b, &scene.rotations[4 * i]);
-  });
-  if (!st) return st.error();
-  st = each("SH coefficients", 3 * sh_dim, [&](size_t i, const uint8_t* b) {
-    for (size_t k = 1; k < K; ++k)
-      for (int c = 0; c < 3; ++c)
-        scene.sh[(3 * i + c) * K + k] = float((b[3 * (k - 1) + c] - 128.0) / 128.0 * kShFlip[k - 1]);
-  });
-  if (!st) return st.error();
-  if (!(flags & kFlagExtensions)) {
-    // The stream must end here; reading its end checks gzip's CRC. Extensions (flag 2) would follow
-    // and are not read.
-    uint8_t extra = 0;
-    if (gz.read(&extra, 1) != 0)
-      return fail(file, ": the gzip stream holds more data than the header's ", count, " Gaussians need (", needed,
-                  " bytes)");
-    if (!gz.error().empty()) return fail(file, ": ", gz.error());
-  }
-  if (info) *info = SpzReadInfo{version, fractional_bits, (flags & kFlagAntialiased) != 0, degree};
-  return scene;
+  if (!probe) return fail(file, ": .spz file is too short (", file_size, " bytes) to hold a header");
+  if (le32(magic) == kMagic) return read_zstd_spz(file, path, file_size, info);
+  if (magic[0] != 0x1f || magic[1] != 0x8b)
+    return fail(file, ": not a .spz file (expected a gzip stream, bytes 1f 8b, or the plain \"NGSP\" header of version ",
+                "4; found ", int(magic[0]), " ", int(magic[1]), ")");
+  return read_gzip_spz(file, path, file_size, trailer_size, info);
 }
 
 Status write_spz(const std::filesystem::path& path, const SplatScene& scene) {

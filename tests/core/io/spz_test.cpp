@@ -1,7 +1,9 @@
 // .spz (cine/io/spz.h): our writer -> our reader within the format's quantisation, hand-made
-// version 2 and 3 files decoded value by value, a file written by splat-transform, and the bounds.
+// version 2 and 3 files decoded value by value, version 4 (zstd) files made here from the same
+// bytes, files written by splat-transform (v3 and v4), and the bounds.
 #include <gtest/gtest.h>
 #include <zlib.h>
+#include <zstd.h>
 
 #include <cmath>
 #include <cstring>
@@ -50,6 +52,26 @@ std::string gunzip(const std::string& gz) {
   return out;
 }
 
+// Inflates a whole gzip file (a .spz of any size).
+std::string gunzip_all(const std::string& gz) {
+  z_stream zs{};
+  EXPECT_EQ(inflateInit2(&zs, 16 + MAX_WBITS), Z_OK);
+  std::string out;
+  char buf[1 << 16];
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(gz.data()));
+  zs.avail_in = uInt(gz.size());
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    zs.next_out = reinterpret_cast<Bytef*>(buf);
+    zs.avail_out = sizeof buf;
+    rc = inflate(&zs, Z_NO_FLUSH);
+    out.append(buf, sizeof buf - zs.avail_out);
+  }
+  EXPECT_EQ(rc, Z_STREAM_END);
+  inflateEnd(&zs);
+  return out;
+}
+
 std::string header(uint32_t version, uint32_t count, uint8_t degree, uint8_t bits, uint8_t flags = 0) {
   std::string h(16, '\0');
   const uint32_t v[3] = {0x5053474e, version, count};
@@ -58,6 +80,46 @@ std::string header(uint32_t version, uint32_t count, uint8_t degree, uint8_t bit
   h[13] = char(bits);
   h[14] = char(flags);
   return h;
+}
+
+std::string zstd(const std::string& raw) {
+  std::string out(ZSTD_compressBound(raw.size()), '\0');
+  const size_t n = ZSTD_compress(out.data(), out.size(), raw.data(), raw.size(), 3);
+  EXPECT_FALSE(ZSTD_isError(n));
+  out.resize(n);
+  return out;
+}
+
+// A version 4 file from the sections of a v2/v3 body (positions, alphas, colours, scales,
+// rotations, SH: `sections` cut in that order), each its own zstd stream; `zone` goes between the
+// header and the table (extension records, with flag 2).
+std::string v4_file(uint32_t count, uint8_t degree, const std::vector<std::string>& sections, uint8_t flags = 0,
+                    const std::string& zone = "") {
+  std::string h = header(4, count, degree, 12, flags) + std::string(16, '\0');
+  h[15] = char(sections.size());
+  const uint32_t toc = uint32_t(32 + zone.size());
+  std::memcpy(h.data() + 16, &toc, 4);
+  std::string table, streams;
+  for (const std::string& raw : sections) {
+    const std::string z = zstd(raw);
+    const uint64_t sizes[2] = {z.size(), raw.size()};
+    table.append(reinterpret_cast<const char*>(sizes), 16);
+    streams += z;
+  }
+  return h + zone + table + streams;
+}
+
+// Cuts a v2/v3 body (after the 16-byte header) into its sections for `count` Gaussians.
+std::vector<std::string> sections_of(const std::string& body, size_t count, int degree, size_t rotation_bytes = 4) {
+  const size_t sh = 3 * size_t((degree + 1) * (degree + 1) - 1);
+  std::vector<std::string> out;
+  size_t at = 0;
+  for (size_t bytes : {size_t(9), size_t(1), size_t(3), size_t(3), rotation_bytes, sh}) {
+    if (bytes == 0) continue;
+    out.push_back(body.substr(at, bytes * count));
+    at += bytes * count;
+  }
+  return out;
 }
 
 void expect_within_quantisation(const SplatScene& s, const SplatScene& r) {
@@ -182,7 +244,6 @@ TEST(Spz, BoundsAndBadFilesGiveClearErrors) {
   };
   // 2^32 - 1 Gaussians claimed by a file of a few dozen bytes: refused before any allocation.
   expect_error("huge_count.spz", gzip(header(3, 0xffffffffu, 3, 12)), "more than a");
-  expect_error("v4.spz", header(4, 1, 0, 12) + std::string(16, '\0'), "version 4 (zstd");
   expect_error("v1.spz", gzip(header(1, 1, 0, 12) + std::string(64, '\0')), "version 1");
   expect_error("degree5.spz", gzip(header(3, 1, 5, 12) + std::string(64, '\0')), "SH degree 5, expected 0..4");
   expect_error("nomagic.spz", gzip(std::string(32, 'x')), "magic");
@@ -210,6 +271,86 @@ TEST(Spz, BoundsAndBadFilesGiveClearErrors) {
   expect_error("bad_crc.spz", bytes, "corrupt");
 }
 
+// Version 4 made here: our own v3 file's inflated bytes re-packed as zstd streams decode to the same
+// scene (at degree 0 and 3, so with and without the SH stream), extension records between the
+// header and the table are skipped, and every bound is checked before allocating.
+TEST(Spz, Version4FilesDecodeAsTheirVersion3Bytes) {
+  const auto dir = test::scratch_dir("spz_v4");
+  for (int degree : {0, 3}) {
+    SCOPED_TRACE(degree);
+    const SplatScene s = test::random_scene(70000, degree, 5);  // more than one 65536-Gaussian chunk
+    const std::string tag = std::to_string(degree);
+    ASSERT_TRUE(write_spz(dir / ("v3_" + tag + ".spz"), s).ok());
+    auto v3 = read_spz(dir / ("v3_" + tag + ".spz"));
+    ASSERT_TRUE(v3.ok()) << v3.message();
+    const std::string raw = gunzip_all(test::read_bytes(dir / ("v3_" + tag + ".spz")));
+    const auto sections = sections_of(raw.substr(16), s.size(), degree);
+    for (bool with_zone : {false, true}) {
+      // An extension record of an unknown type (flag 2): 8 bytes of type and length, 4 of payload.
+      const std::string zone = with_zone ? std::string("\x01\x00\xbe\xad\x04\x00\x00\x00" "abcd", 12) : "";
+      const auto path = dir / ("v4_" + tag + (with_zone ? "z" : "") + ".spz");
+      test::write_bytes(path, v4_file(uint32_t(s.size()), uint8_t(degree), sections, with_zone ? 2 : 0, zone));
+      SpzReadInfo info;
+      auto v4 = read_spz(path, &info);
+      ASSERT_TRUE(v4.ok()) << v4.message();
+      EXPECT_EQ(info.version, 4u);
+      EXPECT_EQ(info.fractional_bits, 12);
+      EXPECT_TRUE(test::bitwise_equal(v4->positions, v3->positions));
+      EXPECT_TRUE(test::bitwise_equal(v4->rotations, v3->rotations));
+      EXPECT_TRUE(test::bitwise_equal(v4->log_scales, v3->log_scales));
+      EXPECT_TRUE(test::bitwise_equal(v4->opacity_logits, v3->opacity_logits));
+      EXPECT_TRUE(test::bitwise_equal(v4->sh, v3->sh));
+    }
+  }
+}
+
+TEST(Spz, Version4BoundsAndBadFilesGiveClearErrors) {
+  const auto dir = test::scratch_dir("spz_v4_bad");
+  auto expect_error = [&](const std::string& name, const std::string& bytes, const std::string& part) {
+    test::write_bytes(dir / name, bytes);
+    auto r = read_splat_file(dir / name);
+    ASSERT_FALSE(r.ok()) << name;
+    EXPECT_NE(r.message().find(name), std::string::npos) << r.message();
+    EXPECT_NE(r.message().find(part), std::string::npos) << r.message();
+  };
+  const std::vector<std::string> one = {std::string(9, '\1'), "\x80", "\x80\x80\x80", "\xa0\xa0\xa0", std::string(4, '\0')};
+  test::write_bytes(dir / "ok.spz", v4_file(1, 0, one));
+  ASSERT_TRUE(read_spz(dir / "ok.spz").ok());  // the files below break this one in one way each
+  // 2^32 - 1 Gaussians claimed, the table saying so, in a few hundred bytes: refused before allocating.
+  {
+    std::vector<std::string> huge = one;
+    std::string f = v4_file(0xffffffffu, 0, huge);
+    const uint64_t sizes[5] = {9ull * 0xffffffffu, 0xffffffffu, 3ull * 0xffffffffu, 3ull * 0xffffffffu, 4ull * 0xffffffffu};
+    for (int a = 0; a < 5; ++a) std::memcpy(f.data() + 32 + 16 * a + 8, &sizes[a], 8);
+    expect_error("huge_count.spz", f, "bytes of zstd data can hold");
+  }
+  // The table's inflated size is not what the count needs.
+  expect_error("table_mismatch.spz", v4_file(2, 0, one), "bytes inflated, but 2 Gaussians need");
+  // The stream count does not fit the SH degree; the table lies past the end; a stream runs past it.
+  expect_error("stream_count.spz", v4_file(1, 1, one), "5 zstd streams, expected 6 for SH degree 1");
+  std::string far = v4_file(1, 0, one);
+  const uint32_t past = 1u << 20;
+  std::memcpy(far.data() + 16, &past, 4);
+  expect_error("table_outside.spz", far, "lies outside the");
+  const std::string good = v4_file(1, 0, one);
+  expect_error("truncated.spz", good.substr(0, good.size() - 5), "run past the");
+  // A stream's bytes corrupted: zstd says so, naming the attribute.
+  std::string corrupt = good;
+  corrupt[32 + 5 * 16 + 4] ^= 0x7f;  // inside the positions stream's frame header
+  expect_error("corrupt.spz", corrupt, "position of Gaussian 0..0");
+  // More data in a stream than the count needs (the table claiming the right size): refused.
+  {
+    std::vector<std::string> more = one;
+    more[1] = std::string(1 << 16, '\x80');
+    std::string f = v4_file(1, 0, more);
+    const uint64_t claimed = 1;
+    std::memcpy(f.data() + 32 + 16 + 8, &claimed, 8);
+    expect_error("more_data.spz", f, "alpha stream holds more data");
+  }
+  expect_error("v5.spz", header(5, 1, 0, 12) + std::string(16, '\0'), "version 5 in a plain");
+  expect_error("short_v4.spz", header(4, 1, 0, 12), "32-byte header");
+}
+
 // A file written by another tool, committed (tests/data/spz/README.md says how it was made).
 TEST(Spz, ReadsSplatTransformsFileOfTheSharedScene) {
   const auto path = test::source_path("tests/data/spz/train-1000.splat-transform-v3.spz");
@@ -219,10 +360,18 @@ TEST(Spz, ReadsSplatTransformsFileOfTheSharedScene) {
   EXPECT_EQ(info.version, 3u);
   EXPECT_EQ(r->size(), 1000u);
   EXPECT_EQ(r->sh_degree, 3);
-  // Its version 4 twin is refused with a message saying what to do.
-  auto v4 = read_splat_file(test::source_path("tests/data/spz/train-1000.splat-transform-v4.spz"));
-  ASSERT_FALSE(v4.ok());
-  EXPECT_NE(v4.message().find("--spz-version 3"), std::string::npos) << v4.message();
+  // Its version 4 twin (zstd streams) decodes to the very same scene, bit for bit: the same
+  // quantised bytes in another container.
+  SplatFileInfo v4_info;
+  auto v4 = read_splat_file(test::source_path("tests/data/spz/train-1000.splat-transform-v4.spz"), &v4_info);
+  ASSERT_TRUE(v4.ok()) << v4.message();
+  EXPECT_EQ(v4_info.encoding, "zstd, version 4");
+  EXPECT_EQ(v4->sh_degree, 3);
+  EXPECT_TRUE(test::bitwise_equal(v4->positions, r->positions));
+  EXPECT_TRUE(test::bitwise_equal(v4->rotations, r->rotations));
+  EXPECT_TRUE(test::bitwise_equal(v4->log_scales, r->log_scales));
+  EXPECT_TRUE(test::bitwise_equal(v4->opacity_logits, r->opacity_logits));
+  EXPECT_TRUE(test::bitwise_equal(v4->sh, r->sh));
 
   CINE_REQUIRE_SHARED(src, "ply/train-1000.ply");
   auto ply = read_splat_file(src);
