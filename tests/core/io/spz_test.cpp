@@ -252,11 +252,12 @@ TEST(Spz, BoundsAndBadFilesGiveClearErrors) {
   // Fewer bytes than the count needs: gzip's trailer says so before anything is allocated ...
   const std::string short_gz = gzip(header(3, 100, 0, 12) + std::string(900 + 50, '\0'));
   expect_error("short.spz", short_gz, "the gzip trailer says the stream inflates to 966 bytes");
-  // ... and where the trailer lies, the stream's end names the attribute and the Gaussian.
+  // ... and where the trailer lies, the stream's end names the attribute and the Gaussians of the
+  // piece being inflated.
   std::string lying = short_gz;
   const uint32_t claimed = 16 + 100 * 20;
   std::memcpy(lying.data() + lying.size() - 4, &claimed, 4);
-  expect_error("lying_trailer.spz", lying, "alpha of Gaussian 50");
+  expect_error("lying_trailer.spz", lying, "alpha of Gaussian 0..99: inflated byte 966 of 2016");
   // A bomb: a header for one Gaussian and then 16 MiB of zeros (16 KiB compressed); reading stops
   // one byte after what the header needs.
   expect_error("bomb.spz", gzip(header(3, 1, 0, 12) + std::string(20, '\0') + std::string(16 << 20, '\0')),

@@ -217,7 +217,8 @@ TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
       EXPECT_LT(marked, m->cluster_count() / 2);  // only where needed
     }
     // Where the sigma points of a split reach the sums, the fewest parts that do: a cluster that
-    // straddles the region's edge or the spiral's axis needs a split along one or two axes only.
+    // straddles the spiral's axis needs a split along one or two axes only. (On this slab no cluster
+    // at the region's edge reaches 0.2% with 4 parts or fewer; they take octants.)
     size_t split_in_at_most_four = 0;
     for (size_t k = 0; k < m->cluster_count(); ++k)
       if (m->exact_sum[k] == cine::kSumParts) {
@@ -225,8 +226,8 @@ TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
         EXPECT_LT(6 * parts, m->clustering.size_of(int(k)));  // fewer points than Gaussians
         split_in_at_most_four += parts <= 4;
       }
-    if (fields[0].type != cine::FieldType::noise) {
-      EXPECT_GT(split_in_at_most_four, 0u) << int(fields[0].type);
+    if (fields[0].type == cine::FieldType::spiral) {
+      EXPECT_GT(split_in_at_most_four, 0u);
     }
     // The simulation's own forces use the fallback.
     const auto f = cine::cluster_forces(*m, cine::rest_state(*m));

@@ -88,7 +88,9 @@ Eigen::Vector3f arrow_end(const Project& p, const ArrowGrab& g);
 struct ArrowTool {
   bool stroke = false;
   float spacing = 40.f;     // window pixels between the arrows of a stroke
-  bool on_surface = true;   // a stroke's arrows follow the splat surface (stroke_arrow)
+  // A stroke's arrows follow the splat surface (stroke_arrow). Off by default: on the plant's leaves
+  // the surface heads of one straight stroke can turn across each other (ArrowStroke test).
+  bool on_surface = false;
 };
 constexpr float kArrowSpacingMin = 8.f, kArrowSpacingMax = 400.f;
 
