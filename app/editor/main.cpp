@@ -14,10 +14,31 @@
 
 #include "cine/gpu/gl_context.h"
 #include "editor_session.h"
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
 
 using namespace cine::editor;
 
 namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+// LeakSanitizer checks at exit, after GLFW has closed the GLX driver (Mesa's swrast_dri.so and
+// libGLX_mesa): their caches would show as leaks from an "<unknown module>" that lsan.supp cannot
+// name. dlopen with RTLD_NODELETE makes every library loaded by now stay loaded to the end, so
+// LSan sees their names, as under EGL. Names are gathered first: no dlopen inside dl_iterate_phdr.
+void keep_libraries_loaded() {
+  std::vector<std::string> names;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* out) {
+        if (info->dlpi_name && *info->dlpi_name) static_cast<std::vector<std::string>*>(out)->push_back(info->dlpi_name);
+        return 0;
+      },
+      &names);
+  for (const auto& name : names) dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+}
+#endif
 
 // One frame: input, panels, the actions they asked for, then what follows from the changes.
 std::optional<int> run_frame(EditorSession& s, cine::gpu::WindowGlContext& ctx) {
@@ -83,6 +104,9 @@ int main(int argc, char** argv) {
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini next to the user's files
   ImGui_ImplGlfw_InitForOpenGL(ctx.window(), true);
   ImGui_ImplOpenGL3_Init("#version 450");
+#if defined(__SANITIZE_ADDRESS__)
+  keep_libraries_loaded();
+#endif
   s.preview = std::make_unique<cine::ui::LoopPreview>();
   s.frame_view = std::make_unique<cine::ui::FrameView>();
 
