@@ -38,22 +38,8 @@ std::string gzip(const std::string& raw) {
   return out;
 }
 
-std::string gunzip(const std::string& gz) {
-  z_stream zs{};
-  EXPECT_EQ(inflateInit2(&zs, 16 + MAX_WBITS), Z_OK);
-  std::string out(1 << 20, '\0');
-  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(gz.data()));
-  zs.avail_in = uInt(gz.size());
-  zs.next_out = reinterpret_cast<Bytef*>(out.data());
-  zs.avail_out = uInt(out.size());
-  EXPECT_EQ(inflate(&zs, Z_FINISH), Z_STREAM_END);
-  out.resize(zs.total_out);
-  inflateEnd(&zs);
-  return out;
-}
-
 // Inflates a whole gzip file (a .spz of any size).
-std::string gunzip_all(const std::string& gz) {
+std::string gunzip(const std::string& gz) {
   z_stream zs{};
   EXPECT_EQ(inflateInit2(&zs, 16 + MAX_WBITS), Z_OK);
   std::string out;
@@ -289,7 +275,7 @@ TEST(Spz, Version4FilesDecodeAsTheirVersion3Bytes) {
     ASSERT_TRUE(write_spz(dir / ("v3_" + tag + ".spz"), s).ok());
     auto v3 = read_spz(dir / ("v3_" + tag + ".spz"));
     ASSERT_TRUE(v3.ok()) << v3.message();
-    const std::string raw = gunzip_all(test::read_bytes(dir / ("v3_" + tag + ".spz")));
+    const std::string raw = gunzip(test::read_bytes(dir / ("v3_" + tag + ".spz")));
     const auto sections = sections_of(raw.substr(16), s.size(), degree);
     for (bool with_zone : {false, true}) {
       // An extension record of an unknown type (flag 2): 8 bytes of type and length, 4 of payload.
