@@ -4,6 +4,7 @@
 #                                          # target for SECONDS (default 60), seeded from
 #                                          # tests/fuzz/corpus/<target>; a crash fails the run and
 #                                          # leaves its input in build-fuzz/artifacts/
+#   scripts/fuzz.sh --list                 # the targets' names, one line (.ci/run sizes its time by them)
 #   scripts/fuzz.sh --coverage             # line coverage of the readers by the seed corpora
 #                                          # (build-fuzzcov, llvm-cov; the table in docs/reliability.md)
 # New inputs found go to build-fuzz/corpus/<target> (kept between local runs), never into the repo.
@@ -12,6 +13,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 targets_all=(ply splat spz colmap_bin colmap_txt transforms project trajectory image)
+[[ "${1:-}" == "--list" ]] && { echo "${targets_all[@]}"; exit 0; }
 clang_args="-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCINE_BUILD_BENCH=OFF"
 
 if [[ "${1:-}" == "--coverage" ]]; then
