@@ -62,15 +62,23 @@ TEST(ReconTrainingJob, RunsToTheEndPublishingScenesAndSaves) {
 TEST(ReconTrainingJob, TimedRunReportsTheTimeLeftAndEndsOnTime) {
   CINE_REQUIRE_SHARED(lego, "nerf_synthetic/lego");
   const auto out = cine::test::scratch_dir("training_job_timed") / "timed.ply";
+  // The budget covers loading too, which an instrumented build or a loaded machine can spend it
+  // all on: so it is sized from a measured one-iteration run (loading, one step, saving) here and
+  // now, twice that plus one second of a Release build for training.
+  const auto start = std::chrono::steady_clock::now();
+  {
+    r::TrainingJob probe(lego_options(lego, 1), out, 40);
+    int ignored = 0;
+    ASSERT_EQ(wait(probe, ignored).stage, Stage::done);
+  }
+  const double probe_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double budget = 2 * probe_seconds + 1.0 * cine::test::build_slowdown();
   r::ReconstructOptions o = lego_options(lego, 0);
-  // One second of a Release build; the budget covers loading too, which an instrumented build
-  // spends it all on.
-  const double budget = 1.0 * cine::test::build_slowdown();
   o.config.time_budget_seconds = budget;
   r::TrainingJob job(o, out, 40);
   // While training, the time left falls from the budget towards 0 as the fraction rises.
   double first_left = -1, last_left = -1, last_fraction = 0;
-  for (auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  for (auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(2 * budget + 60);
        std::chrono::steady_clock::now() < deadline;) {
     const r::TrainingProgress p = job.progress();
     if (p.finished()) break;
