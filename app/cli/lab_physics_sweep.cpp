@@ -133,6 +133,10 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
   return points;
 }
 
+// The reading of eq. 24's k and zeta (docs/physics.md, Coefficient reading): under per_mass a field's
+// force per Gaussian moves light Gaussians further than heavy ones, which no rigid cluster follows.
+const char* coefficient_reading_name(CoefficientReading c) { return c == CoefficientReading::per_mass ? "per_mass" : "absolute"; }
+
 const char* sampling_name(ForceSampling s) { return s == ForceSampling::per_gaussian ? "per_gaussian" : "sigma_points"; }
 
 nlohmann::json null_if_not_finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
@@ -157,6 +161,7 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
   nlohmann::json out = {{"scene", scene.name}, {"project", scene.project_path.filename().string()},
                         {"field_setup", scene.field_setup}, {"gaussians_in_file", scene.full_count},
                         {"stride", scene.stride}, {"gaussians", sub.size()}, {"frames", forward.frames},
+                        {"coefficients", coefficient_reading_name(scene.project.model.physics.coefficients)},
                         {"repeats", repeats}, {"points", nlohmann::json::array()}};
   if (!ref_model) {
     out["error"] = ref_model.message();
