@@ -63,6 +63,9 @@ def physics_chart(lab, sweep, path):
     for ax, key, title in ((axes[0], "rms_error_pct", "RMS position error"),
                            (axes[1], "local_error_pct", "local (neighbour-pair) error")):
         seen = set()
+        # Only the Pareto points are named (the full run has ~90 points: every name would overlap);
+        # the table under the chart names every point.
+        named = {id(p) for p in pareto(points, key)}
         for p in points:
             if not (finite(p.get("cost_cpu_seconds")) and finite(p.get(key))):
                 continue
@@ -74,7 +77,8 @@ def physics_chart(lab, sweep, path):
                            label="project default")
             else:
                 ax.scatter(p["cost_cpu_seconds"], p[key], s=30, color=colour, label=label, zorder=3)
-            ax.annotate(p["label"], (p["cost_cpu_seconds"], p[key]), fontsize=6, xytext=(3, 3), textcoords="offset points")
+            if id(p) in named:
+                ax.annotate(p["label"], (p["cost_cpu_seconds"], p[key]), fontsize=6, xytext=(3, 3), textcoords="offset points")
         front = pareto(points, key)
         if front:
             xs = [p["cost_cpu_seconds"] for p in front]
@@ -92,7 +96,7 @@ def physics_chart(lab, sweep, path):
         ax.legend(fontsize=7, loc="best")
     diverged = [p["label"] for p in points if p.get("diverged")]
     extra = (f"{sweep['gaussians']} of {sweep['gaussians_in_file']} Gaussians (every {sweep['stride']}th); "
-             f"field: {sweep['field_setup']}")
+             f"field: {sweep['field_setup']}; named: the Pareto points (every point: docs/lab.md's table)")
     if diverged:
         extra += "\ndiverged (not drawn): " + "; ".join(diverged)
     footer(fig, lab, extra)
