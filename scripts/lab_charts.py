@@ -350,6 +350,38 @@ def adaptive_table(lab):
     return "\n".join(lines)
 
 
+def adaptive_summary_table(lab):
+    """Adaptive against uniform at the same count, per scene: how often it is lower, the ratio range."""
+    lines = ["| scene | position: adaptive lower at | adaptive / uniform | local: adaptive lower at | adaptive / uniform |",
+             "| --- | --- | --- | --- | --- |"]
+    for sweep in lab["physics"]:
+        pairs = [(u, a) for u, a in adaptive_pairs(sweep)]
+        cells = []
+        for key in ("rms_error_pct", "local_error_pct"):
+            r = [a[key] / u[key] for u, a in pairs if finite(a.get(key)) and finite(u.get(key)) and u[key] > 0]
+            cells.append(f"{sum(x < 1 for x in r)} of {len(r)} counts | {min(r):.2f} to {max(r):.2f}" if r else "— | —")
+        lines.append(f"| {sweep['scene']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def posing_table(lab):
+    """Each posing's lowest local error at the project's clusters against the rigid default's."""
+    lines = ["| scene | rigid default: local % | skinned (best) | affine (best) | relaxed (best) | relaxed / rigid |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for sweep in lab["physics"]:
+        default = next(p for p in sweep["points"] if p["default"])
+        best = {}
+        for mode in ("skinned", "affine", "relaxed"):
+            pts = [p for p in sweep["points"] if p["group"] == "posing" and p["posing"] == mode and finite(p.get("local_error_pct"))]
+            best[mode] = min(pts, key=lambda p: p["local_error_pct"]) if pts else None
+        cell = lambda p: f"{p['local_error_pct']:.1f} ({p['label']})" if p else "—"
+        ratio = (fmt(best["relaxed"]["local_error_pct"] / default["local_error_pct"], ".2f")
+                 if best["relaxed"] and finite(default.get("local_error_pct")) else "—")
+        lines.append(f"| {sweep['scene']} | {fmt(default.get('local_error_pct'), '.1f')} | {cell(best['skinned'])} | "
+                     f"{cell(best['affine'])} | {cell(best['relaxed'])} | {ratio} |")
+    return "\n".join(lines)
+
+
 LOCAL_GOAL_PCT, PLAYBACK_GOAL_X = 20.0, 3.0  # issue 12: local error <= 20% at <= 3x the rigid playback cost
 
 
@@ -441,7 +473,8 @@ def main():
     if args.doc:
         tables = {"machine": machine_line(lab) + f"; lab wall time {lab['wall_seconds']:.0f} s",
                   "physics": "\n\n".join(physics_table(s) for s in lab["physics"]),
-                  "summary": summary_table(lab), "estimate": estimate_table(lab), "adaptive": adaptive_table(lab)}
+                  "summary": summary_table(lab), "estimate": estimate_table(lab), "adaptive": adaptive_table(lab),
+                  "adaptive_summary": adaptive_summary_table(lab), "posing": posing_table(lab)}
         if "playback" in lab:
             tables["local_goal"] = local_goal_table(lab)
         if "stability" in lab:
