@@ -166,9 +166,13 @@ wait 40"
 
 run "$timing
 quit!" | tee "$tmp/timing.log" | grep stats || true
-# The median over the five C_k changes (the first five updates; the rebuilds and arrows come after).
-awk '/-> first frame/ && /update/ {print $11}' "$tmp/timing.log" | head -5 | sort -n |
-  awk '{v[NR]=$1} END {if (NR) printf "editor_screenshots: C_k change -> first frame of the new loop, median of %d: %.3f s\n", NR, v[int((NR+1)/2)]}'
+# The medians over the five C_k changes (the first five updates; the rebuilds and arrows come
+# after): to the draft's first frame (the periodic loop's first look, ui/loop_preview.h), and to
+# the finished loop's, which replaces it at the same frame.
+for what in draft loop; do
+  awk -v w="$what" '$0 ~ ("-> first frame of its " w " ") && /update/ {print $11}' "$tmp/timing.log" | head -5 | sort -n |
+    awk -v w="$what" '{v[NR]=$1} END {if (NR) printf "editor_screenshots: C_k change -> first frame of %s, median of %d: %.3f s (%.3f-%.3f s)\n", (w=="draft"?"the new loop (its draft)":"the finished periodic loop"), NR, v[int((NR+1)/2)], v[1], v[NR]}'
+done
 grep -E "stats: (playback|while)" "$tmp/timing.log" | sed 's/^cinesplat: stats:/editor_screenshots:/'
 echo "editor_screenshots: load average $(cut -d' ' -f1-3 /proc/loadavg) (after the timing session)"
 if (( ! stats_only )); then echo "editor_screenshots: wrote $(ls "$out"/editor-*.png | wc -l) screenshots to $out"; fi

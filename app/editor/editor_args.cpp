@@ -30,6 +30,9 @@ std::optional<EditorArgs> parse_editor_args(int argc, char** argv, int& exit_cod
   app.add_option("--iterations", args.iterations, "--open-dataset training iterations (default 3000)")
       ->check(CLI::Range(1, 1000000));
   app.add_option("--time", time, "--open-dataset wall-clock budget (90s, 10m, 1.5h) instead of --iterations");
+  app.add_option("--background", args.background,
+                 "--open-dataset background: mean (the photos' mean colour) or r,g,b (default: the dataset's)");
+  app.add_flag("--random-background", args.random_background, "--open-dataset: a random background colour each step");
   app.add_option("--settings", args.settings,
                  "the editor settings file: brush radius, arrow spacing (default ~/.config/cinesplat/editor.json; "
                  "a --script session without it keeps the defaults and writes none)");
@@ -54,6 +57,13 @@ std::optional<EditorArgs> parse_editor_args(int argc, char** argv, int& exit_cod
       return std::nullopt;
     }
     args.time_s = *budget;
+  }
+  if (!args.background.empty() && args.background != "mean") {  // checked here, as the CLI does
+    Vec3f colour;
+    if (auto st = cine::args::override_colour("--background", args.background, colour); !st) {
+      exit_code = error_exit(st.message());
+      return std::nullopt;
+    }
   }
   return args;
 }

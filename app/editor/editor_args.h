@@ -7,6 +7,8 @@ namespace cine::editor {
 
 struct EditorArgs {
   std::string document, script, screenshot, up, dataset;
+  std::string background;          // --background: the --open-dataset training background (mean, r,g,b; empty: the dataset's)
+  bool random_background = false;  // --random-background
   std::string settings;            // --settings: the editor settings file (default the user's)
   double time_s = 0;               // --time: the --open-dataset budget (0: --iterations)
   int width = 1280, height = 800;  // --size WxH

@@ -33,7 +33,7 @@ using Actions = std::vector<ui::Action>;
 // Everything the viewport picture depends on, to skip renders of an unchanged frame.
 struct RenderKey {
   Camera camera;
-  uint64_t loop = 0;  // the playing loop's change id + 1 (0: no loop)
+  uint64_t loop = 0;  // the playing loop's loop_id (0: no loop)
   const void* scene = nullptr;
   int frame = -1;
   Eigen::Vector3f background = Eigen::Vector3f::Zero();
@@ -75,6 +75,9 @@ struct EditorSession {
   // The live preview and the loop the viewport plays.
   std::unique_ptr<ui::LoopPreview> preview;
   std::optional<ui::PreviewLoop> playing;
+  // The last finished (not draft) loop: what a draft falls back to when its run diverges.
+  std::optional<ui::PreviewLoop> settled;
+  uint64_t loop_id = 0;  // new for every loop taken (a draft and its finished loop share a change)
   uint64_t submitted = 0;  // change_count last sent to the preview
   ui::PreviewStatus preview_status;
   ui::PreviewInfo info;

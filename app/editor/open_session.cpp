@@ -38,6 +38,11 @@ std::optional<std::string> open_session(EditorSession& s) {
 
   s.ui.dataset_form.downscale = args.downscale, s.ui.dataset_form.iterations = args.iterations;
   s.ui.dataset_form.time_minutes = args.time_s / 60;
+  s.ui.dataset_form.random_background = args.random_background;
+  if (args.background == "mean") s.ui.dataset_form.background = ui::TrainingBackground::mean;
+  else if (!args.background.empty() &&
+           cine::args::override_colour("--background", args.background, s.ui.dataset_form.colour))
+    s.ui.dataset_form.background = ui::TrainingBackground::colour;
   if (!args.dataset.empty()) {
     s.ui.dataset_form.dataset = args.dataset, s.ui.show_open_dataset = true;
     start_dataset_job(s);

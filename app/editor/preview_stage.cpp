@@ -9,12 +9,22 @@ namespace cine::editor {
 
 void follow_preview(EditorSession& s, const ImGuiIO& io) {
   // The preview's newest loop replaces the playing one at the same frame.
-  if (auto ready = s.preview->take_ready()) {
-    s.playing = std::move(ready);
+  // A draft (the first frames of a periodic loop) plays until its finished loop comes; if the run
+  // diverges after the draft, the last finished loop comes back.
+  auto take = [&](ui::PreviewLoop loop) {
+    s.playing = std::move(loop);
+    if (!s.playing->draft) s.settled = s.playing;
     s.posed = s.playing->cinemagraph->playback;
     s.first_frame_pending = true;
-  }
+    ++s.loop_id;
+  };
+  if (auto ready = s.preview->take_ready()) take(std::move(*ready));
   s.preview_status = s.preview->status();
+  if (s.playing && s.playing->draft && !s.preview_status.error.empty() &&
+      s.preview_status.error_change == s.playing->change) {
+    if (s.settled && s.settled->cinemagraph->scene.size() == s.playing->cinemagraph->scene.size()) take(*s.settled);
+    else s.playing.reset(), s.settled.reset(), ++s.loop_id;
+  }
   ui::PreviewInfo& info = s.info;
   info = {};
   info.status = s.preview_status;
@@ -24,6 +34,7 @@ void follow_preview(EditorSession& s, const ImGuiIO& io) {
     info.frames = c.loop.frames, info.fps = c.loop.fps;
     info.clusters = c.model.cluster_count(), info.gaussians = c.scene.size();
     info.latency_s = s.playing->latency_s;
+    info.draft = s.playing->draft;
     info.simulate_s = c.simulate_s;
     info.steps_per_frame = c.model.params.steps_per_frame;
     info.auto_sized = c.model.sizing.automatic;
@@ -50,7 +61,7 @@ void submit_changes(EditorSession& s) {
   // A changed document goes to the preview; an opened one resets playback.
   ui::EditorState& state = s.state;
   if (state.has_document() && state.change_count != s.submitted) {
-    if (s.playing && s.playing->cinemagraph->scene.size() != state.scene->size()) s.playing.reset();
+    if (s.playing && s.playing->cinemagraph->scene.size() != state.scene->size()) s.playing.reset(), s.settled.reset();
     s.preview->submit(state.scene, state.doc.project, state.path.empty() ? state.scene_path : state.path,
                       state.change_count);
     s.submitted = state.change_count;

@@ -27,9 +27,10 @@ Status save_back_buffer(const std::string& path, int w, int h) {
 void run_script(EditorSession& s, Actions& actions) {
   if (!s.script) return;
   ui::ScriptDriver::Frame f;
+  // (a draft is not the loop of the document: its finished loop follows it)
+  const bool has_loop = s.playing && s.playing->change == s.submitted && !s.playing->draft;
   f.preview_settled = !s.preview_status.busy && s.submitted == s.state.change_count &&
-                      ((s.playing && s.playing->change == s.submitted) || s.preview_status.error_change == s.submitted ||
-                       !s.state.has_document()) &&
+                      (has_loop || s.preview_status.error_change == s.submitted || !s.state.has_document()) &&
                       !s.job_running() && (!s.job || s.job_opened);
   f.view = &s.view;
   f.hidden_fields = s.ui.hidden_fields;
@@ -55,7 +56,8 @@ std::optional<int> finish_frame(EditorSession& s, int window_w, int window_h) {
   } else if (!s.args.screenshot.empty()) {
     // --screenshot: once the preview has its loop (or its error) and a reconstruction has opened.
     const bool settled = (!s.job || s.job_opened) &&
-                         (!s.state.has_document() || (!s.preview_status.busy && (s.playing || !s.preview_status.error.empty())));
+                         (!s.state.has_document() ||
+                          (!s.preview_status.busy && ((s.playing && !s.playing->draft) || !s.preview_status.error.empty())));
     if (!settled) {
       --s.frame_count;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

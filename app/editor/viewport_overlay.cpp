@@ -18,7 +18,7 @@ void viewport_overlay(EditorSession& s, float x, float y, const ui::DepthAt& dep
     // The selected field's arrows (a painted arrow selects its field), else every field's.
     const ui::Selection sel = s.state.doc.selection;
     const bool field = sel.kind == ui::Selection::Kind::field || sel.kind == ui::Selection::Kind::arrow;
-    const EditorSession::GlyphKey key{s.playing->change, s.ui.frame, field ? sel.index : -1};
+    const EditorSession::GlyphKey key{s.loop_id, s.ui.frame, field ? sel.index : -1};
     constexpr int kCells = 7;
     if (!(key == s.glyph_key)) s.glyphs = ui::mode_glyphs(c, key.frame, key.only, kCells), s.glyph_key = key;
     const float cell = c.playback.bounds().size().maxCoeff() / kCells;

@@ -31,9 +31,10 @@ void print_first_frame_latency(EditorSession& s) {
   const auto t = s.submit_time.find(s.playing->change);
   if (s.args.stats && t != s.submit_time.end()) {
     const Cinemagraph& c = *s.playing->cinemagraph;
-    std::printf("cinesplat: stats: change %llu -> first frame of its loop %.3f s (%s %.3f s, simulate %.3f s, "
+    std::printf("cinesplat: stats: change %llu -> first frame of its %s %.3f s (%s %.3f s, simulate %.3f s, "
                 "render %.0f ms)\n",
-                (unsigned long long)s.playing->change, std::chrono::duration<double>(Clock::now() - t->second).count(),
+                (unsigned long long)s.playing->change, s.playing->draft ? "draft" : "loop",
+                std::chrono::duration<double>(Clock::now() - t->second).count(),
                 s.playing->rebuilt ? "build" : "update", s.playing->rebuilt ? c.build_s : 0.0, c.simulate_s,
                 s.frame_view->last_render_ms());
   }
@@ -55,7 +56,7 @@ void show_loop_frame(EditorSession& s, const RenderKey& key) {
   if (view.show_kept(frame)) return;
   const Cinemagraph& c = *s.playing->cinemagraph;
   pose_frame(c, frame, s.posed);
-  view.render(s.mode_picture.of(c, s.playing->change, key.mode, s.posed, frame), key.camera, key.background);
+  view.render(s.mode_picture.of(c, s.loop_id, key.mode, s.posed, frame), key.camera, key.background);
   view.keep(frame);
   note_render(s);
   if (s.ui.playing) s.stats.render_ms += view.last_render_ms(), ++s.stats.rendered;
@@ -72,7 +73,7 @@ void render_viewport(EditorSession& s) {
   }
   if (!s.state.has_document()) return;
   // Before the first loop there is no model to colour by: the still scene in colour.
-  RenderKey key{camera, s.playing ? s.playing->change + 1 : 0, s.state.scene.get(), s.playing ? s.ui.frame : -1,
+  RenderKey key{camera, s.playing ? s.loop_id : 0, s.state.scene.get(), s.playing ? s.ui.frame : -1,
                 s.state.doc.project.render.background, s.playing ? s.state.view.mode : ui::ViewMode::colour};
   if (key == s.last_render) return;
   if (s.playing) {

@@ -13,10 +13,16 @@
 
 namespace {
 
-std::optional<cine::ui::PreviewLoop> wait_ready(cine::ui::LoopPreview& p) {
+// The finished loop (a periodic loop's draft comes before it; `draft` gets the last one seen).
+std::optional<cine::ui::PreviewLoop> wait_ready(cine::ui::LoopPreview& p, std::optional<cine::ui::PreviewLoop>* draft = nullptr) {
   for (int i = 0; i < 6000; ++i) {
-    if (auto r = p.take_ready()) return r;
-    if (!p.status().busy) return p.take_ready();
+    auto r = p.take_ready();
+    if (!r && !p.status().busy) r = p.take_ready();
+    if (r && r->draft) {
+      if (draft) *draft = std::move(r);
+      continue;
+    }
+    if (r || !p.status().busy) return r;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   return std::nullopt;
@@ -116,6 +122,40 @@ TEST(LoopPreview, FitsThePaintedFieldInTheBackgroundAndCancelsIt) {
   ASSERT_EQ(third->cinemagraph->model.fields.fields.size(), 1u);
   EXPECT_EQ(third->cinemagraph->model.fields.fields[0].mlp, net);
   EXPECT_EQ(third->cinemagraph->model.fields.fields[0].spec.strength, 0.02);
+}
+
+// A periodic loop comes first as a draft (the ping-pong of the first half cycle, its change's,
+// from rest), then as the finished loop: the one cine::simulate gives the same project, bit for bit.
+TEST(LoopPreview, APeriodicLoopShowsADraftFirstThenTheCliLoop) {
+  auto scene = std::make_shared<const cine::SplatScene>(
+      cine::test::blob_scene(400, 9, {-0.5f, -0.5f, 0.f}, {0.5f, 0.5f, 1.f}));
+  cine::Project p;
+  p.model.clustering.voxel_size = 0.25;
+  p.model.fields = {cine::FieldSpec{}};
+  p.model.fields[0].strength = 0.01;
+  p.loop.frames = 8;
+  p.loop.mode = cine::LoopMode::periodic;
+  cine::ui::LoopPreview preview;
+  for (uint64_t change : {1u, 2u}) {  // a build, then an update
+    p.model.physics.C_k = change == 1 ? 0.02 : 0.03;
+    preview.submit(scene, p, "blob.cine.json", change);
+    std::optional<cine::ui::PreviewLoop> draft;
+    auto done = wait_ready(preview, &draft);
+    ASSERT_TRUE(done) << preview.status().error;
+    ASSERT_TRUE(draft) << "no draft before the periodic loop";
+    EXPECT_EQ(draft->change, change);
+    EXPECT_FALSE(done->draft);
+    EXPECT_EQ(done->change, change);
+    EXPECT_NE(draft->cinemagraph, done->cinemagraph);  // the UI's draft is never written again
+    EXPECT_LE(draft->latency_s, done->latency_s);
+    ASSERT_EQ(draft->cinemagraph->loop.frames, 8);
+    EXPECT_NE(cine::trajectory_hash(draft->cinemagraph->loop), cine::trajectory_hash(done->cinemagraph->loop));
+    cine::Cinemagraph c;
+    c.project = p, c.project_path = "blob.cine.json", c.scene = *scene;
+    ASSERT_TRUE(cine::build_model(c));
+    ASSERT_TRUE(cine::simulate(c));
+    EXPECT_EQ(cine::trajectory_hash(done->cinemagraph->loop), cine::trajectory_hash(c.loop)) << change;
+  }
 }
 
 }  // namespace

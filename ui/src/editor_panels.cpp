@@ -606,7 +606,8 @@ std::vector<Action> timeline_panel(const EditorState& s, UiState& ui, const Prev
     ImGui::SameLine();
   } else if (st.busy) {
     char overlay[64];
-    std::snprintf(overlay, sizeof overlay, "simulating %d / %d", st.done, st.total);
+    std::snprintf(overlay, sizeof overlay, info.draft ? "first look; settling %d / %d" : "simulating %d / %d", st.done,
+                  st.total);
     ImGui::ProgressBar(st.total > 0 ? float(st.done) / float(st.total) : 0.f, ImVec2(300, 0), overlay);
     ImGui::SameLine();
   } else if (info.has_loop) {

@@ -1,5 +1,6 @@
 #include "cine/ui/loop_preview.h"
 
+#include "cine/physics/loop_draft.h"
 #include "cine/physics/model_estimate.h"
 #include "cine/project/model_update.h"
 
@@ -103,14 +104,33 @@ void LoopPreview::compute(const Request& r) {
   base_ = c, base_scene_ = r.scene;  // a good model, whatever the simulation does
   done_ = 0, total_ = 0;
   const auto progress = [&](int done, int total) { done_ = done, total_ = total; };
-  if (auto st = simulate(*c, progress, &cancel_); !st) {
-    if (!cancel_) fail_with(st.message());
+  const auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  // The draft goes out in c itself (nothing else writes c from then on); the finished loop then
+  // goes out in a copy of it, so the UI never reads a Cinemagraph this thread writes.
+  const auto sim_start = std::chrono::steady_clock::now();
+  bool draft_out = false;
+  const LoopDraft draft = [&](LoopTrajectory&& d) {
+    c->loop = std::move(d);
+    c->simulate_s = since(sim_start);
+    std::lock_guard lock(mutex_);
+    if (cancel_) return;
+    ready_ = PreviewLoop{c, r.change, since(r.submitted), rebuilt, true};
+    draft_out = true;
+  };
+  auto loop = simulate_loop(c->model, c->project.loop, progress, &cancel_, draft);
+  if (!loop) {
+    if (!cancel_) fail_with(c->project_path.filename().string() + ": " + loop.message());  // as cine::simulate
     return;
   }
-  const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.submitted).count();
+  if (draft_out) c = std::make_shared<Cinemagraph>(*c), base_ = c;
+  c->loop = std::move(*loop);
+  c->simulate_s = since(sim_start);
+  const double latency = since(r.submitted);
   std::unique_lock lock(mutex_);
   if (cancel_) return;
-  ready_ = PreviewLoop{c, r.change, latency, rebuilt};
+  ready_ = PreviewLoop{c, r.change, latency, rebuilt, false};
   status_.error.clear();
   status_.estimated_error = c->model.sizing.estimated_error;
   if (status_.estimated_error >= 0) return;  // "auto" made it

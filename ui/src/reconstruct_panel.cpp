@@ -24,12 +24,18 @@ Result<recon::ReconstructOptions> reconstruct_options(const ReconstructForm& f) 
   if (!(f.time_minutes >= 0 && f.time_minutes <= 7 * 24 * 60))
     return fail("Time budget: expected 0 (train the iterations) to 10080 minutes, found ", f.time_minutes);
   if (f.holdout < 0) return fail("Hold out: expected 0 (none) or more, found ", f.holdout);
+  if (f.background == TrainingBackground::colour && !(f.colour.minCoeff() >= 0 && f.colour.maxCoeff() <= 1))
+    return fail("Background: expected a colour with parts in 0..1, found ", f.colour.x(), ",", f.colour.y(), ",",
+                f.colour.z());
   recon::ReconstructOptions o;
   o.dataset = f.dataset;
   o.dataset_options.downscale = f.downscale;
   o.holdout = f.holdout;
   o.config.iterations = f.iterations;
   o.config.time_budget_seconds = f.time_minutes * 60;
+  o.mean_background = f.background == TrainingBackground::mean;  // as cmd_reconstruct.cpp reads --background
+  if (f.background == TrainingBackground::colour) o.dataset_options.background = f.colour;
+  o.config.random_background = f.random_background;
   return o;
 }
 
@@ -41,6 +47,15 @@ bool input_text(const char* label, std::string& value) {
   if (!ImGui::InputText(label, buf, sizeof buf)) return false;
   value = buf;
   return true;
+}
+// "42 s", "3 min 05 s", "1 h 02 min": the time left, as a person reads it.
+std::string remaining_text(double seconds) {
+  const long s = long(seconds + 0.5);
+  char buf[48];
+  if (s < 60) std::snprintf(buf, sizeof buf, "%ld s", s);
+  else if (s < 3600) std::snprintf(buf, sizeof buf, "%ld min %02ld s", s / 60, s % 60);
+  else std::snprintf(buf, sizeof buf, "%ld h %02ld min", s / 3600, (s % 3600) / 60);
+  return buf;
 }
 void error_text(const std::string& text) {
   ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.f, 0.45f, 0.45f, 1.f));
@@ -71,6 +86,17 @@ ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::Training
     ImGui::SetTooltip("0: train the iterations. Otherwise the schedule is fitted to this wall-clock time\n"
                       "and the run ends on time (as cinesplat-cli reconstruct --time).");
   ImGui::InputInt("Hold out", &form.holdout);
+  int bg = int(form.background);
+  ImGui::Combo("Background", &bg, "the dataset's\0mean of the photos\0colour\0");
+  form.background = TrainingBackground(bg);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("What the photos are trained on (cinesplat-cli reconstruct --background):\n"
+                      "the dataset's own (RGBA images are composited on it), the training photos'\n"
+                      "mean colour (for opaque captures), or a colour. The scene opens on it.");
+  if (form.background == TrainingBackground::colour) ImGui::ColorEdit3("colour", form.colour.data());
+  ImGui::Checkbox("Random background each step", &form.random_background);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Opaque photos only: forces opaque scenery (--random-background)");
   ImGui::EndDisabled();
   if (!running && ImGui::Button("Reconstruct")) action = ReconstructAction::start;
   if (running && ImGui::Button("Cancel")) action = ReconstructAction::cancel;
@@ -82,8 +108,8 @@ ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::Training
     ImGui::ProgressBar(float(progress->fraction), ImVec2(-1.f, 0.f), overlay);
     ImGui::Text("%s  %zu Gaussians", recon::stage_name(progress->stage), progress->gaussians);
     if (progress->stage == Stage::training && progress->remaining_seconds >= 0)
-      ImGui::Text("PSNR %.2f dB  %.1f it/s  %.0f s left", progress->psnr, progress->iterations_per_second,
-                  progress->remaining_seconds);
+      ImGui::Text("PSNR %.2f dB  %.1f it/s  %s left", progress->psnr, progress->iterations_per_second,
+                  remaining_text(progress->remaining_seconds).c_str());
     if (!progress->message.empty()) {
       if (progress->stage == Stage::failed) error_text(progress->message);
       else ImGui::TextWrapped("%s", progress->message.c_str());

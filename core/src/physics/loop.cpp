@@ -1,9 +1,12 @@
 #include "cine/physics/loop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 
 #include "cine/parallel.h"
+#include "cine/physics/loop_draft.h"
 #include "cine/physics/loop_seam.h"
 
 namespace cine {
@@ -62,10 +65,37 @@ std::vector<ClusterPose> blend_poses(const PhysicsModel& m, const SimState& f, c
 
 namespace {
 
+// The first cycle from rest, in two halves when a draft is wanted (the state carries time, step and
+// the solver's warm start, so the halves give the one run's bits): after the first, the draft is
+// the ping-pong of its frames (as LoopMode::pingpong).
+RunResult first_cycle(const PhysicsModel& m, const SimState& rest, const LoopParams& loop, const Progress& prog,
+                      const std::atomic<bool>* cancel, const LoopDraft& draft) {
+  const int T = loop.frames;
+  if (!draft) return run_frames(m, rest, T, {}, prog, cancel);
+  const int half = T / 2;
+  RunResult first = run_frames(m, rest, half, {}, prog, cancel);
+  if (!first.ok) return first;
+  LoopTrajectory d;
+  d.frames = T;
+  d.fps = loop.fps;
+  d.poses.resize(size_t(T) + 1);
+  for (int f = 0; f <= T; ++f) d.poses[size_t(f)] = poses_of_state(m, first.states[size_t(std::min(f, T - f))]);
+  d.notices.push_back("draft: the ping-pong of the first half cycle, before the periodic warm-up");
+  Progress rest_prog;
+  if (prog) rest_prog = [&](int done, int total) { prog(half + done, half + total); };
+  draft(std::move(d));
+  RunResult second = run_frames(m, first.states.back(), T - half, {}, rest_prog, cancel);
+  if (!second.ok) return second;
+  first.states.insert(first.states.end(), std::make_move_iterator(second.states.begin() + 1),
+                      std::make_move_iterator(second.states.end()));
+  first.last_good = std::move(second.last_good);
+  return first;
+}
+
 // The periodic mode (loop.h). Cycles run one after another (each is sequential inside), so the
 // bits do not depend on the thread count.
 Result<LoopTrajectory> simulate_periodic(const PhysicsModel& model, const LoopParams& loop, const Progress& progress,
-                                         const std::atomic<bool>* cancel) {
+                                         const std::atomic<bool>* cancel, const LoopDraft& draft) {
   const int T = loop.frames;
   LoopTrajectory out;
   out.frames = T;
@@ -91,7 +121,8 @@ Result<LoopTrajectory> simulate_periodic(const PhysicsModel& model, const LoopPa
     }
     Progress prog;
     if (progress) prog = [&](int done, int) { progress(c * T + done, max_cycles * T); };
-    cur = run_frames(m, start, T, {}, prog, cancel);  // checks `cancel` once a frame
+    // (checks `cancel` once a frame)
+    cur = c == 0 ? first_cycle(m, start, loop, prog, cancel, draft) : run_frames(m, start, T, {}, prog, cancel);
     if (!cur.ok) return fail("periodic loop, cycle ", c + 1, ": ", cur.message);
     out.cycles = c + 1;
     if (c > 0) {
@@ -132,8 +163,13 @@ Result<LoopTrajectory> simulate_periodic(const PhysicsModel& model, const LoopPa
 
 Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& loop, const Progress& progress,
                                      const std::atomic<bool>* cancel) {
+  return simulate_loop(m, loop, progress, cancel, LoopDraft{});
+}
+
+Result<LoopTrajectory> simulate_loop(const PhysicsModel& m, const LoopParams& loop, const Progress& progress,
+                                     const std::atomic<bool>* cancel, const LoopDraft& draft) {
   if (auto st = check_loop_params(loop); !st) return st.error();
-  if (loop.mode == LoopMode::periodic) return simulate_periodic(m, loop, progress, cancel);
+  if (loop.mode == LoopMode::periodic) return simulate_periodic(m, loop, progress, cancel, draft);
   const int T = loop.frames;
   LoopTrajectory out;
   out.frames = T;

@@ -8,6 +8,7 @@
 
 #include "cine/parallel.h"
 #include "cine/physics/loop.h"
+#include "cine/physics/loop_draft.h"
 #include "cine/physics/loop_seam.h"
 #include "cine/physics/pose_update.h"
 #include "cine/physics/sim.h"
@@ -222,6 +223,42 @@ TEST(PeriodicLoop, IsSeamlessInPositionAndVelocityAndDeterministic) {
   }
   cine::set_thread_count(2);
   EXPECT_EQ(hash[0], hash[1]);
+}
+
+TEST(PeriodicLoop, DraftIsThePingPongOfTheFirstHalfCycleAndLeavesTheLoopsBits) {
+  // The editor's first look (LoopDraft): called once, before the loop is done, and the loop after
+  // it is the loop without a draft, bit for bit (the export must equal the CLI's).
+  const auto scene = blob_scene(2500, 25, {0, 0, 0}, {1, 1, 0.4f});
+  auto wind = gusty_wind(0.005);
+  const int T = 24;
+  const auto m = small_model(scene, {wind}, 1.0);
+  const cine::LoopParams params{T, 24.0, cine::LoopMode::periodic};
+  auto plain = cine::simulate_loop(m, params);
+  ASSERT_TRUE(plain) << plain.message();
+  int drafts = 0, progress_at_draft = -1, last_progress = 0;
+  cine::LoopTrajectory draft;
+  auto with_draft = cine::simulate_loop(
+      m, params, [&](int done, int) { last_progress = done; }, nullptr,
+      [&](cine::LoopTrajectory&& d) { ++drafts, draft = std::move(d), progress_at_draft = last_progress; });
+  ASSERT_TRUE(with_draft) << with_draft.message();
+  EXPECT_EQ(cine::trajectory_hash(*with_draft), cine::trajectory_hash(*plain));
+  EXPECT_EQ(with_draft->cycles, plain->cycles);
+  ASSERT_EQ(drafts, 1);
+  EXPECT_EQ(progress_at_draft, T / 2);  // half a cycle in, long before the warm-up ends
+  EXPECT_GE(plain->cycles, 2);
+  ASSERT_EQ(draft.poses.size(), size_t(T) + 1);
+  EXPECT_EQ(draft.frames, T);
+  // Out and back from rest: frame f and T - f the same, frame 0 at rest, the middle moved.
+  const auto rest = cine::poses_of_state(m, cine::rest_state(m));
+  const size_t bytes = rest.size() * sizeof(cine::ClusterPose);
+  EXPECT_EQ(std::memcmp(draft.poses[0].data(), rest.data(), bytes), 0);
+  for (int f = 1; f < T; ++f) EXPECT_EQ(std::memcmp(draft.poses[f].data(), draft.poses[T - f].data(), bytes), 0) << f;
+  EXPECT_GT(cine::pose_combination_rms(m, {&draft.poses[T / 2], &rest}, {1.0, -1.0}), 0.0);
+  // The other modes are one cycle or less: no draft.
+  drafts = 0;
+  ASSERT_TRUE(cine::simulate_loop(m, {T, 24.0, cine::LoopMode::blend}, {}, nullptr,
+                                  [&](cine::LoopTrajectory&&) { ++drafts; }));
+  EXPECT_EQ(drafts, 0);
 }
 
 }  // namespace

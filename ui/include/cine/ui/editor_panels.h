@@ -60,6 +60,7 @@ struct PreviewInfo {
   bool auto_sized = false;        // clustering.voxel_size "auto"
   double tolerance = 0;           // its auto_tolerance
   double latency_s = 0;           // last change -> its loop ready
+  bool draft = false;             // the loop playing is a periodic loop's first look (LoopPreview)
   double render_ms = 0;           // last viewport render
   float ui_fps = 0;
 };

@@ -6,7 +6,8 @@
 // again only when its arrows or fit settings changed, on this worker, and a new submit cancels the
 // fit in flight as it does a simulation (status().fitting says one runs). The editor keeps playing the
 // last good loop until take_ready() hands it a new one; a diverging run leaves the core's message
-// in status().error and no new loop.
+// in status().error and no new loop. A periodic loop comes twice: a draft half a cycle in (its
+// first frames, before the warm-up cycles), then the finished loop, the CLI's bit for bit.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -26,6 +27,9 @@ struct PreviewLoop {
   uint64_t change = 0;      // the EditorState::change_count it was computed for
   double latency_s = 0;     // submit -> ready, seconds
   bool rebuilt = false;     // the model was rebuilt (not only updated)
+  // A first look at a periodic loop (cine/physics/loop.h, LoopDraft): shown until the finished
+  // loop of the same change follows it. Export and the script's wait-preview wait for the latter.
+  bool draft = false;
 };
 
 struct PreviewStatus {

@@ -1,6 +1,7 @@
 #pragma once
 // The Open-dataset panel: a dataset folder, training size and length (iterations, or a time
-// budget as `reconstruct --time` has), Start / Cancel, and the
+// budget as `reconstruct --time` has), the background it trains on (as `reconstruct --background`
+// and `--random-background`), Start / Cancel, and the
 // running reconstruction's progress. The panel edits the form and reports the button pressed; the
 // editor owns the job (cine/recon/training_job.h) and shows its snapshots in the viewer.
 #include <string>
@@ -10,6 +11,10 @@
 
 namespace cine::ui {
 
+// What the photos are trained on: the dataset's own colour (RGBA images are composited on it),
+// the training photos' mean colour (`--background mean`, for opaque captures), or a colour.
+enum class TrainingBackground { dataset, mean, colour };
+
 struct ReconstructForm {
   std::string dataset;             // NeRF-synthetic folder / transforms*.json / COLMAP folder
   std::string output;              // empty: <dataset name>.ply in the working folder
@@ -17,6 +22,9 @@ struct ReconstructForm {
   int iterations = 3000;
   double time_minutes = 0;         // > 0: the schedule is fitted to this wall-clock budget instead
   int holdout = 8;
+  TrainingBackground background = TrainingBackground::dataset;
+  Eigen::Vector3f colour = Eigen::Vector3f::Ones();  // for TrainingBackground::colour, 0..1
+  bool random_background = false;  // a random colour each step (`--random-background`)
 };
 
 // The PLY a form writes: its output, or <dataset name>.ply when that is empty.
