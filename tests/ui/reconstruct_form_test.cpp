@@ -43,4 +43,31 @@ TEST(ReconstructForm, OptionsOrAnErrorNamingTheField) {
   EXPECT_NE(negative.message().find("Time budget: expected 0"), std::string::npos) << negative.message();
 }
 
+TEST(ReconstructForm, BackgroundChoiceIsTheCliOnes) {
+  // As `reconstruct --background mean | r,g,b` and `--random-background` read (cmd_reconstruct.cpp).
+  cine::ui::ReconstructForm f;
+  f.dataset = "lego";
+  auto dataset = cine::ui::reconstruct_options(f);
+  ASSERT_TRUE(dataset.ok()) << dataset.message();
+  EXPECT_FALSE(dataset->mean_background);
+  EXPECT_EQ(dataset->dataset_options.background, cine::recon::ReconstructOptions{}.dataset_options.background);
+  EXPECT_FALSE(dataset->config.random_background);
+  f.background = cine::ui::TrainingBackground::mean;
+  f.random_background = true;
+  auto mean = cine::ui::reconstruct_options(f);
+  ASSERT_TRUE(mean.ok()) << mean.message();
+  EXPECT_TRUE(mean->mean_background);
+  EXPECT_TRUE(mean->config.random_background);
+  f.background = cine::ui::TrainingBackground::colour;
+  f.colour = Eigen::Vector3f(0.2f, 0.4f, 0.6f);
+  auto colour = cine::ui::reconstruct_options(f);
+  ASSERT_TRUE(colour.ok()) << colour.message();
+  EXPECT_FALSE(colour->mean_background);
+  EXPECT_EQ(colour->dataset_options.background, Eigen::Vector3f(0.2f, 0.4f, 0.6f));
+  f.colour.x() = 1.5f;
+  auto bad = cine::ui::reconstruct_options(f);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("Background: expected a colour"), std::string::npos) << bad.message();
+}
+
 }  // namespace
