@@ -28,17 +28,16 @@ frame 18
 screenshot $out/editor-window.png
 quit!"
 
-# A spiral field added from the menu and selected: its panel, region sphere and axis handles;
-# then a stiffer C_k and a finer cluster voxel (the count updates), measured.
+# A spiral field added from the menu (at the editor's own strength, cine/physics/force_scale.h) and
+# selected: its panel, region sphere and axis handles; then a stiffer C_k and a finer cluster voxel
+# (the count updates), measured.
 run "wait-preview
 add-field spiral tangential=1.5
 drag-handle field 1 region_center 50 -60
 wait-preview
-set /physics/C_k 0.02
+set /physics/C_k 0.6
 wait-preview
-set /physics/C_k 0.03
-wait-preview
-set /fields/1/strength 0.004
+set /physics/C_k 0.7
 wait-preview
 frame 18
 screenshot $out/editor-spiral.png
@@ -115,6 +114,16 @@ set /export/camera/mode \"orbit\"
 key ctrl+e
 wait 3
 screenshot $out/editor-export.png
+quit!"
+
+# The Open-dataset panel, opened from the File menu by two clicks (File, then its item).
+run "wait-preview
+frame 18
+click 25 9
+wait 2
+click 60 68
+wait 3
+screenshot $out/editor-dataset.png
 quit!"
 
 # The in-window file picker (Ctrl+O).

@@ -5,6 +5,9 @@
 // panels and the viewport where they belong, the field arrows drawn). Skips without xvfb-run.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+
 #include "cine/project/project.h"
 #include "editor_run.h"
 
@@ -100,6 +103,44 @@ TEST(EditorSession, ABadFileIsRefusedWithTheLoadersMessage) {
   std::ofstream(dir / "bad.cine.json") << "{\"format\": \"cinesplat-project\", \"version\": 1}";
   EXPECT_NE(run_editor((dir / "bad.cine.json").string() + " --screenshot " + dir.string() + "/x.png", dir / "log"), 0);
   EXPECT_NE(slurp(dir / "log").find("/scene: missing"), std::string::npos) << slurp(dir / "log");
+}
+
+// A setting that makes the simulation diverge: the core's message in the window's status line (its
+// red), the last good loop still playing in the viewport, and nothing in the document but the edit.
+TEST(EditorSession, ADivergingSettingShowsTheCoresMessageAndKeepsTheLastGoodLoop) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed; the editor's end-to-end test needs it";
+  const fs::path dir = cine::test::plant_dir("editor_diverge");
+  const std::string d = dir.string() + "/";
+  std::ofstream(dir / "diverge.txt") << "wait-preview\npause\nframe 18\nscreenshot " << d << "good.png\n"
+                                     << "set /physics/integrator \"explicit_euler\"\nset /physics/C_k 1000\n"
+                                     << "wait-preview\npause\nframe 18\nscreenshot " << d << "bad.png\n"
+                                     << "save " << d << "diverged.cine.json\nquit!\n";
+  ASSERT_EQ(run_editor((dir / "plant.cine.json").string() + " --script " + d + "diverge.txt", dir / "log"), 0)
+      << slurp(dir / "log");
+  expect_editor_layout(dir / "good.png");
+  expect_editor_layout(dir / "bad.png");
+  auto good = cine::read_image(dir / "good.png"), bad = cine::read_image(dir / "bad.png");
+  ASSERT_TRUE(good && bad);
+  // The status line (below the timeline's progress row): the message's red, none before.
+  auto red = [](float r, float g, float b) { return r > 0.9f && g > 0.35f && g < 0.55f && b > 0.35f && b < 0.55f; };
+  EXPECT_GT(fraction(*bad, 5, 725, 1275, 795, red), 0.002) << "no preview error in the status line";
+  EXPECT_LT(fraction(*good, 5, 725, 1275, 795, red), 0.0005);
+  // The viewport shows the same frame of the same (last good) loop.
+  double diff = 0;
+  for (int y = 30; y < 670; ++y)
+    for (int x = 345; x < 935; ++x)
+      for (int c = 0; c < 3; ++c) diff += std::abs(good->at(x, y, c) - bad->at(x, y, c));
+  EXPECT_LT(diff / (3.0 * 590 * 640), 0.002) << "the viewport did not keep the last good loop";
+  // The document holds the edit and nothing else changed.
+  auto before = cine::read_project(dir / "plant.cine.json"), after = cine::read_project(dir / "diverged.cine.json");
+  ASSERT_TRUE(before && after) << before.message() << after.message();
+  EXPECT_EQ(after->model.physics.integrator, cine::Integrator::explicit_euler);
+  EXPECT_EQ(after->model.physics.C_k, 1000);
+  before->model.physics.integrator = after->model.physics.integrator;
+  before->model.physics.C_k = after->model.physics.C_k;
+  auto a = cine::project_to_json(*after), b = cine::project_to_json(*before);
+  a.erase("scene"), b.erase("scene");  // (written relative to each file's folder: the same folder here)
+  EXPECT_EQ(a.dump(), b.dump());
 }
 
 }  // namespace

@@ -263,8 +263,10 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
   while (next_ < commands_.size() && input_.empty() && !screenshot_ && wait_frames_ == 0) {
     const ScriptCommand& c = commands_[next_];
     const auto& a = c.args;
+    // (`frame` was read before this step's actions: a `set` just pushed is not in it yet, so its
+    // loop is waited for from the next frame on)
     if (c.verb == "wait-preview") {
-      if (!frame.preview_settled) {
+      if (!frame.preview_settled || !out.empty()) {
         const int limit_frames = a.empty() ? 20000 : int(std::stof(a[0]) * 100);  // polled at ~100 Hz
         if (++waited_ > limit_frames) fail(c, "the preview did not finish in time");
         return out;
@@ -274,7 +276,7 @@ std::vector<Action> ScriptDriver::step(const EditorState& s, UiState& ui, const 
       // Waits for the current document's loop, starts the export as the dialog's button would,
       // then waits for it to end; a failed export fails the script.
       if (!exporting_) {
-        if (!frame.preview_settled) return out;
+        if (!frame.preview_settled || !out.empty()) return out;
         if (!ui.export_form.filled) ui.export_form = export_form(s.doc.project);
         if (!a.empty()) {  // a path typed into the dialog; none: the project's export path, as the dialog opens
           ui.export_form.path = a[0];
