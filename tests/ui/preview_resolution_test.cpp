@@ -4,7 +4,7 @@
 // pictures at half the size of those rendered with the mouse free (--stats). Skips without xvfb-run.
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <cstdio>
 
 #include "cine/ui/preview_resolution.h"
 #include "editor_run.h"
@@ -41,11 +41,17 @@ TEST(PreviewResolution, ASliderDragRendersAtHalfTheStillSize) {
             0)
       << cine::test::slurp(dir / "drag.log");
   const std::string log = cine::test::slurp(dir / "drag.log");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"((\d+) pictures rendered while a slider or handle was held, at (\d+)x(\d+); with the mouse free (\d+)x(\d+))")))
-      << log;
-  EXPECT_GE(std::stoi(m[1]), 1);
-  const int dw = std::stoi(m[2]), dh = std::stoi(m[3]), sw = std::stoi(m[4]), sh = std::stoi(m[5]);
+  // Parsed with sscanf: <regex> under GCC 12's ASan build trips a false -Wmaybe-uninitialized.
+  const std::string key = " pictures rendered while a slider or handle was held";
+  const size_t at = log.find(key);
+  ASSERT_NE(at, std::string::npos) << log;
+  const size_t line = log.rfind('\n', at) + 1;  // npos + 1 == 0: the first line
+  int held = 0, dw = 0, dh = 0, sw = 0, sh = 0;
+  ASSERT_EQ(std::sscanf(log.c_str() + line, "%*[^0-9]%d pictures rendered while a slider or handle was held, at %dx%d; with the mouse free %dx%d",
+                        &held, &dw, &dh, &sw, &sh),
+            5)
+      << log.substr(line, 200);
+  EXPECT_GE(held, 1);
   EXPECT_GT(sw, 100) << "the still picture was rendered after the release";
   EXPECT_NEAR(dw, sw / 2, 1);
   EXPECT_NEAR(dh, sh / 2, 1);
