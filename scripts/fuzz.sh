@@ -12,7 +12,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
-targets_all=(ply splat spz colmap_bin colmap_txt transforms project trajectory image)
+targets_all=(ply splat spz ksplat colmap_bin colmap_txt transforms project trajectory image)
 [[ "${1:-}" == "--list" ]] && { echo "${targets_all[@]}"; exit 0; }
 clang_args="-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCINE_BUILD_BENCH=OFF"
 

@@ -29,7 +29,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("convert", "Convert a splat file: .ply / compressed .ply / .spz / .splat in, .ply, .spz or .splat out");
   auto in = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  cmd->add_option("input", *in, "Input splat file (.ply, compressed .ply, .spz, .splat)")->required();
+  cmd->add_option("input", *in, "Input splat file (.ply, compressed .ply, .spz, .splat, .ksplat)")->required();
   cmd->add_option("output", *out, "Output file; its extension picks the format (.ply, .spz or .splat)")->required();
   cmd->callback([in, out] { run_convert(*in, *out); });
 });

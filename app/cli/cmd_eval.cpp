@@ -78,7 +78,7 @@ void run(const Options& o) {
 const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("eval", "Score a splat file (PSNR, SSIM) against a dataset split");
   auto o = std::make_shared<Options>();
-  cmd->add_option("scene", o->scene, "Splat file (.ply, .spz, .splat)")->required();
+  cmd->add_option("scene", o->scene, "Splat file (.ply, .spz, .splat, .ksplat)")->required();
   cmd->add_option("dataset", o->dataset, "Dataset folder or transforms*.json")->required();
   cmd->add_option("--split", o->split, "NeRF-synthetic split: train | val | test");
   cmd->add_option("--downscale", o->downscale, "Integer image downscale factor")->check(CLI::PositiveNumber);

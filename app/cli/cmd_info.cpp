@@ -64,7 +64,7 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Print format, counts, SH degree, bounds and attribute ranges of a splat file");
   auto file = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);
-  cmd->add_option("file", *file, "Splat file (.ply, compressed .ply, .spz, .splat)")->required();
+  cmd->add_option("file", *file, "Splat file (.ply, compressed .ply, .spz, .splat, .ksplat)")->required();
   cmd->add_flag("--json", *as_json, "Print JSON for machines");
   cmd->callback([file, as_json] { run_info(*file, *as_json); });
 });

@@ -16,7 +16,7 @@ std::optional<EditorArgs> parse_editor_args(int argc, char** argv, int& exit_cod
   EditorArgs args;
   std::string size = "1280x800", time;
   CLI::App app{"cinesplat: the cinemagraph editor (docs/editor.md)"};
-  app.add_option("document", args.document, "a splat scene (.ply, .spz, .splat) or a project (.cine.json) to open");
+  app.add_option("document", args.document, "a splat scene (.ply, .spz, .splat, .ksplat) or a project (.cine.json) to open");
   app.add_option("--script", args.script, "run the commands of FILE (docs/editor.md), then exit")->check(CLI::ExistingFile);
   app.add_option("--screenshot", args.screenshot, "after --frames frames, save the window to this PNG and exit");
   app.add_option("--frames", args.frames, "frames before --screenshot (default 5; the preview is waited for)")

@@ -33,6 +33,12 @@ check "info reads .spz" 'grep -q "\"format\": \"spz\"" <<<"$json" && grep -q "\"
 # Positions sit on the format's grid: a second trip keeps them (and so the bounds) exactly.
 check "convert spz -> spz keeps the bounds exactly" \
   '[[ "$("$cli" info "$tmp/a.spz" | grep bounds)" == "$("$cli" info "$tmp/d.spz" | grep bounds)" ]]'
+ksplat="$src/tests/data/ksplat/train-1000.l1.sh2.ksplat"  # made by the viewer's converter
+text="$("$cli" info "$ksplat")"
+check "info reads .ksplat" 'grep -q "format: *ksplat (compression level 1, version 0.1)" <<<"$text" && grep -q "gaussians: *1000" <<<"$text" && grep -q "sh degree: *2" <<<"$text"'
+"$cli" -q convert "$ksplat" "$tmp/k.ply"
+check "convert ksplat -> ply keeps the count" '"$cli" info "$tmp/k.ply" | grep -q "gaussians: *1000"'
+check "convert to .ksplat is refused" '! "$cli" -q convert "$ply" "$tmp/k.ksplat" 2>/dev/null'
 "$cli" -q render "$tmp/a.spz" --cpu --size 64x48 --out "$tmp/a.png"
 check "render takes .spz" '[[ -s "$tmp/a.png" ]]'
 # The loop as one file per frame, in each format, from a project whose scene is the .spz.

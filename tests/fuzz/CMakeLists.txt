@@ -1,6 +1,6 @@
 # libFuzzer targets (clang only; scripts/fuzz.sh configures build-fuzz with -DCINE_BUILD_FUZZ=ON).
 # One binary per reader, fuzz_<name>, built from fuzz_entry.cpp with that reader's function.
-set(CINE_FUZZ_TARGETS ply splat spz colmap_bin colmap_txt transforms project trajectory image)
+set(CINE_FUZZ_TARGETS ply splat spz ksplat colmap_bin colmap_txt transforms project trajectory image)
 # The readers and what they use, not the whole of cine_core: the fuzz build then compiles half of
 # the core (no renderer, clustering or trainer), which keeps CI's fuzz step short (the project
 # reader needs the physics' parameter names and checks). A reader that comes to

@@ -9,6 +9,7 @@
 #include "cine/dataset/dataset.h"
 #include "cine/image.h"
 #include "cine/io/dot_splat.h"
+#include "cine/io/ksplat.h"
 #include "cine/io/ply.h"
 #include "cine/io/spz.h"
 #include "cine/project/project.h"
@@ -73,6 +74,12 @@ int spz(const uint8_t* data, size_t size) {
   return 0;
 }
 
+int ksplat(const uint8_t* data, size_t size) {
+  auto scene = read_ksplat(write_file("in.ksplat", bytes(data, size)));
+  if (scene && !scene->consistent()) __builtin_trap();
+  return 0;
+}
+
 int colmap_bin(const uint8_t* data, size_t size) {
   // The text files of an earlier run would be read if cameras.bin were absent; it never is here.
   return colmap(data, size, ".bin");
@@ -120,7 +127,7 @@ int image(const uint8_t* data, size_t size) {
 
 const std::vector<NamedTarget>& targets() {
   static const std::vector<NamedTarget> all = {
-      {"ply", ply},         {"splat", splat},     {"spz", spz},     {"colmap_bin", colmap_bin}, {"colmap_txt", colmap_txt},
+      {"ply", ply},         {"splat", splat},     {"spz", spz},     {"ksplat", ksplat}, {"colmap_bin", colmap_bin}, {"colmap_txt", colmap_txt},
       {"transforms", transforms}, {"project", project}, {"trajectory", trajectory}, {"image", image}};
   return all;
 }

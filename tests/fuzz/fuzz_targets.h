@@ -16,6 +16,7 @@ using Target = int (*)(const uint8_t* data, size_t size);
 int ply(const uint8_t* data, size_t size);             // read_splat_ply: ascii, binary LE/BE, compressed
 int splat(const uint8_t* data, size_t size);           // read_dot_splat
 int spz(const uint8_t* data, size_t size);             // read_spz (gzip, versions 2 and 3)
+int ksplat(const uint8_t* data, size_t size);          // read_ksplat (levels 0, 1, 2)
 int colmap_bin(const uint8_t* data, size_t size);      // read_colmap_model: cameras/images/points3D.bin
 int colmap_txt(const uint8_t* data, size_t size);      // read_colmap_model: the .txt files
 int transforms(const uint8_t* data, size_t size);      // load_dataset + transforms_frame_camera

@@ -163,6 +163,86 @@ def spz_seeds():
         write("spz", "v4_extensions.spz", v4(1, 0, flags=2, zone=struct.pack("<II", 0xADBE0003, 4) + struct.pack("<I", 4)))
 
 
+def ksplat(level, degree, sections, bucket_size=2, partial=(1,)):
+    """A .ksplat (GaussianSplats3D SplatBuffer 0.1) of len(sections) sections of the given splat
+    counts; at levels 1 and 2 each section has full buckets of bucket_size, then partly filled ones
+    of the lengths in `partial` (which must add up)."""
+    comps = {0: 0, 1: 9, 2: 24}[degree]
+    head = bytearray(4096)
+    n = sum(sections)
+    struct.pack_into("<BBBBIIII", head, 0, 0, 1, 0, 0, len(sections), len(sections), n, n)
+    struct.pack_into("<H", head, 20, level)
+    struct.pack_into("<5f", head, 24, 0, 0, 0, -1.5, 1.5)
+    section_heads, bodies = b"", b""
+    for count in sections:
+        rest = count - sum(partial) if level else count
+        full = rest // bucket_size if level else 0
+        assert not level or full * bucket_size == rest
+        parts = list(partial) if level else []
+        buckets = full + len(parts)
+        sh = bytearray(1024)
+        struct.pack_into("<IIIIfHHIIIIH", sh, 0, count, count, bucket_size if level else 0, buckets,
+                         5.0 if level else 0.0, 12 if level else 0, 0, 32767 if level else 0, 0, full, len(parts),
+                         degree)
+        body = b""
+        if level:
+            body += b"".join(struct.pack("<I", p) for p in parts)
+            body += b"".join(struct.pack("<3f", 0.5 * b, -1.0, 2.0) for b in range(buckets))
+        for i in range(count):
+            if level == 0:
+                body += struct.pack("<3f3f4f", 0.1 * i, 0.2, -0.3, 0.05, 0.06, 0.07, 0.9, 0.1, 0.2, 0.3)
+            else:
+                # float16: 0.05 = 0x2a66, 0.9 = 0x3b33, 0.1 = 0x2e66, 0.2 = 0x3266, 0.3 = 0x34cd
+                body += struct.pack("<3H3H4H", 32767 + 100 * i, 32000, 33000, 0x2a66, 0x2a66, 0x2a66,
+                                    0x3b33, 0x2e66, 0x3266, 0x34cd)
+            body += bytes([200, 100, 50, 255 - i])
+            if level == 0:
+                body += struct.pack(f"<{comps}f", *[0.01 * k for k in range(comps)])
+            elif level == 1:
+                body += struct.pack(f"<{comps}H", *[0x2000 + 64 * k for k in range(comps)])
+            else:
+                body += bytes((10 * k) & 0xFF for k in range(comps))
+        struct.pack_into("<I", sh, 28, len(body))
+        section_heads += bytes(sh)
+        bodies += body
+    return bytes(head) + section_heads + bodies
+
+
+def ksplat_seeds():
+    """.ksplat: hand-made files at levels 0, 1, 2, SH degrees 0-2, one and two sections, full and
+    partly filled buckets; and cuts of the converter's own files of train-1000 (tests/data/ksplat)."""
+    write("ksplat", "l0_sh0.ksplat", ksplat(0, 0, [3]))
+    write("ksplat", "l0_sh2_two_sections.ksplat", ksplat(0, 2, [2, 1]))
+    write("ksplat", "l1_sh1.ksplat", ksplat(1, 1, [5], bucket_size=2, partial=(1,)))
+    write("ksplat", "l1_sh0_two_sections.ksplat", ksplat(1, 0, [5, 3], bucket_size=2, partial=(1,)))
+    write("ksplat", "l2_sh2.ksplat", ksplat(2, 2, [3], bucket_size=1, partial=(2,)))
+    data = os.path.join(ROOT, "tests", "data", "ksplat")
+    real = os.path.join(data, "train-1000.l0.sh2.ksplat")
+    if os.path.exists(real):  # its first 20 splats, the counts patched
+        d = bytearray(open(real, "rb").read()[:4096 + 1024 + 20 * 140])
+        struct.pack_into("<II", d, 12, 20, 20)
+        struct.pack_into("<II", d, 4096, 20, 20)
+        struct.pack_into("<I", d, 4096 + 28, 20 * 140)
+        write("ksplat", "train_head_l0.ksplat", bytes(d))
+    real = os.path.join(data, "train-1000.l2.sh2.ksplat")
+    if os.path.exists(real):  # its partly filled buckets only: the full ones (first in file) cut
+        d = open(real, "rb").read()
+        h = d[4096:5120]
+        count, _, bsize, buckets = struct.unpack_from("<IIII", h, 0)
+        full, parts = struct.unpack_from("<II", h, 32)
+        lengths = d[5120:5120 + 4 * parts]
+        centres = d[5120 + 4 * parts + 12 * full:5120 + 4 * parts + 12 * buckets]
+        splats = d[5120 + 4 * parts + 12 * buckets + 48 * full * bsize:]
+        n = count - full * bsize
+        head = bytearray(d[:4096])
+        struct.pack_into("<II", head, 12, n, n)
+        sh = bytearray(h)
+        struct.pack_into("<IIII", sh, 0, n, n, bsize, parts)
+        struct.pack_into("<I", sh, 28, len(lengths) + len(centres) + len(splats))
+        struct.pack_into("<I", sh, 32, 0)
+        write("ksplat", "train_partial_buckets_l2.ksplat", bytes(head) + bytes(sh) + lengths + centres + splats)
+
+
 def colmap_bin_seeds():
     cams = struct.pack("<Q", 2)
     cams += struct.pack("<IiQQ", 1, 1, 64, 48) + struct.pack("<4d", 50, 52, 32, 24)   # PINHOLE
@@ -256,6 +336,7 @@ def main():
     ply_seeds()
     splat_seeds()
     spz_seeds()
+    ksplat_seeds()
     colmap_bin_seeds()
     colmap_txt_seeds()
     transforms_seeds()

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cine/io/dot_splat.h"
+#include "cine/io/ksplat.h"
 #include "cine/io/ply.h"
 #include "cine/io/spz.h"
 
@@ -52,13 +53,24 @@ Result<SplatScene> read_splat_file(const std::filesystem::path& path, SplatFileI
     if (scene && info) *info = SplatFileInfo{"splat", "binary", false, {}, {}};
     return scene;
   }
-  return fail(file, ": unknown splat file format (not a PLY or a gzip stream, and the extension is not .ply, .spz or .splat)");
+  if (ends_with(name, ".ksplat")) {  // no magic: its header starts with the version, 0 1 0 0
+    KsplatReadInfo ks;
+    auto scene = read_ksplat(path, &ks);
+    if (scene && info)
+      *info = SplatFileInfo{"ksplat", "compression level " + std::to_string(ks.compression_level) + ", version " +
+                                          std::to_string(ks.version_major) + "." + std::to_string(ks.version_minor),
+                            false, {}, {}};
+    return scene;
+  }
+  return fail(file, ": unknown splat file format (not a PLY or a gzip stream, and the extension is not .ply, .spz, .splat or .ksplat)");
 }
 
 Status write_splat_file(const std::filesystem::path& path, const SplatScene& scene) {
   const std::string name = lower(path.filename().string());
   if (ends_with(name, ".compressed.ply"))
     return fail(path.string(), ": writing compressed PLY is not supported (it is read-only); write .ply, .spz or .splat");
+  if (ends_with(name, ".ksplat"))
+    return fail(path.string(), ": writing .ksplat is not supported (it is read-only); write .ply, .spz or .splat");
   if (ends_with(name, ".ply")) return write_splat_ply(path, scene);
   if (ends_with(name, ".spz")) return write_spz(path, scene);
   if (ends_with(name, ".splat")) return write_dot_splat(path, scene);

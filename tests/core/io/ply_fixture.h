@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cine/io/splat_io.h"
 #include "cine/scene.h"
 
 namespace cine::test {
@@ -141,6 +142,15 @@ inline std::string replace_first(std::string text, const std::string& from, cons
 inline std::string read_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Writes `bytes` to `path` and expects read_splat_file to fail with a message naming the file and `part`.
+inline void expect_read_error(const std::filesystem::path& path, const std::string& bytes, const std::string& part) {
+  write_bytes(path, bytes);
+  auto r = read_splat_file(path);
+  ASSERT_FALSE(r.ok()) << path;
+  EXPECT_NE(r.message().find(path.filename().string()), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find(part), std::string::npos) << r.message();
 }
 
 template <class T>

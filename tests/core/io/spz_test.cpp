@@ -219,19 +219,10 @@ TEST(Spz, HandMadeVersion2And3FilesDecodeValueByValue) {
   }
 }
 
-// Writes `bytes` to `path` and expects the read to fail with a message naming the file and `part`.
-void expect_read_error(const std::filesystem::path& path, const std::string& bytes, const std::string& part) {
-  test::write_bytes(path, bytes);
-  auto r = read_splat_file(path);
-  ASSERT_FALSE(r.ok()) << path;
-  EXPECT_NE(r.message().find(path.filename().string()), std::string::npos) << r.message();
-  EXPECT_NE(r.message().find(part), std::string::npos) << r.message();
-}
-
 TEST(Spz, BoundsAndBadFilesGiveClearErrors) {
   const auto dir = test::scratch_dir("spz_bad");
   auto expect_error = [&](const std::string& name, const std::string& bytes, const std::string& part) {
-    expect_read_error(dir / name, bytes, part);
+    test::expect_read_error(dir / name, bytes, part);
   };
   // 2^32 - 1 Gaussians claimed by a file of a few dozen bytes: refused before any allocation.
   expect_error("huge_count.spz", gzip(header(3, 0xffffffffu, 3, 12)), "more than a");
@@ -299,7 +290,7 @@ TEST(Spz, Version4FilesDecodeAsTheirVersion3Bytes) {
 TEST(Spz, Version4BoundsAndBadFilesGiveClearErrors) {
   const auto dir = test::scratch_dir("spz_v4_bad");
   auto expect_error = [&](const std::string& name, const std::string& bytes, const std::string& part) {
-    expect_read_error(dir / name, bytes, part);
+    test::expect_read_error(dir / name, bytes, part);
   };
   const std::vector<std::string> one = {std::string(9, '\1'), "\x80", "\x80\x80\x80", "\xa0\xa0\xa0", std::string(4, '\0')};
   test::write_bytes(dir / "ok.spz", v4_file(1, 0, one));
