@@ -1,5 +1,6 @@
 #include <cstdio>
 
+#include "cine/escape.h"
 #include "cine/ui/export_dialog.h"
 #include "editor_session.h"
 
@@ -11,7 +12,7 @@ void act_on_export(EditorSession& s) {
   ui::UiState& ui = s.ui;
   if (ui.export_ask == ui::ExportAsk::cancel && s.export_job) s.export_job->cancel();
   if (ui.export_ask == ui::ExportAsk::start && !(s.export_status && !s.export_status->finished)) {
-    auto refuse = [&](std::string why) { s.export_status = ui::ExportStatus{true, false, 0, 0, -1, std::move(why)}; };
+    auto refuse = [&](std::string why) { s.export_status = ui::ExportStatus{true, false, 0, 0, -1, escaped(why)}; };
     if (!s.playing || s.playing->change != s.state.change_count) {
       refuse("The loop of the current settings is not ready yet; export when the preview has it.");
     } else if (auto request = ui::export_request(*s.playing->cinemagraph, s.state.doc.project, ui.export_form);

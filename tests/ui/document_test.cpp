@@ -25,6 +25,22 @@ fs::path small_project(const fs::path& dir) {
   return dir / "p.cine.json";
 }
 
+// A project naming a scene whose path carries terminal escape sequences: the editor's message quotes
+// the path with its control characters as \xNN (the status bar shows it, the log prints it).
+TEST(Document, MessagesQuotingAFileShowItsStringsEscaped) {
+  const fs::path dir = cine::test::scratch_dir("ui_document_escaped");
+  std::ofstream(dir / "evil.cine.json", std::ios::binary)
+      << "{\"format\": \"cinesplat-project\", \"version\": 1, \"scene\": \"\\u001b]0;owned\\u0007.ply\"}";
+  cine::ui::EditorState s;
+  cine::ui::open_path(dir / "evil.cine.json").apply(s);
+  ASSERT_TRUE(s.message.error);
+  EXPECT_NE(s.message.text.find("\\x1b]0;owned\\x07.ply"), std::string::npos) << s.message.text;
+  for (const unsigned char c : s.message.text) EXPECT_TRUE(c >= 0x20 || c == '\n' || c == '\t') << int(c);
+  // Messages made from any text, as every part of the editor makes them, are escaped the same way.
+  cine::ui::show_message("label\x1b[2J", true).apply(s);
+  EXPECT_EQ(s.message.text, "label\\x1b[2J");
+}
+
 TEST(Document, OpenSaveAsAndABadFileKeepsTheDocument) {
   const fs::path dir = cine::test::scratch_dir("ui_document");
   const fs::path path = small_project(dir);

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "cine/escape.h"
+
 namespace cine::ui {
 
 ExportJob::ExportJob(std::shared_ptr<const Cinemagraph> loop, gpu::ExportRequest request) : loop_(std::move(loop)) {
@@ -19,9 +21,9 @@ ExportJob::ExportJob(std::shared_ptr<const Cinemagraph> loop, gpu::ExportRequest
       char buf[160];
       std::snprintf(buf, sizeof buf, "%d frames %dx%d in %.1f s (%s)", report->frames, report->width, report->height,
                     report->seconds, report->renderer.c_str());
-      status_.message = "Exported " + report->path.string() + ": " + buf;
+      status_.message = escaped("Exported " + report->path.string() + ": " + buf);  // the path may come from the project
     } else {
-      status_.message = cancel_ ? "Export cancelled; nothing was written" : report.message();
+      status_.message = cancel_ ? "Export cancelled; nothing was written" : escaped(report.message());
     }
   });
 }

@@ -62,6 +62,13 @@ struct Section {
   uint64_t bytes = 0;   // bucket table + splats
 };
 
+// A double that fits in a float (finite, within its range; casting one that does not is undefined).
+bool as_float(double v, float& out) {
+  if (!(std::abs(v) <= double(std::numeric_limits<float>::max()))) return false;
+  out = float(v);
+  return true;
+}
+
 bool read_at(std::ifstream& in, uint64_t offset, void* dst, uint64_t n) {
   in.seekg(std::streamoff(offset));
   in.read(static_cast<char*>(dst), std::streamsize(n));
@@ -211,17 +218,14 @@ Result<SplatScene> read_ksplat(const std::filesystem::path& path, KsplatReadInfo
         auto where = [&] {
           return in_section + "splat " + std::to_string(first + j) + " (byte " + std::to_string(splats_at + record * (first + j)) + "): ";
         };
-        if (level == 0) {
-          for (int a = 0; a < 3; ++a) scene.positions[3 * i + a] = get<float>(r + 4 * a);
-        } else {
+        if (level > 0) {
           while (left_in_bucket == 0) left_in_bucket = bucket_splats[++bucket];  // the counts sum to sec.splats
           --left_in_bucket;
-          for (int a = 0; a < 3; ++a)
-            scene.positions[3 * i + a] =
-                float((double(get<uint16_t>(r + 2 * a)) - scale_range) * scale_factor + centers[3 * bucket + a]);
         }
         for (int a = 0; a < 3; ++a) {
-          if (!std::isfinite(scene.positions[3 * i + a])) return fail(where(), "position is not finite");
+          const double p = level == 0 ? get<float>(r + 4 * a)
+                                      : (double(get<uint16_t>(r + 2 * a)) - scale_range) * scale_factor + centers[3 * bucket + a];
+          if (!as_float(p, scene.positions[3 * i + a])) return fail(where(), "position is not finite");
           const float scale = component(r + scale_at, a);
           if (!(scale >= 0 && std::isfinite(scale))) return fail(where(), "scale ", a, " is ", scale, ", expected a number >= 0");
           scene.log_scales[3 * i + a] = std::log(scale > 0 ? scale : kSmallestHalf);
@@ -240,13 +244,11 @@ Result<SplatScene> read_ksplat(const std::filesystem::path& path, KsplatReadInfo
         scene.opacity_logits[i] = float(std::log(alpha / (1.0 - alpha)));
         // The file's SH: band 1 as r r r g g g b b b, band 2 as 5 of each channel; ours channel-major.
         for (int n = 0; n < components; ++n) {
-          const int band1 = n < 9, per = band1 ? 3 : 5, m = band1 ? n : n - 9;
+          const bool band1 = n < 9;
+          const int per = band1 ? 3 : 5, m = band1 ? n : n - 9;
           const int c = m / per, k = (band1 ? 1 : 4) + m % per;
-          float v;
-          if (level == 2) v = float(r[sh_at + n] / 255.0 * (double(sh_max) - sh_min) + sh_min);
-          else v = component(r + sh_at, n);
-          if (!std::isfinite(v)) return fail(where(), "SH coefficient ", n, " is not finite");
-          sh[c * K + k] = v;
+          const double v = level == 2 ? r[sh_at + n] / 255.0 * (double(sh_max) - sh_min) + sh_min : component(r + sh_at, n);
+          if (!as_float(v, sh[c * K + k])) return fail(where(), "SH coefficient ", n, " is not finite");
         }
       }
     }

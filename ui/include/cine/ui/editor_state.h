@@ -10,8 +10,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "cine/escape.h"
 #include "cine/orbit_camera.h"
 #include "cine/project/project.h"
 #include "cine/scene.h"
@@ -50,10 +52,14 @@ struct ViewState {
   int viewport_w = 1280, viewport_h = 800;  // window size in pixels, for framing
 };
 
-// A message shown in the window's status bar (errors in red).
+// A message shown in the window's status bar (errors in red). Its text is escaped (cine/escape.h)
+// as it is made: messages quote names, paths and values from files, whose control characters must
+// show as \xNN, not reach the screen or the terminal (the editor's log) as they are.
 struct Message {
   std::string text;
   bool error = false;
+  Message() = default;
+  Message(std::string_view message, bool is_error) : text(escaped(message)), error(is_error) {}
 };
 
 struct EditorState {
