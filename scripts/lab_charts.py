@@ -63,6 +63,9 @@ def physics_chart(lab, sweep, path):
     for ax, key, title in ((axes[0], "rms_error_pct", "RMS position error"),
                            (axes[1], "local_error_pct", "local (neighbour-pair) error")):
         seen = set()
+        # Only the Pareto points are named (the full run has ~90 points: every name would overlap);
+        # the table under the chart names every point.
+        named = {id(p) for p in pareto(points, key)}
         for p in points:
             if not (finite(p.get("cost_cpu_seconds")) and finite(p.get(key))):
                 continue
@@ -74,7 +77,8 @@ def physics_chart(lab, sweep, path):
                            label="project default")
             else:
                 ax.scatter(p["cost_cpu_seconds"], p[key], s=30, color=colour, label=label, zorder=3)
-            ax.annotate(p["label"], (p["cost_cpu_seconds"], p[key]), fontsize=6, xytext=(3, 3), textcoords="offset points")
+            if id(p) in named:
+                ax.annotate(p["label"], (p["cost_cpu_seconds"], p[key]), fontsize=6, xytext=(3, 3), textcoords="offset points")
         front = pareto(points, key)
         if front:
             xs = [p["cost_cpu_seconds"] for p in front]
@@ -92,7 +96,7 @@ def physics_chart(lab, sweep, path):
         ax.legend(fontsize=7, loc="best")
     diverged = [p["label"] for p in points if p.get("diverged")]
     extra = (f"{sweep['gaussians']} of {sweep['gaussians_in_file']} Gaussians (every {sweep['stride']}th); "
-             f"field: {sweep['field_setup']}")
+             f"field: {sweep['field_setup']}; named: the Pareto points (every point: docs/lab.md's table)")
     if diverged:
         extra += "\ndiverged (not drawn): " + "; ".join(diverged)
     footer(fig, lab, extra)
@@ -346,6 +350,38 @@ def adaptive_table(lab):
     return "\n".join(lines)
 
 
+def adaptive_summary_table(lab):
+    """Adaptive against uniform at the same count, per scene: how often it is lower, the ratio range."""
+    lines = ["| scene | position: adaptive lower at | adaptive / uniform | local: adaptive lower at | adaptive / uniform |",
+             "| --- | --- | --- | --- | --- |"]
+    for sweep in lab["physics"]:
+        pairs = [(u, a) for u, a in adaptive_pairs(sweep)]
+        cells = []
+        for key in ("rms_error_pct", "local_error_pct"):
+            r = [a[key] / u[key] for u, a in pairs if finite(a.get(key)) and finite(u.get(key)) and u[key] > 0]
+            cells.append(f"{sum(x < 1 for x in r)} of {len(r)} counts | {min(r):.2f} to {max(r):.2f}" if r else "— | —")
+        lines.append(f"| {sweep['scene']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def posing_table(lab):
+    """Each posing's lowest local error at the project's clusters against the rigid default's."""
+    lines = ["| scene | rigid default: local % | skinned (best) | affine (best) | relaxed (best) | relaxed / rigid |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for sweep in lab["physics"]:
+        default = next(p for p in sweep["points"] if p["default"])
+        best = {}
+        for mode in ("skinned", "affine", "relaxed"):
+            pts = [p for p in sweep["points"] if p["group"] == "posing" and p["posing"] == mode and finite(p.get("local_error_pct"))]
+            best[mode] = min(pts, key=lambda p: p["local_error_pct"]) if pts else None
+        cell = lambda p: f"{p['local_error_pct']:.1f} ({p['label']})" if p else "—"
+        ratio = (fmt(best["relaxed"]["local_error_pct"] / default["local_error_pct"], ".2f")
+                 if best["relaxed"] and finite(default.get("local_error_pct")) else "—")
+        lines.append(f"| {sweep['scene']} | {fmt(default.get('local_error_pct'), '.1f')} | {cell(best['skinned'])} | "
+                     f"{cell(best['affine'])} | {cell(best['relaxed'])} | {ratio} |")
+    return "\n".join(lines)
+
+
 LOCAL_GOAL_PCT, PLAYBACK_GOAL_X = 20.0, 3.0  # issue 12: local error <= 20% at <= 3x the rigid playback cost
 
 
@@ -437,7 +473,8 @@ def main():
     if args.doc:
         tables = {"machine": machine_line(lab) + f"; lab wall time {lab['wall_seconds']:.0f} s",
                   "physics": "\n\n".join(physics_table(s) for s in lab["physics"]),
-                  "summary": summary_table(lab), "estimate": estimate_table(lab), "adaptive": adaptive_table(lab)}
+                  "summary": summary_table(lab), "estimate": estimate_table(lab), "adaptive": adaptive_table(lab),
+                  "adaptive_summary": adaptive_summary_table(lab), "posing": posing_table(lab)}
         if "playback" in lab:
             tables["local_goal"] = local_goal_table(lab)
         if "stability" in lab:
