@@ -21,7 +21,7 @@ using json = nlohmann::json;
 namespace {
 
 constexpr float kSideWidth = 340.f;
-const std::vector<std::string> kOpenSuffixes = {".cine.json", ".ply", ".spz", ".splat", ".json"};
+const std::vector<std::string> kOpenSuffixes = {".cine.json", ".ply", ".spz", ".splat", ".ksplat", ".json"};
 
 void error_text(const std::string& text) {
   ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.f, 0.45f, 0.45f, 1.f));
@@ -180,7 +180,7 @@ std::vector<Action> main_menu(const EditorState& s, UiState& ui) {
   if (ImGui::BeginMenu("File")) {
     if (ImGui::MenuItem("New project from scene...")) {
       ui.picker.show("New project from scene", s.scene_path.empty() ? fs::current_path() : s.scene_path.parent_path(),
-                     {".ply", ".spz", ".splat"}, true);
+                     {".ply", ".spz", ".splat", ".ksplat"}, true);
       ui.pick = UiState::Pick::open;
     }
     if (ImGui::MenuItem("Open...", "Ctrl+O")) {
