@@ -2,7 +2,9 @@
 // with the per-Gaussian fallback on clusters where the field is not linear (the default), and
 // per-Gaussian sums everywhere. Per scene and field: the clusters the fallback marks, the worst
 // force and torque error over every moving cluster a field reaches at the check times and at
-// other times (force_sum_error: |dF| / sum |f_i|, |dtau| / sum |r_i| |f_i|), and the cost of one
+// other times (force_sum_error: |dF| / sum |f_i|, |dtau| / sum |r_i| |f_i|), in motion (frames
+// 12-48 of the simulation, with the checks in motion and with the marks at rest alone, and how far
+// the clusters moved in units of their reach), and the cost of one
 // force pass over those clusters (median of --runs), of marking (once per model) and of 48
 // simulated frames from rest with and without the fallback.
 // Scenes: the demo plant (its project's gusty wind; a spiral about the stem) and the shared-data
@@ -23,6 +25,7 @@
 #include "cine/io/splat_io.h"
 #include "cine/physics/force_sums.h"
 #include "cine/physics/sim.h"
+#include "cine/physics/sim_stages.h"
 #include "cine/project/project.h"
 #include "test_support.h"
 
@@ -186,30 +189,44 @@ int main(int argc, char** argv) {
       return cine::test::median(v);
     };
     cine::PhysicsModel sigma_only = *m;
-    sigma_only.exact_sum.assign(m->cluster_count(), 0);
+    sigma_only.exact_sum.clear();  // sigma points everywhere, never re-checked
     const double ls = loop_seconds(sigma_only), la = loop_seconds(*m);
     // In motion: the fallback against the per-Gaussian sums at the simulated states (x, R) of
     // frames 12, 24, 36 and 48 (the marking saw the clusters at rest only).
-    double moved_worst = 0;
+    // With the checks in motion (the state's sums, as the next step uses them) and with the
+    // marks at rest alone.
+    double moved_worst = 0, moved_reach = 0, rest_marks_worst = 0;
+    size_t flagged = 0;
     for (size_t f : {size_t(11), size_t(23), size_t(35), size_t(47)}) {
       if (f >= moved.states.size()) break;
-      const cine::SimState& st = moved.states[f];
+      cine::SimState st = moved.states[f];
+      cine::recheck_sums_in_motion(*m, cine::moving_clusters(*m, st), st.time, st);
+      flagged = size_t(std::count(st.sum_per_gaussian.begin(), st.sum_per_gaussian.end(), 1));
       for (size_t k : clusters) {
+        const Eigen::Matrix3d Rk = st.rotation[k].toRotationMatrix();
+        const auto e0 = cine::force_sum_error(*m, k, st.position[k], Rk, st.time,
+                                              cine::external_sum(*m, k, st.position[k], Rk, st.time));
+        rest_marks_worst = std::max({rest_marks_worst, e0.force, e0.torque});
+        // How far it moved, in units of the reach the marking checks around rest (force_sums.cpp).
+        const cine::Vec3d mean = m->bodies.offset_sum[k] / m->bodies.count[k];
+        double reach = 0;
+        for (int j = 0; j < 6; ++j) reach = std::max(reach, (m->sample_offset[6 * k + j] - mean).norm());
+        if (reach > 0) moved_reach = std::max(moved_reach, (st.position[k] - m->bodies.com[k]).norm() / reach);
         const Eigen::Matrix3d R = st.rotation[k].toRotationMatrix();
-        const auto sum = cine::external_sum(*m, k, st.position[k], R, st.time);
+        const auto sum = cine::external_sum(*m, k, st.position[k], R, st.time, cine::sum_mode(*m, st, k));
         const auto e = cine::force_sum_error(*m, k, st.position[k], R, st.time, sum);
         moved_worst = std::max({moved_worst, e.force, e.torque});
       }
     }
     std::printf("%-34s %5zu clusters (%zu Gaussians): %zu marked (%zu split into parts; %.1f%% of the Gaussians); worst error sigma points %.2f%%, "
-                "with fallback %.3f%% (check times) / %.3f%% (other times, in motion: %.3f%%) [target <= 1%%: %s]; force pass sigma %.3g ms, "
+                "with fallback %.3f%% (check times) / %.3f%% (other times, in motion: %.3f%%; rest marks alone %.3f%%; moved up to %.2f reach, %zu per Gaussian at frame 48) [target <= 1%%: %s]; force pass sigma %.3g ms, "
                 "fallback %.3g ms (%.2fx) [target <= 1.5x: %s], per-Gaussian %.3g ms (%.1fx); marking %.3g ms; 48 frames %.3g s vs %.3g s sigma only (%.2fx) [target <= 1.5x: %s]\n",
                 c.name.c_str(), clusters.size(), gaussians, marked, parts, 100.0 * double(marked_gaussians) / double(std::max<size_t>(1, gaussians)),
-                100 * sigma_worst, 100 * adaptive_check, 100 * adaptive_other, 100 * moved_worst,
+                100 * sigma_worst, 100 * adaptive_check, 100 * adaptive_other, 100 * moved_worst, 100 * rest_marks_worst, moved_reach, flagged,
                 std::max({adaptive_check, adaptive_other, moved_worst}) <= 0.01 ? "met" : "MISSED", 1e3 * ts, 1e3 * ta, ta / ts,
                 ta <= 1.5 * ts ? "met" : "MISSED", 1e3 * tp, tp / ts, 1e3 * mark_s, la, ls, la / ls, la <= 1.5 * ls ? "met" : "MISSED");
     out[c.name] = {{"clusters", clusters.size()}, {"marked", marked}, {"parts", parts}, {"sigma_worst", sigma_worst},
-                   {"fallback_worst_check_times", adaptive_check}, {"fallback_worst_other_times", adaptive_other}, {"fallback_worst_in_motion", moved_worst},
+                   {"fallback_worst_check_times", adaptive_check}, {"fallback_worst_other_times", adaptive_other}, {"fallback_worst_in_motion", moved_worst}, {"moved_reach", moved_reach}, {"rest_marks_worst_in_motion", rest_marks_worst}, {"flagged_frame48", flagged},
                    {"sigma_s", ts}, {"fallback_s", ta}, {"per_gaussian_s", tp}, {"mark_s", mark_s},
                    {"frames48_fallback_s", la}, {"frames48_sigma_s", ls}};
   }

@@ -156,13 +156,70 @@ ForceTorque per_gaussian_sum(const PhysicsModel& m, size_t k, const Vec3d& x, co
   return sum_at_points(m, member_count(m, k), [&](size_t j) { return member_offset(m, k, j); }, nullptr, 1, x, R, t);
 }
 
-ForceTorque external_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
-  if (m.params.sampling == ForceSampling::per_gaussian) return per_gaussian_sum(m, k, x, R, t);
-  switch (m.exact_sum.empty() ? kSumSigmaPoints : m.exact_sum[k]) {
+ForceTorque external_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t,
+                         uint8_t mode) {
+  switch (mode) {
     case kSumPerGaussian: return per_gaussian_sum(m, k, x, R, t);
     case kSumParts: return parts_sum(m, k, x, R, t);
     default: return sigma_point_sum(m, k, x, R, t);
   }
+}
+
+ForceTorque external_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
+  if (m.params.sampling == ForceSampling::per_gaussian) return per_gaussian_sum(m, k, x, R, t);
+  return external_sum(m, k, x, R, t, m.exact_sum.empty() ? kSumSigmaPoints : m.exact_sum[k]);
+}
+
+uint8_t sum_mode(const PhysicsModel& m, const SimState& s, size_t k) {
+  if (m.params.sampling == ForceSampling::per_gaussian) return kSumPerGaussian;
+  if (m.exact_sum.empty()) return kSumSigmaPoints;
+  if (s.sum_per_gaussian.size() == m.cluster_count() && s.sum_per_gaussian[k]) return kSumPerGaussian;
+  return m.exact_sum[k];
+}
+
+double recheck_distance(const PhysicsModel& m, size_t k) {
+  const Vec3d mean = m.bodies.offset_sum[k] / m.bodies.count[k];
+  double reach = 0;
+  for (int j = 0; j < 6; ++j) reach = std::max(reach, (m.sample_offset[6 * k + j] - mean).norm());
+  return std::max(reach, 0.005 * m.extent);
+}
+
+bool near_sharp_region_edge(const PhysicsModel& m, const Vec3d& c, double r) {
+  for (const CompiledField& f : m.fields.fields) {
+    const auto& g = f.spec.region;
+    if (g.global || g.falloff >= 4 * r) continue;
+    const double d = (c - g.center).norm();
+    if (d + r > g.radius && d - r < g.radius + g.falloff) return true;
+  }
+  return false;
+}
+
+void recheck_sums_in_motion(const PhysicsModel& m, const std::vector<uint32_t>& moving, double t, SimState& s) {
+  const size_t K = m.cluster_count();
+  if (m.params.sampling != ForceSampling::sigma_points || m.exact_sum.size() != K || m.fields.empty()) return;
+  if (s.sum_per_gaussian.size() != K) s.sum_per_gaussian.assign(K, 0);
+  if (s.sum_checked_at.size() != K) s.sum_checked_at = m.bodies.com;
+  parallel_for(moving.size(), 16, [&](size_t b, size_t e) {
+    for (size_t j = b; j < e; ++j) {
+      const uint32_t k = moving[j];
+      if (m.exact_sum[k] == kSumPerGaussian) continue;  // exact already
+      const Vec3d& x = s.position[k];
+      if (near_sharp_region_edge(m, x, m.bodies.radius[k])) {  // not recorded: tested again next step
+        s.sum_per_gaussian[k] = 1;
+        continue;
+      }
+      if ((x - s.sum_checked_at[k]).norm() <= recheck_distance(m, k)) continue;
+      s.sum_per_gaussian[k] = 0;
+      // Where no field reaches a Gaussian yet the check is not recorded: the cluster is checked
+      // again at the next step, so one that enters a region's falloff is caught on entering.
+      if (!m.fields.touches(x, m.bodies.radius[k])) continue;
+      const Eigen::Matrix3d R = s.rotation[k].toRotationMatrix();
+      const Reference ref = reference(m, k, x, R, t);
+      const ForceSumError err = sum_error(ref, external_sum(m, k, x, R, t, m.exact_sum[k]));
+      s.sum_per_gaussian[k] = std::max(err.force, err.torque) > kSumTolerance ? 1 : 0;
+      if (ref.f_scale > 0) s.sum_checked_at[k] = x;
+    }
+  });
 }
 
 ForceSumError force_sum_error(const PhysicsModel& m, size_t k, double t, const ForceTorque& sum) {
@@ -191,6 +248,10 @@ void mark_nonlinear_clusters(PhysicsModel& m, double tolerance) {
   parallel_for(K, 16, [&](size_t b, size_t e) {
     std::vector<Reference> ref(times.size());
     for (size_t k = b; k < e; ++k) {
+      if (member_count(m, k) <= 6) {  // its Gaussians are no more points than the sigma points
+        m.exact_sum[k] = kSumPerGaussian;
+        continue;
+      }
       if (m.pinned[k] || !m.influenced[k]) continue;
       for (size_t i = 0; i < times.size(); ++i) ref[i] = reference(m, k, m.bodies.com[k], I, times[i]);
       auto within = [&](auto&& sum) {

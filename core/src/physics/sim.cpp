@@ -84,7 +84,7 @@ ClusterEval evaluate_cluster(const PhysicsModel& m, const SimState& s, size_t k,
   e.f_ext.setZero();
   e.tau_ext.setZero();
   if (!m.fields.empty()) {
-    const ForceTorque ft = external_sum(m, k, x, e.R, t_field);
+    const ForceTorque ft = external_sum(m, k, x, e.R, t_field, sum_mode(m, s, k));
     e.f_ext = ft.force;
     e.tau_ext = ft.torque;
   }
@@ -635,8 +635,11 @@ void wake_neighbours(const PhysicsModel& m, const std::vector<uint32_t>& moving,
 
 Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOptions& opts) {
   const std::vector<uint32_t> moving = moving_clusters(m, s);
-  const std::vector<ClusterEval> ev = evaluate_moving(m, s, moving, field_time(s, opts));
   SimState out = s;
+  // The force sums of clusters that moved far from their last check, checked at s's pose (which
+  // out still holds): s with the new checks is what the forces see.
+  recheck_sums_in_motion(m, moving, field_time(s, opts), out);
+  const std::vector<ClusterEval> ev = evaluate_moving(m, out, moving, field_time(s, opts));
   out.step = s.step + 1;
   out.time = double(out.step) * m.h;
   if (m.params.integrator == Integrator::implicit_euler && !moving.empty()) {

@@ -6,11 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "cine/physics/force_sums.h"
 #include "cine/physics/graph.h"
 #include "cine/physics/sim.h"
+#include "cine/physics/sim_stages.h"
 #include "physics_scenes.h"
 
 namespace {
@@ -183,7 +185,15 @@ TEST(ExactSums, SigmaPointsMatchPerGaussianSumsWhereTheFieldIsLinear) {
   ASSERT_TRUE(m) << m.message();
   ASSERT_GT(m->cluster_count(), 50u);
   EXPECT_LT(worst_error(*m, 0.0, true), 1e-6);
-  EXPECT_EQ(size_t(std::count(m->exact_sum.begin(), m->exact_sum.end(), cine::kSumSigmaPoints)), m->cluster_count());  // nothing to fall back on
+  // Nothing to fall back on: sigma points everywhere but on clusters of at most 6 Gaussians
+  // (summed per Gaussian: no more points).
+  for (size_t k = 0; k < m->cluster_count(); ++k)
+    EXPECT_EQ(m->exact_sum[k], m->clustering.size_of(int(k)) <= 6 ? cine::kSumPerGaussian : cine::kSumSigmaPoints) << k;
+  // In motion too: no check finds the sums missing.
+  const auto run = cine::run_frames(*m, cine::rest_state(*m), 12);
+  ASSERT_TRUE(run.ok) << run.message;
+  const auto& flags = run.states.back().sum_per_gaussian;
+  EXPECT_EQ(size_t(std::count(flags.begin(), flags.end(), 1)), 0u);
 }
 
 TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
@@ -208,7 +218,8 @@ TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
   for (const auto& fields : {std::vector<cine::FieldSpec>{spiral}, {edge}, {noise}}) {
     auto m = slab_model(fields, cine::ForceSampling::sigma_points);
     ASSERT_TRUE(m) << m.message();
-    const auto marked = size_t(m->cluster_count() - size_t(std::count(m->exact_sum.begin(), m->exact_sum.end(), 0)));
+    size_t marked = 0;  // of the clusters of more than 6 Gaussians (the others are summed per Gaussian)
+    for (size_t k = 0; k < m->cluster_count(); ++k) marked += m->clustering.size_of(int(k)) > 6 && m->exact_sum[k] != 0;
     EXPECT_GT(worst_error(*m, 0.0, true), 0.01) << int(fields[0].type);  // sigma points alone miss by more than 1%
     for (double t : {0.0, 0.55, 3.3})
       EXPECT_LE(worst_error(*m, t, false), 0.01) << int(fields[0].type) << " t " << t;
@@ -229,6 +240,28 @@ TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
     if (fields[0].type == cine::FieldType::spiral) {
       EXPECT_GT(split_in_at_most_four, 0u);
     }
+    // In motion: the marking saw the clusters at rest; the step re-checks those that moved far
+    // from their last check. After 24 frames every cluster's sum (the state's, as the next step
+    // uses it) is within 1%, where the rest marks alone miss on a cluster that moved.
+    const auto run = cine::run_frames(*m, cine::rest_state(*m), 24);
+    ASSERT_TRUE(run.ok) << run.message;
+    cine::SimState st = run.states.back();
+    cine::recheck_sums_in_motion(*m, cine::moving_clusters(*m, st), st.time, st);
+    double moved = 0, worst = 0, worst_rest_marks = 0;
+    for (size_t k = 0; k < m->cluster_count(); ++k) {
+      moved = std::max(moved, (st.position[k] - m->bodies.com[k]).norm());
+      const Mat3 R = st.rotation[k].toRotationMatrix();
+      const auto sum = cine::external_sum(*m, k, st.position[k], R, st.time, cine::sum_mode(*m, st, k));
+      const auto e = cine::force_sum_error(*m, k, st.position[k], R, st.time, sum);
+      worst = std::max({worst, e.force, e.torque});
+      const auto e0 = cine::force_sum_error(*m, k, st.position[k], R, st.time,
+                                            cine::external_sum(*m, k, st.position[k], R, st.time));
+      worst_rest_marks = std::max({worst_rest_marks, e0.force, e0.torque});
+    }
+    EXPECT_GT(moved, 0.01) << int(fields[0].type);  // a tenth of a cluster, or more
+    EXPECT_LE(worst, 0.01) << int(fields[0].type);
+    std::printf("%d: moved %.4f, worst in motion %.4f%%, with the rest marks alone %.4f%%\n", int(fields[0].type), moved,
+                100 * worst, 100 * worst_rest_marks);
     // The simulation's own forces use the fallback.
     const auto f = cine::cluster_forces(*m, cine::rest_state(*m));
     for (size_t k = 0; k < m->cluster_count(); ++k) {
@@ -241,6 +274,43 @@ TEST(ExactSums, ClustersWhereTheFieldIsNotLinearAreSummedPerGaussian) {
       }
     }
   }
+}
+
+// A wind whose region's falloff edge the clusters are pushed across: the marks made at rest miss
+// by far more than 1% once they have moved; the step's checks in motion keep every cluster within
+// it at every frame.
+TEST(ExactSums, ClustersPushedAcrossARegionEdgeAreCheckedInMotion) {
+  cine::FieldSpec edge;
+  edge.type = cine::FieldType::wind;
+  edge.direction = Vec3d(1, 0, 0);
+  edge.strength = 0.03;
+  edge.region.global = false;
+  edge.region.center = Vec3d(0.4, 0.5, 0.2);
+  edge.region.radius = 0.2;
+  edge.region.falloff = 0.05;
+  auto m = slab_model({edge}, cine::ForceSampling::sigma_points);
+  ASSERT_TRUE(m) << m.message();
+  const auto run = cine::run_frames(*m, cine::rest_state(*m), 24);
+  ASSERT_TRUE(run.ok) << run.message;
+  double moved = 0, worst = 0, worst_rest_marks = 0;
+  for (size_t f = 4; f < run.states.size(); f += 4) {
+    cine::SimState st = run.states[f];
+    cine::recheck_sums_in_motion(*m, cine::moving_clusters(*m, st), st.time, st);
+    for (size_t k = 0; k < m->cluster_count(); ++k) {
+      moved = std::max(moved, (st.position[k] - m->bodies.com[k]).norm());
+      const Mat3 R = st.rotation[k].toRotationMatrix();
+      const auto e = cine::force_sum_error(*m, k, st.position[k], R, st.time,
+                                           cine::external_sum(*m, k, st.position[k], R, st.time, cine::sum_mode(*m, st, k)));
+      worst = std::max({worst, e.force, e.torque});
+      const auto e0 = cine::force_sum_error(*m, k, st.position[k], R, st.time,
+                                            cine::external_sum(*m, k, st.position[k], R, st.time));
+      worst_rest_marks = std::max({worst_rest_marks, e0.force, e0.torque});
+    }
+  }
+  std::printf("moved %.4f, worst in motion %.4f%%, with the rest marks alone %.4f%%\n", moved, 100 * worst, 100 * worst_rest_marks);
+  EXPECT_GT(moved, 0.05);               // half a cluster, or more
+  EXPECT_GT(worst_rest_marks, 0.01);    // what the marks made at rest give
+  EXPECT_LE(worst, 0.01);
 }
 
 }  // namespace

@@ -157,6 +157,42 @@ TEST(PhysicsFields, PaintedFitErrorIsThatOfTheBakeTheSimulationSamples) {
     }
 }
 
+// The bake's formula by value: at its nodes the net's values, at a cell's centre the mean of its
+// 8 corners, a quarter of the way along an edge 3/4 and 1/4 of its ends (a wrong index order,
+// weight or cell size fails by the field's own variation, not by a tolerance on the maximum).
+TEST(PhysicsFields, PaintedMlpBakeIsTrilinearInTheNetsNodeValues) {
+  cine::FieldSpec p;
+  p.type = cine::FieldType::painted;
+  p.fit = cine::PaintedFit::mlp;
+  p.mlp_iterations = 50;  // the fit's quality does not matter here
+  p.arrows = arrows();
+  const auto f = compile_one(p);
+  ASSERT_GT(f.grid_res, 2);
+  const auto node = [&](int x, int y, int z) -> Vec3d { return f.grid_min + f.grid_cell.cwiseProduct(Vec3d(x, y, z)); };
+  const auto net = [&](const Vec3d& q) -> Vec3d { return f.eval_unbaked(q, 0); };
+  const int c = f.grid_res / 2;  // a cell in the middle of the arrows' box (region weight 1 there)
+  size_t checked = 0;
+  double spread = 0;
+  for (int z = c - 1; z <= c; ++z)
+    for (int y = c - 1; y <= c; ++y)
+      for (int x = c - 1; x <= c; ++x) {
+        ASSERT_EQ(f.spec.region.weight(node(x, y, z)), 1.0);
+        EXPECT_NEAR((f.eval(node(x, y, z), 0) - net(node(x, y, z))).norm(), 0, 1e-12) << x << " " << y << " " << z;
+        spread = std::max(spread, (net(node(x, y, z)) - net(node(c, c, c))).norm());
+        ++checked;
+      }
+  EXPECT_EQ(checked, 8u);
+  EXPECT_GT(spread, 1e-4);  // the corners differ, so an interpolation error would show
+  Vec3d mean = Vec3d::Zero();
+  for (int z = c - 1; z <= c; ++z)
+    for (int y = c - 1; y <= c; ++y)
+      for (int x = c - 1; x <= c; ++x) mean += net(node(x, y, z)) / 8.0;
+  const Vec3d centre = node(c - 1, c - 1, c - 1) + 0.5 * f.grid_cell;
+  EXPECT_NEAR((f.eval(centre, 0) - mean).norm(), 0, 1e-12);
+  const Vec3d quarter = node(c - 1, c, c) + Vec3d(0.25 * f.grid_cell.x(), 0, 0);
+  EXPECT_NEAR((f.eval(quarter, 0) - (0.75 * net(node(c - 1, c, c)) + 0.25 * net(node(c, c, c)))).norm(), 0, 1e-12);
+}
+
 TEST(PhysicsFields, BadSpecsAreNamed) {
   cine::FieldSpec p;
   p.type = cine::FieldType::painted;

@@ -161,6 +161,11 @@ struct SimState {
   // (K) v - v_prev of the last implicit step: where the next step's conjugate gradients start
   // (a warm start; the solve still runs to its tolerance, so results agree to it). Empty: zero.
   std::vector<Vec3d> velocity_change;
+  // (K) force sums in motion (force_sums.h: recheck_sums_in_motion): 1 where the model's sum
+  // missed the per-Gaussian one at the cluster's last check, so it is summed per Gaussian until
+  // the next; and the centre that check saw. Empty: no check yet (the model's marks, seen at rest).
+  std::vector<uint8_t> sum_per_gaussian;
+  std::vector<Vec3d> sum_checked_at;
 };
 
 SimState rest_state(const PhysicsModel& model);

@@ -1,6 +1,8 @@
 #pragma once
 // The stages of one simulation step (sim.h: step), each a function with its own contract so that
 // a reader sees the step's shape and a test can check one stage alone:
+//   0. sums in motion:      recheck_sums_in_motion (force_sums.h: clusters that moved far from
+//                           their last force-sum check are checked at the state)
 //   1. forces:              evaluate_moving (every moving cluster's forces and torques at the state)
 //   2. translational solve: solve_translation_implicit, or integrate_explicit for the explicit
 //                           and semi-implicit integrators (which also rotate)
