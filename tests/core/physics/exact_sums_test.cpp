@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <set>
 
+#include "cine/parallel.h"
 #include "cine/physics/force_sums.h"
 #include "cine/physics/graph.h"
 #include "cine/physics/sim.h"
@@ -311,6 +312,16 @@ TEST(ExactSums, ClustersPushedAcrossARegionEdgeAreCheckedInMotion) {
   EXPECT_GT(moved, 0.05);               // half a cluster, or more
   EXPECT_GT(worst_rest_marks, 0.01);    // what the marks made at rest give
   EXPECT_LE(worst, 0.01);
+  // The checks are per cluster: the same flags and the same bits at 1 and 3 threads.
+  const int threads = cine::thread_count();
+  for (int t : {1, 3}) {
+    cine::set_thread_count(t);
+    const auto again = cine::run_frames(*m, cine::rest_state(*m), 24);
+    ASSERT_TRUE(again.ok) << again.message;
+    EXPECT_EQ(again.states.back().sum_per_gaussian, run.states.back().sum_per_gaussian) << t;
+    EXPECT_EQ(again.states.back().position, run.states.back().position) << t;
+  }
+  cine::set_thread_count(threads);
 }
 
 }  // namespace
