@@ -31,7 +31,10 @@ case "$kind" in
     export CINE_TARGETS="cine_core_tests cine_ui_tests"
     # Not KillDuringWrite.*: they SIGKILL single-threaded writer processes (no thread of ours runs),
     # and forked from a TSan process each takes minutes (the .splat one 313 s); asan runs them.
-    ctest_filter=(-L '^(core|ui)$' -E '^KillDuringWrite[.]')
+    # Not ArtistSession.*: it chains what EditorSession, EditorBrush, EditorExport and the autosave
+    # tests run here (preview, export and autosave workers) and passed ctest's 1200 s under TSan at
+    # load 8 (2026-12-16, the only test of 321 that did not pass); plain and asan run it.
+    ctest_filter=(-L '^(core|ui)$' -E '^(KillDuringWrite|ArtistSession)[.]')
     ;;
   *) echo "sanitize: unknown kind '$kind' (expected asan or tsan)" >&2; exit 2 ;;
 esac
