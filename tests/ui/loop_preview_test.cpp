@@ -28,14 +28,24 @@ std::optional<cine::ui::PreviewLoop> wait_ready(cine::ui::LoopPreview& p, std::o
   return std::nullopt;
 }
 
-TEST(LoopPreview, SimulatesUpdatesAndReportsDivergence) {
-  auto scene = std::make_shared<const cine::SplatScene>(
+// A 400-Gaussian blob and a project on it: one default field, 8 frames.
+std::shared_ptr<const cine::SplatScene> blob() {
+  return std::make_shared<const cine::SplatScene>(
       cine::test::blob_scene(400, 9, {-0.5f, -0.5f, 0.f}, {0.5f, 0.5f, 1.f}));
+}
+
+cine::Project blob_project() {
   cine::Project p;
   p.model.clustering.voxel_size = 0.25;
   p.model.fields = {cine::FieldSpec{}};
   p.model.fields[0].strength = 0.01;
   p.loop.frames = 8;
+  return p;
+}
+
+TEST(LoopPreview, SimulatesUpdatesAndReportsDivergence) {
+  auto scene = blob();
+  cine::Project p = blob_project();
   cine::ui::LoopPreview preview;
   preview.submit(scene, p, "blob.cine.json", 1);
   auto first = wait_ready(preview);
@@ -127,13 +137,8 @@ TEST(LoopPreview, FitsThePaintedFieldInTheBackgroundAndCancelsIt) {
 // A periodic loop comes first as a draft (the ping-pong of the first half cycle, its change's,
 // from rest), then as the finished loop: the one cine::simulate gives the same project, bit for bit.
 TEST(LoopPreview, APeriodicLoopShowsADraftFirstThenTheCliLoop) {
-  auto scene = std::make_shared<const cine::SplatScene>(
-      cine::test::blob_scene(400, 9, {-0.5f, -0.5f, 0.f}, {0.5f, 0.5f, 1.f}));
-  cine::Project p;
-  p.model.clustering.voxel_size = 0.25;
-  p.model.fields = {cine::FieldSpec{}};
-  p.model.fields[0].strength = 0.01;
-  p.loop.frames = 8;
+  auto scene = blob();
+  cine::Project p = blob_project();
   p.loop.mode = cine::LoopMode::periodic;
   cine::ui::LoopPreview preview;
   for (uint64_t change : {1u, 2u}) {  // a build, then an update
