@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "cine/atomic_file.h"
+#include "io/byte_colour.h"
 
 namespace cine {
 namespace {
 
 constexpr size_t kRecord = 32;
 constexpr double kShC0 = 0.28209479177387814;
-constexpr double kOpacityEps = 1e-6;  // alpha 0 or 255 would give an infinite logit
 
 uint8_t to_byte(double v) { return uint8_t(std::clamp(std::lround(v), 0L, 255L)); }
 
@@ -54,10 +54,9 @@ Result<SplatScene> read_dot_splat(const std::filesystem::path& path) {
         if (!(f[3 + a] > 0.f)) return fail(where(), "scale ", a, " is ", f[3 + a], ", expected a positive number");
         scene.positions[3 * i + a] = f[a];
         scene.log_scales[3 * i + a] = std::log(f[3 + a]);
-        scene.sh[3 * i + a] = float((b[a] / 255.0 - 0.5) / kShC0);
+        scene.sh[3 * i + a] = io::sh_dc_of_byte(b[a]);
       }
-      const double alpha = std::clamp(b[3] / 255.0, kOpacityEps, 1.0 - kOpacityEps);
-      scene.opacity_logits[i] = float(std::log(alpha / (1.0 - alpha)));
+      scene.opacity_logits[i] = io::opacity_logit_of_byte(b[3]);
       double q[4], n2 = 0;
       for (int a = 0; a < 4; ++a) {
         q[a] = (double(b[4 + a]) - 128.0) / 128.0;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "io/byte_colour.h"
+
 namespace cine {
 namespace {
 
@@ -17,8 +19,6 @@ constexpr uint64_t kBucketBytes = 12;               // float32 centre x y z
 constexpr uint32_t kDefaultScaleRange[3] = {1, 32767, 32767};
 constexpr float kDefaultShHalfRange = 1.5f;         // the viewer's SphericalHarmonics8BitCompressionRange / 2
 constexpr float kSmallestHalf = 5.9604644775390625e-8f;  // 2^-24, the smallest positive float16
-constexpr double kShC0 = 0.28209479177387814;
-constexpr double kOpacityEps = 1e-6;                // alpha 0 or 255 would give an infinite logit
 constexpr size_t kChunk = 4096;                     // splats read per step
 
 // Bytes of each part of a splat record at a compression level (the viewer's CompressionLevels).
@@ -239,9 +239,8 @@ Result<SplatScene> read_ksplat(const std::filesystem::path& path, KsplatReadInfo
         if (n2 == 0) return fail(where(), "rotation quaternion is zero");
         for (int a = 0; a < 4; ++a) scene.rotations[4 * i + a] = float(q[a] / std::sqrt(n2));
         float* sh = scene.sh_of(i);
-        for (int c = 0; c < 3; ++c) sh[c * K] = float((r[color_at + c] / 255.0 - 0.5) / kShC0);
-        const double alpha = std::clamp(r[color_at + 3] / 255.0, kOpacityEps, 1.0 - kOpacityEps);
-        scene.opacity_logits[i] = float(std::log(alpha / (1.0 - alpha)));
+        for (int c = 0; c < 3; ++c) sh[c * K] = io::sh_dc_of_byte(r[color_at + c]);
+        scene.opacity_logits[i] = io::opacity_logit_of_byte(r[color_at + 3]);
         // The file's SH: band 1 as r r r g g g b b b, band 2 as 5 of each channel; ours channel-major.
         for (int n = 0; n < components; ++n) {
           const bool band1 = n < 9;
