@@ -165,16 +165,21 @@ ForceTorque external_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const 
   }
 }
 
+namespace {
+// The model's own choice for cluster k: per Gaussian where its sampling says so, else its mark.
+uint8_t model_sum_mode(const PhysicsModel& m, size_t k) {
+  if (m.params.sampling == ForceSampling::per_gaussian) return kSumPerGaussian;
+  return m.exact_sum.empty() ? kSumSigmaPoints : m.exact_sum[k];
+}
+}  // namespace
+
 ForceTorque external_sum(const PhysicsModel& m, size_t k, const Vec3d& x, const Eigen::Matrix3d& R, double t) {
-  if (m.params.sampling == ForceSampling::per_gaussian) return per_gaussian_sum(m, k, x, R, t);
-  return external_sum(m, k, x, R, t, m.exact_sum.empty() ? kSumSigmaPoints : m.exact_sum[k]);
+  return external_sum(m, k, x, R, t, model_sum_mode(m, k));
 }
 
 uint8_t sum_mode(const PhysicsModel& m, const SimState& s, size_t k) {
-  if (m.params.sampling == ForceSampling::per_gaussian) return kSumPerGaussian;
-  if (m.exact_sum.empty()) return kSumSigmaPoints;
-  if (s.sum_per_gaussian.size() == m.cluster_count() && s.sum_per_gaussian[k]) return kSumPerGaussian;
-  return m.exact_sum[k];
+  const bool missed = !m.exact_sum.empty() && s.sum_per_gaussian.size() == m.cluster_count() && s.sum_per_gaussian[k];
+  return missed ? kSumPerGaussian : model_sum_mode(m, k);
 }
 
 double recheck_distance(const PhysicsModel& m, size_t k) {

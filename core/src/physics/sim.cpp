@@ -638,8 +638,9 @@ Result<SimState> step(const PhysicsModel& m, const SimState& s, const StepOption
   SimState out = s;
   // The force sums of clusters that moved far from their last check, checked at s's pose (which
   // out still holds): s with the new checks is what the forces see.
-  recheck_sums_in_motion(m, moving, field_time(s, opts), out);
-  const std::vector<ClusterEval> ev = evaluate_moving(m, out, moving, field_time(s, opts));
+  const double t_field = field_time(s, opts);
+  recheck_sums_in_motion(m, moving, t_field, out);
+  const std::vector<ClusterEval> ev = evaluate_moving(m, out, moving, t_field);
   out.step = s.step + 1;
   out.time = double(out.step) * m.h;
   if (m.params.integrator == Integrator::implicit_euler && !moving.empty()) {
