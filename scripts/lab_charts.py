@@ -366,19 +366,21 @@ def adaptive_summary_table(lab):
 
 def posing_table(lab):
     """Each posing's lowest local error at the project's clusters against the rigid default's."""
-    lines = ["| scene | rigid default: local % | skinned (best) | affine (best) | relaxed (best) | relaxed / rigid |",
-             "| --- | --- | --- | --- | --- | --- |"]
+    lines = ["| scene | rigid default: local % | skinned (best) | affine (best) | relaxed (best) | relaxed / rigid | "
+             "secondary (best) | secondary / rigid |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for sweep in lab["physics"]:
         default = next(p for p in sweep["points"] if p["default"])
         best = {}
-        for mode in ("skinned", "affine", "relaxed"):
+        for mode in ("skinned", "affine", "relaxed", "secondary"):
             pts = [p for p in sweep["points"] if p["group"] == "posing" and p["posing"] == mode and finite(p.get("local_error_pct"))]
             best[mode] = min(pts, key=lambda p: p["local_error_pct"]) if pts else None
         cell = lambda p: f"{p['local_error_pct']:.1f} ({p['label']})" if p else "—"
-        ratio = (fmt(best["relaxed"]["local_error_pct"] / default["local_error_pct"], ".2f")
-                 if best["relaxed"] and finite(default.get("local_error_pct")) else "—")
+        ratio = lambda mode: (fmt(best[mode]["local_error_pct"] / default["local_error_pct"], ".2f")
+                              if best[mode] and finite(default.get("local_error_pct")) else "—")
         lines.append(f"| {sweep['scene']} | {fmt(default.get('local_error_pct'), '.1f')} | {cell(best['skinned'])} | "
-                     f"{cell(best['affine'])} | {cell(best['relaxed'])} | {ratio} |")
+                     f"{cell(best['affine'])} | {cell(best['relaxed'])} | {ratio('relaxed')} | "
+                     f"{cell(best['secondary'])} | {ratio('secondary')} |")
     return "\n".join(lines)
 
 
@@ -389,7 +391,7 @@ def local_goal_table(lab):
     """Issue 12's local-error goal, per scene and model: the local error of the sweep (subsample)
     beside the playback costs on the whole scene (lab_playback.cpp), relative to the rigid model."""
     lines = ["| scene | model | local % (subsample) | position % | pose ms / frame (whole scene) | x rigid | "
-             "simulate ms / frame | x rigid | loop poses MB / frame | meets local <= 20% at <= 3x rigid posing |",
+             "simulate ms / frame | x rigid | loop poses (+ offsets) MB / frame | meets local <= 20% at <= 3x rigid posing |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     sweeps = {s["scene"]: s for s in lab["physics"]}
     for pb in lab.get("playback", []):

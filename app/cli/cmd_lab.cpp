@@ -1,4 +1,5 @@
-// cinesplat-cli lab [--quick|--full] --out DIR [--assets DIR] [--only physics,playback,stability,render]:
+// cinesplat-cli lab [--quick|--full] --out DIR [--assets DIR] [--only physics,playback,stability,render]
+// [--points LABEL,...]:
 // runs the lab's sweeps (app/cli/lab.h, docs/lab.md) and writes their raw results to DIR/lab.json;
 // scripts/lab.sh then draws the charts from it.
 #include <ctime>
@@ -14,7 +15,7 @@ namespace {
 
 struct LabArgs {
   bool quick = false, full = false;
-  std::string out, assets = "assets", only = "physics,playback,stability,render";
+  std::string out, assets = "assets", only = "physics,playback,stability,render", points;
 };
 
 std::string utc_now() {
@@ -31,6 +32,11 @@ void run_lab(const LabArgs& args) {
   lab::LabOptions options;
   options.quick = !args.full;
   options.assets = args.assets;
+  for (std::stringstream list(args.points); list.good();) {
+    std::string p;
+    std::getline(list, p, ',');
+    if (!p.empty()) options.points.push_back(p);
+  }
   auto wants = [&](const char* part) { return args.only.find(part) != std::string::npos; };
   const auto t0 = lab::Clock::now();
   nlohmann::json out = {{"format", "cinesplat-lab"}, {"version", 1}, {"mode", options.quick ? "quick" : "full"},
@@ -85,6 +91,9 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("--out,-o", args->out, "Folder for lab.json")->required();
   cmd->add_option("--assets", args->assets, "The project's assets folder (default ./assets)");
   cmd->add_option("--only", args->only, "Comma-separated parts to run: physics, playback, stability, render (default all)");
+  cmd->add_option("--points", args->points,
+                  "Comma-separated label substrings: run only these physics and playback points (and the project "
+                  "default); for development, not the docs' run");
   cmd->callback([args] { run_lab(*args); });
 });
 

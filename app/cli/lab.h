@@ -13,6 +13,7 @@
 #include "cine/physics/graph.h"
 #include "cine/physics/loop.h"
 #include "cine/physics/relaxed_posing.h"
+#include "cine/physics/secondary_motion.h"
 #include "cine/physics/skinning.h"
 #include "cine/project/project.h"
 #include "cine/result.h"
@@ -28,6 +29,10 @@ struct LabOptions {
   bool quick = true;                 // minutes (CI) instead of the full run (under an hour)
   std::filesystem::path assets;      // the project's assets/ folder (plant.cine.json, lab/*.cine.json)
   int repeats() const { return quick ? 1 : 3; }  // timings are medians of this many runs
+  // Physics sweep and playback points to run (substrings of their labels; empty: all). The project
+  // default always runs (the tables compare with it). For development runs, not the docs' run.
+  std::vector<std::string> points;
+  bool wants_point(const std::string& label, bool is_default) const;
 };
 
 // Wall-clock stopwatch and the median the lab quotes.
@@ -61,14 +66,17 @@ Result<std::vector<LabScene>> load_lab_scenes(const LabOptions& options, std::ve
 // How a trajectory's poses move a scene's Gaussians: rigidly with their cluster, or skinned (the
 // blend of neighbouring cluster transforms) when `skin` is set; with `affine` set the cluster poses
 // are first replaced by their affine fits (cine/physics/affine_posing.h); with `relax` set the
-// per-Gaussian relaxation follows (cine/physics/relaxed_posing.h).
+// per-Gaussian relaxation follows (cine/physics/relaxed_posing.h); with `secondary` set each frame's
+// per-Gaussian offsets are added to the rigid poses (cine/physics/secondary_motion.h).
 struct Posing {
   const PhysicsModel* model = nullptr;
   const SkinningWeights* skin = nullptr;
   const AffineFit* affine = nullptr;
   const RelaxFit* relax = nullptr;
+  const SecondaryMotion* secondary = nullptr;
 };
-void pose_scene(const SplatScene& rest, const Posing& how, const std::vector<ClusterPose>& poses, float* positions,
+// Frame `frame` of `loop` posed.
+void pose_scene(const SplatScene& rest, const Posing& how, const LoopTrajectory& loop, size_t frame, float* positions,
                 float* rotations);
 
 // Trajectory a against the reference b (same frames), RMS over frames and Gaussians: the distance

@@ -42,4 +42,11 @@ nlohmann::json machine_info() {
           {"load_average_start", load_average()}};
 }
 
+bool LabOptions::wants_point(const std::string& label, bool is_default) const {
+  if (points.empty() || is_default) return true;
+  for (const std::string& p : points)
+    if (label.find(p) != std::string::npos) return true;
+  return false;
+}
+
 }  // namespace cine::lab

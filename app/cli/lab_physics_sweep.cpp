@@ -21,6 +21,7 @@ struct SweepPoint {
   bool skinned = false;
   bool affine = false;  // cluster poses replaced by their affine fits before posing
   int relax = -1;       // >= 0: relaxed posing with this many Jacobi sweeps
+  int secondary = -1;   // >= 1: rigid poses plus secondary motion with this many Jacobi sweeps a step
   double sigma_voxels = 0.25;
   bool is_default = false;
 };
@@ -35,9 +36,10 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
   const bool base_skinned = scene.project.posing.blended();
   const bool base_affine = scene.project.posing.mode == PosingMode::affine;
   const int base_relax = scene.project.posing.mode == PosingMode::relaxed ? scene.project.posing.relax.iterations : -1;
+  const int base_secondary = -1;  // no project option yet: posing "secondary" is a lab point (docs/lab.md)
   std::vector<SweepPoint> points;
   auto add = [&](std::string group, std::string label, auto change) {
-    SweepPoint p{std::move(group), std::move(label), base, base_skinned, base_affine, base_relax};
+    SweepPoint p{std::move(group), std::move(label), base, base_skinned, base_affine, base_relax, base_secondary};
     p.sigma_voxels = scene.project.posing.skinning.sigma_voxels;
     change(p);
     points.push_back(std::move(p));
@@ -67,23 +69,23 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
     add("posing", "skinned, sigma " + std::to_string(sigma).substr(0, 4) + " voxel", [&](SweepPoint& p) {
       p.skinned = true;
       p.affine = false;
-      p.relax = -1;
+      p.relax = p.secondary = -1;
       p.sigma_voxels = sigma;
     });
-  if (base_skinned) add("posing", "rigid", [](SweepPoint& p) {
+  if (base_skinned || base_secondary >= 1) add("posing", "rigid", [](SweepPoint& p) {
     p.skinned = p.affine = false;
-    p.relax = -1;
+    p.relax = p.secondary = -1;
   });
   add("posing", "affine, unblended", [](SweepPoint& p) {
     p.skinned = false;
     p.affine = true;
-    p.relax = -1;
+    p.relax = p.secondary = -1;
   });
   for (double sigma : quick ? std::vector<double>{0.5, 1.0} : std::vector<double>{0.25, 0.5, 1.0, 2.0})
     add("posing", "affine, skinned sigma " + std::to_string(sigma).substr(0, 4) + " voxel", [&](SweepPoint& p) {
       p.skinned = true;
       p.affine = true;
-      p.relax = -1;
+      p.relax = p.secondary = -1;
       p.sigma_voxels = sigma;
     });
   // Relaxed posing (cine/physics/relaxed_posing.h): block-Jacobi sweeps of the per-Gaussian network
@@ -91,6 +93,7 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
   add("posing", "relaxed from rigid, 2 sweeps", [](SweepPoint& p) {
     p.skinned = p.affine = false;
     p.relax = 2;
+    p.secondary = -1;
   });
   for (double sigma : quick ? std::vector<double>{0.5, 1.0} : std::vector<double>{0.5, 1.0})
     for (int it : quick ? std::vector<int>{2} : std::vector<int>{1, 2, 4, 8})
@@ -100,7 +103,16 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
             p.affine = false;
             p.sigma_voxels = sigma;
             p.relax = it;
+            p.secondary = -1;
           });
+  // Secondary motion (cine/physics/secondary_motion.h): the rigid poses plus per-Gaussian offsets
+  // simulated from each Gaussian's own field force and mass, with this many Jacobi sweeps a step.
+  for (int sw : quick ? std::vector<int>{1, 2, 8} : std::vector<int>{1, 2, 4, 8})
+    add("posing", "secondary, " + std::to_string(sw) + (sw == 1 ? " sweep" : " sweeps"), [&](SweepPoint& p) {
+      p.skinned = p.affine = false;
+      p.relax = -1;
+      p.secondary = sw;
+    });
   // Resolution x sub-steps (the grid "auto" is compared with) and adaptive resolution at each
   // resolution point's count; the "auto" point last.
   for (double d : divisors)
@@ -201,13 +213,14 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
   const size_t n = sub.size();
   std::vector<float> pos(3 * n), rot(4 * n);
   for (const SweepPoint& p : sweep_points(scene, options.quick)) {
+    if (!options.wants_point(p.label, p.is_default)) continue;
     nlohmann::json j = {{"group", p.group}, {"label", p.label}, {"default", p.is_default},
                         {"voxel_size", p.inputs.clustering.voxel_size}, {"per_gaussian", p.inputs.per_gaussian},
                         {"steps_per_frame", p.inputs.physics.steps_per_frame},
                         {"integrator", integrator_name(p.inputs.physics.integrator)},
                         {"force_sampling", sampling_name(p.inputs.physics.sampling)},
-                        {"posing", p.relax >= 0 ? "relaxed" : p.affine ? "affine" : p.skinned ? "skinned" : "rigid"},
-                        {"relax_iterations", p.relax}, {"sigma_voxels", p.sigma_voxels},
+                        {"posing", p.secondary >= 1 ? "secondary" : p.relax >= 0 ? "relaxed" : p.affine ? "affine" : p.skinned ? "skinned" : "rigid"},
+                        {"relax_iterations", p.relax}, {"secondary_sweeps", p.secondary}, {"sigma_voxels", p.sigma_voxels},
                         {"graph_mode", p.inputs.graph.mode == GraphMode::global ? "global" : "knn"},
                         {"graph_k", p.inputs.graph.k}, {"adaptive", p.inputs.clustering.adaptive}};
     const bool estimated = p.group == "default" || p.group == "resolution" || p.group == "substeps" ||
@@ -228,6 +241,7 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
     SkinningWeights skin;
     AffineFit affine;
     RelaxFit relax;
+    SecondaryFit secondary;
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
       model = build_physics_model(sub, p.inputs);
@@ -251,6 +265,14 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
         if (!f) model = fail(f.message());
         else relax = std::move(*f);
       }
+      if (model && p.secondary >= 1) {
+        SecondaryParams sp;
+        sp.sweeps = p.secondary;
+        sp.neighbours = p.inputs.graph.k;
+        auto f = secondary_fit(sub, *model, sp);
+        if (!f) model = fail(f.message());
+        else secondary = std::move(*f);
+      }
       build_s.push_back(seconds_since(t0));
       if (!model) break;
     }
@@ -271,10 +293,16 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
     }
     j["build_seconds"] = median(build_s);
     Result<LoopTrajectory> traj = fail("not run");
+    SecondaryMotion motion;  // secondary: the layer is part of the simulation's cost
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
       c0 = process_cpu_seconds();
       traj = simulate_loop(*model, forward);
+      if (traj && p.secondary >= 1) {
+        auto sm = simulate_secondary(secondary, *model, forward, *traj);
+        if (!sm) traj = fail(sm.message());
+        else motion = std::move(*sm);
+      }
       sim_s.push_back(seconds_since(t0));
       sim_cpu.push_back(process_cpu_seconds() - c0);
       if (!traj) break;
@@ -289,11 +317,12 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
       out["points"].push_back(j);
       continue;
     }
-    const Posing posing{&*model, p.skinned ? &skin : nullptr, p.affine ? &affine : nullptr, p.relax >= 0 ? &relax : nullptr};
+    const Posing posing{&*model, p.skinned ? &skin : nullptr, p.affine ? &affine : nullptr, p.relax >= 0 ? &relax : nullptr,
+                        p.secondary >= 1 ? &motion : nullptr};
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
       c0 = process_cpu_seconds();
-      for (const auto& frame : traj->poses) pose_scene(sub, posing, frame, pos.data(), rot.data());
+      for (size_t f = 0; f < traj->poses.size(); ++f) pose_scene(sub, posing, *traj, f, pos.data(), rot.data());
       pose_s.push_back(seconds_since(t0));
       pose_cpu.push_back(process_cpu_seconds() - c0);
     }
@@ -308,12 +337,26 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
     j["speedup_vs_reference"] = cost_cpu > 0 ? ref_sim_cpu / cost_cpu : 0.0;
     j["rms_error_pct"] = null_if_not_finite(100 * e.position / e.displacement);
     j["local_error_pct"] = null_if_not_finite(100 * e.local / e.local_motion);
-    // The seam of the project's loop mode with this model (rigid closed form, cine/physics/loop_seam.h).
+    // The seam of the project's loop mode with this model (rigid closed form, cine/physics/loop_seam.h;
+    // with secondary motion on the posed positions, offsets included).
     t0 = Clock::now();
     auto loop = simulate_loop(*model, scene.project.loop);
+    if (loop && p.secondary >= 1) {
+      auto sm = simulate_secondary(secondary, *model, scene.project.loop, *loop);
+      if (!sm) loop = fail(sm.message());
+      else motion = std::move(*sm);
+    }
     j["loop_seconds"] = seconds_since(t0);
     if (loop) {
-      const LoopSeam seam = measure_loop_seam(*model, *loop);
+      LoopSeam seam;
+      if (p.secondary >= 1) {
+        std::vector<std::vector<float>> frames(size_t(loop->frames), std::vector<float>(3 * n));
+        for (size_t f = 0; f < frames.size(); ++f) pose_scene(sub, posing, *loop, f, frames[f].data(), rot.data());
+        seam = measure_loop_seam(loop->frames, frames);
+        j["secondary_cycles"] = motion.cycles;
+      } else {
+        seam = measure_loop_seam(*model, *loop);
+      }
       j["seam_step_ratio"] = null_if_not_finite(seam.step_ratio);
       j["seam_accel_ratio"] = null_if_not_finite(seam.accel_ratio);
     } else {

@@ -16,6 +16,7 @@ struct PlaybackModel {
   bool per_gaussian = false, skinned = false;
   int relax = -1;
   double sigma_voxels = 0.25;
+  int secondary = -1;  // >= 1: rigid poses plus secondary motion with this many sweeps
 };
 
 }  // namespace
@@ -32,9 +33,11 @@ nlohmann::json playback_costs(const LabScene& scene, const LabOptions& options) 
       {"skinned, sigma 0.25 voxel", "skinned, sigma 0.25 voxel", false, true, -1, 0.25},
       {"relaxed, sigma 0.5 voxel, 2 sweeps", "relaxed, sigma 0.50 voxel, 2 sweeps", false, true, 2, 0.5},
       {"per-Gaussian, dt 0.1", "per-Gaussian, dt 0.1", true, false, -1, 0.25},
+      {"secondary motion, 2 sweeps", "secondary, 2 sweeps", false, false, -1, 0.25, 2},
   };
   double rigid_pose = 0, rigid_sim = 0;
   for (const PlaybackModel& pm : models) {
+    if (!options.wants_point(pm.sweep_label, pm.sweep_label == "project default")) continue;
     ModelInputs in = scene.project.model;
     if (pm.per_gaussian) {
       in.per_gaussian = true;
@@ -52,6 +55,7 @@ nlohmann::json playback_costs(const LabScene& scene, const LabOptions& options) 
     const SplatScene play = gathered(full, order.source);
     SkinningWeights skin;
     RelaxFit relax;
+    SecondaryFit secondary;
     if (pm.skinned) {
       SkinningParams sp;
       sp.sigma_voxels = pm.sigma_voxels;
@@ -73,24 +77,42 @@ nlohmann::json playback_costs(const LabScene& scene, const LabOptions& options) 
       }
       relax = std::move(*f);
     }
+    if (pm.secondary >= 1) {
+      SecondaryParams sp;
+      sp.sweeps = pm.secondary;
+      sp.neighbours = in.graph.k;
+      auto f = secondary_fit(play, *model, sp, &order.source);
+      if (!f) {
+        out["error"] = pm.name + ": " + f.message();
+        return out;
+      }
+      secondary = std::move(*f);
+    }
     PhysicsModel play_model = *model;
     play_model.clustering.label = order.cluster_of;
     const double build = seconds_since(t0);
     t0 = Clock::now();
     double c0 = process_cpu_seconds();
     auto traj = simulate_loop(*model, forward);
+    SecondaryMotion motion;
+    if (traj && pm.secondary >= 1) {
+      auto sm = simulate_secondary(secondary, *model, forward, *traj);
+      if (!sm) traj = fail(sm.message());
+      else motion = std::move(*sm);
+    }
     const double sim_wall = seconds_since(t0), sim_cpu = process_cpu_seconds() - c0;
     if (!traj) {
       out["error"] = pm.name + ": " + traj.message();
       return out;
     }
-    const Posing posing{&play_model, pm.skinned ? &skin : nullptr, nullptr, pm.relax >= 0 ? &relax : nullptr};
+    const Posing posing{&play_model, pm.skinned ? &skin : nullptr, nullptr, pm.relax >= 0 ? &relax : nullptr,
+                        pm.secondary >= 1 ? &motion : nullptr};
     std::vector<float> pos(3 * full.size()), rot(4 * full.size());
     std::vector<double> pose_wall, pose_cpu;
     for (int r = 0; r < repeats; ++r) {
       t0 = Clock::now();
       c0 = process_cpu_seconds();
-      for (const auto& frame : traj->poses) pose_scene(play, posing, frame, pos.data(), rot.data());
+      for (size_t f = 0; f < traj->poses.size(); ++f) pose_scene(play, posing, *traj, f, pos.data(), rot.data());
       pose_wall.push_back(seconds_since(t0) / double(traj->poses.size()));
       pose_cpu.push_back((process_cpu_seconds() - c0) / double(traj->poses.size()));
     }
@@ -100,7 +122,8 @@ nlohmann::json playback_costs(const LabScene& scene, const LabOptions& options) 
     j["simulate_wall_ms_per_frame"] = 1e3 * sim_wall / frames;
     j["pose_cpu_ms_per_frame"] = 1e3 * median(pose_cpu);
     j["pose_wall_ms_per_frame"] = 1e3 * median(pose_wall);
-    j["loop_pose_bytes_per_frame"] = model->cluster_count() * sizeof(ClusterPose);
+    // What a loop keeps per frame: the cluster poses, and with secondary motion every Gaussian's offset.
+    j["loop_pose_bytes_per_frame"] = model->cluster_count() * sizeof(ClusterPose) + motion.bytes_per_frame();
     if (out["models"].empty()) rigid_pose = median(pose_cpu), rigid_sim = sim_cpu;
     j["pose_vs_rigid"] = rigid_pose > 0 ? median(pose_cpu) / rigid_pose : 0.0;
     j["simulate_vs_rigid"] = rigid_sim > 0 ? sim_cpu / rigid_sim : 0.0;

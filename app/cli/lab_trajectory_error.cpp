@@ -6,8 +6,15 @@
 
 namespace cine::lab {
 
-void pose_scene(const SplatScene& rest, const Posing& how, const std::vector<ClusterPose>& poses, float* positions,
+void pose_scene(const SplatScene& rest, const Posing& how, const LoopTrajectory& loop, size_t frame, float* positions,
                 float* rotations) {
+  const std::vector<ClusterPose>& poses = loop.poses[frame];
+  if (how.secondary) {
+    apply_cluster_poses_offset(rest.size(), rest.positions.data(), rest.rotations.data(),
+                               how.model->clustering.label.data(), poses.data(), how.secondary->offset[frame].data(),
+                               positions, rotations);
+    return;
+  }
   std::vector<ClusterPose> fitted;
   const ClusterPose* use = poses.data();
   if (how.affine) {
@@ -33,8 +40,8 @@ TrajectoryErrors trajectory_errors(const SplatScene& rest, const Graph& pairs, c
   const float* r = rest.positions.data();
   const size_t frames = std::min(a.poses.size(), b.poses.size());
   for (size_t f = 0; f < frames; ++f) {
-    pose_scene(rest, how_a, a.poses[f], pa.data(), qa.data());
-    pose_scene(rest, how_b, b.poses[f], pb.data(), qb.data());
+    pose_scene(rest, how_a, a, f, pa.data(), qa.data());
+    pose_scene(rest, how_b, b, f, pb.data(), qb.data());
     for (size_t i = 0; i < 3 * n; ++i) {
       e.position += double(pa[i] - pb[i]) * double(pa[i] - pb[i]);
       e.displacement += double(pb[i] - r[i]) * double(pb[i] - r[i]);

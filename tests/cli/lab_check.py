@@ -103,6 +103,13 @@ def check_physics(sweep, where):
         else:
             check(min(relaxed) < 1.05 * rigid, f"{where}: relaxed posing within 5% of the rigid default's local error "
                   f"under per_mass ({min(relaxed):.1f}% against {rigid:.1f}%)")
+    # Secondary motion (cine/physics/secondary_motion.h) integrates each Gaussian's own field force and
+    # mass on top of the rigid clusters: it must lower the rigid default's local error under either reading.
+    secondary = [p["local_error_pct"] for p in points if p.get("posing") == "secondary" and number(p.get("local_error_pct"))]
+    check(bool(secondary), f"{where}: secondary motion points measured")
+    if default.get("posing") == "rigid" and number(default.get("local_error_pct")) and secondary:
+        check(min(secondary) < 0.8 * default["local_error_pct"], f"{where}: secondary motion lowers the rigid default's "
+              f"local error by a fifth or more ({min(secondary):.1f}% against {default['local_error_pct']:.1f}%)")
     for i, p in enumerate(points):
         w = f"{where}/points/{i} ({p.get('label')})"
         keys(p, POINT, w)

@@ -45,16 +45,11 @@ double pose_combination_rms(const PhysicsModel& m, const std::vector<const std::
   return std::sqrt(total / n);
 }
 
-LoopSeam measure_loop_seam(const PhysicsModel& m, const LoopTrajectory& loop) {
+namespace {
+// The seam from each frame's step (frame f -> f + 1) and second difference (centred on f).
+LoopSeam seam_of(const std::vector<double>& steps, const std::vector<double>& accels) {
   LoopSeam s;
-  const int T = loop.frames;
-  if (T < 2 || int(loop.poses.size()) < T) return s;
-  auto frame = [&](int f) { return &loop.poses[size_t(((f % T) + T) % T)]; };
-  std::vector<double> steps(T), accels(T);
-  for (int f = 0; f < T; ++f) {
-    steps[f] = pose_combination_rms(m, {frame(f + 1), frame(f)}, {1.0, -1.0});
-    accels[f] = pose_combination_rms(m, {frame(f + 1), frame(f), frame(f - 1)}, {1.0, -2.0, 1.0});
-  }
+  const int T = int(steps.size());
   s.seam_step = steps[T - 1];
   s.median_step = median(steps);
   s.step_ratio = ratio(s.seam_step, s.median_step);
@@ -66,6 +61,36 @@ LoopSeam measure_loop_seam(const PhysicsModel& m, const LoopTrajectory& loop) {
     if (r > s.worst_accel_ratio) s.worst_accel_ratio = r, s.worst_accel_frame = f;
   }
   return s;
+}
+}  // namespace
+
+LoopSeam measure_loop_seam(const PhysicsModel& m, const LoopTrajectory& loop) {
+  const int T = loop.frames;
+  if (T < 2 || int(loop.poses.size()) < T) return {};
+  auto frame = [&](int f) { return &loop.poses[size_t(((f % T) + T) % T)]; };
+  std::vector<double> steps(T), accels(T);
+  for (int f = 0; f < T; ++f) {
+    steps[f] = pose_combination_rms(m, {frame(f + 1), frame(f)}, {1.0, -1.0});
+    accels[f] = pose_combination_rms(m, {frame(f + 1), frame(f), frame(f - 1)}, {1.0, -2.0, 1.0});
+  }
+  return seam_of(steps, accels);
+}
+
+LoopSeam measure_loop_seam(int T, const std::vector<std::vector<float>>& positions) {
+  if (T < 2 || int(positions.size()) < T) return {};
+  auto frame = [&](int f) -> const std::vector<float>& { return positions[size_t(((f % T) + T) % T)]; };
+  std::vector<double> steps(T), accels(T);
+  for (int f = 0; f < T; ++f) {
+    const std::vector<float>&a = frame(f + 1), &b = frame(f), &c = frame(f - 1);
+    double s2 = 0, a2 = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const double d = double(a[i]) - b[i], dd = double(a[i]) - 2.0 * double(b[i]) + c[i];
+      s2 += d * d, a2 += dd * dd;
+    }
+    const double n = std::max<double>(1.0, double(a.size() / 3));
+    steps[f] = std::sqrt(s2 / n), accels[f] = std::sqrt(a2 / n);
+  }
+  return seam_of(steps, accels);
 }
 
 std::string LoopSeam::describe() const {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cine/parallel.h"
+#include "cine/physics/secondary_motion.h"
 
 namespace cine {
 
@@ -173,12 +174,20 @@ void apply_range_avx2(size_t b, size_t e, const float* rp, const float* rq, cons
 #endif
 
 void apply_parallel(bool wide, size_t n, const float* rp, const float* rq, const int* cl, const ClusterPose* poses,
-                    float* op, float* oq) {
+                    float* op, float* oq, const float* offsets = nullptr) {
   if (n == 0) return;
   // 2^16 Gaussians (3.8 MB moved) per chunk: few chunks, evenly shared by the threads.
   parallel_for(n, 65536, [=](size_t b, size_t e) {
-    if (wide) apply_range_avx2(b, e, rp, rq, cl, poses, op, oq);
-    else apply_range(b, e, rp, rq, cl, poses, op, oq);
+    // With offsets, blocks of 2048 Gaussians: each block's positions (24 KB) are still in L1/L2
+    // when its offsets are added. Every Gaussian's pose arithmetic is the same in any block split.
+    const size_t block = offsets ? 2048 : e - b;
+    for (size_t s = b; s < e; s += block) {
+      const size_t t = std::min(e, s + block);
+      if (wide) apply_range_avx2(s, t, rp, rq, cl, poses, op, oq);
+      else apply_range(s, t, rp, rq, cl, poses, op, oq);
+      if (offsets)
+        for (size_t i = 3 * s; i < 3 * t; ++i) op[i] += offsets[i];
+    }
   });
 }
 }  // namespace
@@ -187,6 +196,12 @@ void apply_parallel(bool wide, size_t n, const float* rp, const float* rq, const
 void apply_cluster_poses(size_t n, const float* rest_positions, const float* rest_rotations, const int* cluster_of,
                          const ClusterPose* poses, float* out_positions, float* out_rotations) {
   apply_parallel(has_avx2(), n, rest_positions, rest_rotations, cluster_of, poses, out_positions, out_rotations);
+}
+
+void apply_cluster_poses_offset(size_t n, const float* rest_positions, const float* rest_rotations, const int* cluster_of,
+                                const ClusterPose* poses, const float* offsets, float* out_positions,
+                                float* out_rotations) {
+  apply_parallel(has_avx2(), n, rest_positions, rest_rotations, cluster_of, poses, out_positions, out_rotations, offsets);
 }
 
 void apply_cluster_poses_portable(size_t n, const float* rest_positions, const float* rest_rotations,

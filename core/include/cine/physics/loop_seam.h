@@ -24,5 +24,8 @@ struct LoopSeam {
   std::string describe() const;  // "seam: step 1.02x median, velocity change 0.9x (worst 1.3x at frame 20)"
 };
 LoopSeam measure_loop_seam(const PhysicsModel& model, const LoopTrajectory& loop);
+// The same on posed positions (3 n floats a frame, frames 0..T-1; frame T is frame 0): for posings
+// that move Gaussians apart from their cluster (cine/physics/secondary_motion.h).
+LoopSeam measure_loop_seam(int frames, const std::vector<std::vector<float>>& positions);
 
 }  // namespace cine
