@@ -116,12 +116,13 @@ struct PhysicsModel {
   std::vector<Vec3d> sample_offset;   // (K x 6) sigma points of the member offsets, rest frame
   std::vector<double> sample_weight;  // (K) weight of each of the 6 points (n_k / 6)
   // (K) how the field is summed over the cluster (force_sums.h): 0 its 6 sigma points, 1 per
-  // Gaussian (the field is not linear across it), 2 the sigma points of its 8 octants (not linear
-  // across the cluster, linear enough across each octant)
+  // Gaussian (the field is not linear across it), 2 the sigma points of its parts (a split into
+  // halves, quadrants or octants along its principal axes: not linear across the cluster, linear
+  // enough across each part)
   std::vector<uint8_t> exact_sum;
-  std::vector<uint32_t> octant_start;  // (K + 1) cluster k's octant sigma points: octant_offset[6 * j], j in [start[k], start[k+1])
-  std::vector<Vec3d> octant_offset;    // 6 per octant, rest frame
-  std::vector<double> octant_weight;   // per octant, n_octant / 6
+  std::vector<uint32_t> octant_start;  // (K + 1) cluster k's parts' sigma points: octant_offset[6 * j], j in [start[k], start[k+1])
+  std::vector<Vec3d> octant_offset;    // 6 per part, rest frame
+  std::vector<double> octant_weight;   // per part, n_part / 6
   std::vector<float> rest_offset;     // (n x 3) p_i - com of its cluster, rest frame
   FieldSet fields;
   double extent = 1.0;                // scene size used for bounds, scene units
