@@ -23,7 +23,10 @@ case "$kind" in
     # All but cli_lab_quick: that is a measurement (`lab --quick`, ~200 s plain) which instrumented
     # passes its 10-minute limit; what it runs (cluster, estimate, simulate, render, the charts' JSON)
     # the core and cli tests run here too.
-    ctest_filter=(-E '^cli_lab_quick$')
+    # Not ArtistSession.*: it chains what EditorSession, EditorBrush, EditorExport and the autosave
+    # tests run here (94 s plain) and ran past ctest's 1200 s under ASan+UBSan on a quiet machine
+    # (2026-12-16; the editor tests run 10-15x slower here than plain); plain runs it.
+    ctest_filter=(-E '^(cli_lab_quick|ArtistSession[.].*)$')
     ;;
   tsan)
     export CINE_BUILD_DIR=build-tsan

@@ -30,8 +30,15 @@ function(cine_test_suite name label glob_dir)
   target_compile_definitions(${name} PRIVATE ${CINE_TEST_DEFINES})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   cine_warnings(${name})
+  # The editor tests (ui) drive a real editor under Xvfb and take longest, 10-15x so under the
+  # sanitizers: ctest starts tests of higher COST first, so in a fresh build (no cost data yet) they
+  # do not start last and leave the other core idle at the end.
+  set(cost 0)
+  if(label STREQUAL "ui")
+    set(cost 100)
+  endif()
   # PRE_TEST: discovery happens when ctest runs, so a build never executes test binaries.
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label}
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label} COST ${cost}
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 
