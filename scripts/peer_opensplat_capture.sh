@@ -150,6 +150,8 @@ res = {"capture": name, "dataset": dataset, "downscale": int(down), "budget_minu
                     "gaussians": v["gaussians"], "load_seconds": v["load_seconds"],
                     "train_end_wall_seconds": v["train_end_wall_seconds"], "loss": v["loss"],
                     "coarse_fraction": v["coarse_fraction"], "densify_threshold": v["densify_threshold"],
+                    "exposure": v.get("exposure", False), "ssim_weight": v.get("ssim_weight", 0.2),
+                    "sh_degree": v.get("sh_degree", 3), "background": v.get("background"),
                     "curve": v["curve"]} for k, v in ours.items()}}
 json.dump(res, open(out + ".json", "w"), indent=1)
 print("%s: %s, downscale %s, side by side at nice %s for %.0f s of wall time; load average %.1f (%.1f-%.1f) on %d cores" %

@@ -38,7 +38,8 @@ for r in runs:
         curve = [{"wall_seconds": round(p["wall_seconds"], 1), "iteration": p["iteration"], "psnr": round(p["psnr"], 3),
                   "ssim": round(p.get("ssim", 0), 4), "gaussians": p["gaussians"]} for p in o["curve"]]
         ours[label] = {k: o[k] for k in ("final_psnr", "final_ssim", "iterations", "gaussians", "loss", "coarse_fraction",
-                                         "densify_threshold", "train_end_wall_seconds") if k in o}
+                                         "densify_threshold", "train_end_wall_seconds", "exposure", "ssim_weight",
+                                         "sh_degree", "background") if k in o}
         ours[label]["curve"] = curve
     kept.append({k: r[k] for k in ("capture", "downscale", "budget_minutes", "nice", "same_wall_seconds",
                                    "opensplat_eval_background", "load_average_1min", "cores") if k in r}

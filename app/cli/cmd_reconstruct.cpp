@@ -22,9 +22,9 @@ namespace {
 struct Options {
   std::string dataset, out, loss = "l2", background, resume, checkpoint, eval_json, time, masks = "ignore",
       alpha = "background";
-  bool skip_missing = false, random_background = false;
+  bool skip_missing = false, random_background = false, exposure = false;
   int iterations = 7000, downscale = 1, holdout = 8, checkpoint_every = 0, sh_degree = 3, progress_every = 100;
-  float shape_lambda = 0.f, densify_threshold = 0.f;  // 0 = the trainer's default for the loss
+  float shape_lambda = 0.f, densify_threshold = 0.f, ssim_weight = 0.2f;  // 0 = the trainer's default for the loss
   size_t init_points = 0, max_gaussians = 1000000;  // init_points 0 = by image size
   uint64_t seed = 1;
 };
@@ -61,6 +61,8 @@ void run(const Options& o) {
   c.loss = o.loss == "l2" ? r::PhotoLoss::l2 : r::PhotoLoss::l1_ssim;
   c.shape_lambda = o.shape_lambda;
   c.random_background = o.random_background;
+  c.exposure = o.exposure;
+  c.ssim_weight = o.ssim_weight;
   c.sh_degree = o.sh_degree;
   c.seed = o.seed;
   c.densify.max_gaussians = o.max_gaussians;
@@ -143,6 +145,10 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_flag("--random-background", o->random_background,
                "Train each step on a random background colour (opaque photos only: forces opaque scenery)");
   cmd->add_option("--loss", o->loss, "Photometric loss: l2 (paper) or l1ssim (3DGS)");
+  cmd->add_option("--ssim-weight", o->ssim_weight, "Weight λ of D-SSIM in l1ssim's (1-λ)·L1 + λ·D-SSIM (default 0.2, as 3DGS)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--exposure", o->exposure,
+               "Learn an affine colour (exposure / white balance) per training photo; held-out views and the PLY render the scene alone");
   cmd->add_option("--shape-lambda", o->shape_lambda, "Weight of the eccentricity penalty (paper eq. 4)");
   cmd->add_option("--resume", o->resume, "Resume from a checkpoint");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "Write a checkpoint every N iterations (0 = never)");

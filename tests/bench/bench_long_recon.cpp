@@ -4,7 +4,7 @@
 //   bench_long_recon [--json PATH] [--size 200] [--downscale N] [--minutes 10] [--timed 0|1]
 //                    [--iterations N] [--eval-every S] [--init-points N] [--loss l2|l1ssim]
 //                    [--dataset PATH] [--grad-threshold G] [--coarse-fraction F] [--random-background 0|1]
-//                    [--background r,g,b|mean]
+//                    [--background r,g,b|mean] [--exposure 0|1] [--ssim-weight L] [--sh-degree D]
 // --size picks the downscale 800/size (lego); --downscale gives it directly. --timed 1 runs the
 // trainer's time-budget schedule (reconstruct --time) on --minutes instead of an iteration count.
 // Training time excludes the evaluations (the clock stops while held-out views are scored); the
@@ -35,7 +35,9 @@ int main(int argc, char** argv) {
   const auto wall = [&] { return std::chrono::duration<double>(clock::now() - program_start).count(); };
   int size = 200, iterations = 0, downscale = 0;
   double minutes = 10, eval_every = 30;
-  bool timed = false, random_background = false;
+  bool timed = false, random_background = false, exposure = false;
+  float ssim_weight = 0.2f;
+  int sh_degree = 3;
   size_t init_points = 0;
   float grad_threshold = 0.f, coarse_fraction = -1.f;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -52,6 +54,9 @@ int main(int argc, char** argv) {
     else if (a == "--downscale") downscale = std::atoi(v.c_str());
     else if (a == "--timed") timed = v == "1";
     else if (a == "--random-background") random_background = v == "1";
+    else if (a == "--exposure") exposure = v == "1";
+    else if (a == "--ssim-weight") ssim_weight = float(std::atof(v.c_str()));
+    else if (a == "--sh-degree") sh_degree = std::atoi(v.c_str());
     else if (a == "--background") background = v;
     else if (a == "--coarse-fraction") coarse_fraction = float(std::atof(v.c_str()));
     else { std::fprintf(stderr, "bench_long_recon: unknown option %s\n", a.c_str()); return 2; }
@@ -85,6 +90,9 @@ int main(int argc, char** argv) {
   c.loss = loss == "l1ssim" ? r::PhotoLoss::l1_ssim : r::PhotoLoss::l2;
   if (coarse_fraction >= 0.f) c.coarse_fraction = coarse_fraction;
   c.random_background = random_background;
+  c.exposure = exposure;
+  c.ssim_weight = ssim_weight;
+  c.sh_degree = sh_degree;
   if (timed) c.time_budget_seconds = minutes * 60.0;
   r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train, init_points, 1), *train, c);
   std::printf("bench_long_recon: %s %dx%d, %zu train / %zu held-out views, %s, budget %.1f min, %d threads\n",
@@ -96,11 +104,12 @@ int main(int argc, char** argv) {
   auto last = clock::now();
   nlohmann::json curve = nlohmann::json::array();
   auto record = [&](const r::Trainer& tr) {
-    const r::Evaluation e = r::evaluate(tr.params, *test, c.background, r::active_sh_degree(tr), false);
+    // SSIM too: a few small held-out views, and it is the score the peer comparison is lost or won on.
+    const r::Evaluation e = r::evaluate(tr.params, *test, c.background, r::active_sh_degree(tr), true);
     curve.push_back({{"seconds", trained_s}, {"wall_seconds", wall()}, {"iteration", tr.iteration}, {"psnr", e.mean_psnr},
                      {"ssim", e.mean_ssim}, {"gaussians", tr.params.size()}});
-    std::printf("  t %7.1f s  iteration %6d  held-out PSNR %6.2f dB  gaussians %zu\n", trained_s, tr.iteration, e.mean_psnr,
-                tr.params.size());
+    std::printf("  t %7.1f s  iteration %6d  held-out PSNR %6.2f dB  SSIM %.4f  gaussians %zu\n", trained_s, tr.iteration,
+                e.mean_psnr, e.mean_ssim, tr.params.size());
     std::fflush(stdout);
   };
   std::atomic<bool> stop{false};
@@ -149,7 +158,8 @@ int main(int argc, char** argv) {
                         {"gaussians", t.params.size()}, {"curve", curve}, {"at", marks}, {"timed", timed},
                         {"downscale", dopt.downscale}, {"load_seconds", load_seconds}, {"train_end_wall_seconds", train_end_wall},
                         {"loss", loss}, {"coarse_fraction", c.coarse_fraction}, {"densify_threshold", grad_threshold},
-                        {"random_background", random_background},
+                        {"random_background", random_background}, {"exposure", exposure},
+                        {"ssim_weight", ssim_weight}, {"sh_degree", sh_degree},
                         {"background", {c.background.x(), c.background.y(), c.background.z()}}};
     if (auto s = cine::write_file_atomic(json_path, j.dump(2) + "\n"); !s) { std::fprintf(stderr, "%s\n", s.message().c_str()); return 1; }
   }

@@ -35,6 +35,9 @@ std::vector<std::string> option_differences(const std::string& saved, const std:
     const std::string old = it == a.end() ? "(absent)" : it->second;
     if (old != value) out.push_back(name + ": checkpoint " + old + ", this run " + value);
   }
+  // Options only the checkpoint has (flags written only when on, as random_background, exposure).
+  for (const auto& [name, value] : a)
+    if (!b.count(name)) out.push_back(name + ": checkpoint " + value + ", this run (absent)");
   return out;
 }
 
@@ -103,6 +106,8 @@ Status save_checkpoint(const std::filesystem::path& path, const Trainer& t) {
   for (const SplatGradients* g : {&t.adam.m, &t.adam.v})
     put_group(out, g->positions, g->log_scales, g->rotations, g->opacity_logits, g->sh);
   put_array(out, t.stats.grad_accum), put_array(out, t.stats.denom), put_array(out, t.stats.max_radii);
+  if (t.config.exposure)  // last, so that checkpoints without it read as before (the options say which)
+    put_array(out, t.exposure.params), put_array(out, t.exposure.m), put_array(out, t.exposure.v), put_array(out, t.exposure.steps);
   return write_file_atomic(path, out);
 }
 
@@ -171,6 +176,13 @@ Status load_checkpoint(const std::filesystem::path& path, Trainer& t) {
   if (st) st = r.get_array(s.stats.grad_accum, n, "gradient statistics");
   if (st) st = r.get_array(s.stats.denom, n, "gradient statistics");
   if (st) st = r.get_array(s.stats.max_radii, n, "radius statistics");
+  if (st && t.config.exposure) {
+    const uint64_t views = t.exposure.views();
+    st = r.get_array(s.exposure.params, views * kExposureParams, "exposure transforms");
+    if (st) st = r.get_array(s.exposure.m, views * kExposureParams, "exposure adam first moments");
+    if (st) st = r.get_array(s.exposure.v, views * kExposureParams, "exposure adam second moments");
+    if (st) st = r.get_array(s.exposure.steps, views, "exposure adam steps");
+  }
   if (!st) return st;
   if (degree != t.config.sh_degree)
     return fail(path.string(), ": checkpoint has SH degree ", degree, ", this run is configured for ", t.config.sh_degree);
@@ -179,6 +191,7 @@ Status load_checkpoint(const std::filesystem::path& path, Trainer& t) {
   t.adam.v = std::move(s.adam.v);
   t.adam.step = step;
   t.stats = std::move(s.stats);
+  if (t.config.exposure) t.exposure = std::move(s.exposure);
   t.order = std::move(s.order);
   t.order_pos = order_pos;
   t.iteration = iteration;

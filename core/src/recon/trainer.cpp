@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cine/assert.h"
 #include "cine/log.h"
 #include "cine/parallel.h"
 #include "cine/recon/checkpoint.h"
@@ -34,6 +35,7 @@ std::string describe_options(const TrainConfig& c) {
   put("coarse_factor", c.coarse_factor), put("coarse_fraction", c.coarse_fraction), put("seed", double(c.seed));
   if (c.time_budget_seconds > 0) put("time_budget_seconds", c.time_budget_seconds);  // absent: older checkpoints match
   if (c.random_background) put("random_background", 1);  // absent: older checkpoints match
+  if (c.exposure) put("exposure", 1), put("exposure_lr", c.exposure_lr), put("exposure_lr_final", c.exposure_lr_final);
   return out;
 }
 
@@ -75,6 +77,7 @@ Trainer make_trainer(SplatScene initial, const std::vector<TrainView>& views, co
   t.stats.reset(t.params.size());
   t.rng = Rng(config.seed);
   t.extent = config.extent > 0.f ? config.extent : camera_extent(views);
+  if (config.exposure) t.exposure.reset(views.size());
   return t;
 }
 
@@ -163,7 +166,10 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
     for (int ch = 0; ch < 3; ++ch) rs.background[ch] = float(t.rng.uniform());
   rs.sh_degree = info.sh_degree = active_sh_degree(t);
   render_forward(t.params, view.camera, rs, t.forward);
-  const Image& img = t.forward.image;
+  const bool exposure = c.exposure;
+  CINE_ASSERT(!exposure || t.exposure.views() == views.size());
+  if (exposure) apply_exposure(t.exposure.of(view_index), t.forward.image, t.exposed);
+  const Image& img = exposure ? t.exposed : t.forward.image;
   // Weighted pixels: the target is blended towards the render (so a pixel of weight 0 has no error,
   // also inside SSIM's windows) and the gradient scaled by the weight.
   const Image* target = &view.image;
@@ -191,6 +197,8 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
   if (!view.weight.empty())
     for (size_t p = 0; p < view.weight.pixels.size(); ++p)
       for (int ch = 0; ch < 3; ++ch) t.dl_dimage[3 * p + size_t(ch)] *= view.weight.pixels[p];
+  float exposure_grad[kExposureParams] = {};
+  if (exposure) exposure_backward(t.exposure.of(view_index), t.forward.image, t.dl_dimage, exposure_grad);
   render_backward(t.params, view.camera, rs, t.forward, t.dl_dimage, t.grads, &t.mean2d_grad);
   if (c.shape_lambda > 0.f) loss += c.shape_lambda * shape_loss(t.params, t.grads.log_scales, c.shape_lambda);
   info.loss = loss;
@@ -200,6 +208,8 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
   LearningRates lr = c.lr;
   lr.position = exponential_lr(c.lr.position * t.extent, c.position_lr_final * t.extent, plan.lr_fraction);
   adam_step(t.params, t.grads, t.adam, lr);
+  if (exposure)
+    exposure_adam_step(t.exposure, view_index, exposure_grad, exponential_lr(c.exposure_lr, c.exposure_lr_final, plan.lr_fraction));
   // 5. Density control.
   if (plan.densify) {
     DensifyConfig dc = c.densify;

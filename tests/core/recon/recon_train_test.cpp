@@ -1,7 +1,8 @@
-// Training behaviour: determinism across thread counts, a tiny fit improves PSNR, checkpoint/resume
-// equals an uninterrupted run, density control changes counts as designed, evaluation JSON.
+// Training behaviour: determinism across thread counts, a tiny fit improves PSNR, per-image exposure
+// compensation learns a darkened photo, checkpoint/resume equals an uninterrupted run, density control changes counts as designed, evaluation JSON.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -249,6 +250,89 @@ TEST(ReconTrain, RandomBackgroundMakesWhatThePhotosSeeOpaque) {
   EXPECT_GT(on_black_random, on_black_fixed + 1.0);
 }
 
+// One photo of four taken darker (× 0.6; black background, which darkening leaves black): with
+// exposure compensation its transform learns the darkening and the others stay alike, so the scene
+// explains every photo; without it the scene can only compromise between them.
+TEST(ReconTrain, ExposureOfADarkenedPhotoConvergesDarker) {
+  const Vec3f black(0, 0, 0);
+  const auto clean = synthetic_views(4, 32, black);
+  auto photos = clean;
+  for (float& v : photos[1].image.pixels) v *= 0.6f;
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  // Mean PSNR of each photo against the scene's render seen through that photo's transform (the
+  // identity without exposure compensation).
+  auto fit = [&](bool exposure, double* photo_psnr) {
+    r::TrainConfig c = tiny_config(240);
+    c.background = black;
+    c.exposure = exposure;
+    r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), photos, c);
+    r::TrainLoopOptions o;
+    o.progress_every = 0;
+    EXPECT_TRUE(r::train(t, photos, o).ok());
+    r::ForwardState st;
+    r::RasterSettings rs;
+    rs.background = black;
+    rs.sh_degree = r::active_sh_degree(t);
+    cine::Image seen;
+    *photo_psnr = 0;
+    for (size_t i = 0; i < photos.size(); ++i) {
+      r::render_forward(t.params, photos[i].camera, rs, st);
+      if (exposure) r::apply_exposure(t.exposure.of(i), st.image, seen);
+      *photo_psnr += cine::psnr(exposure ? seen : st.image, photos[i].image) / double(photos.size());
+    }
+    return t;
+  };
+  double with_psnr = 0, without_psnr = 0;
+  const r::Trainer with = fit(true, &with_psnr);
+  fit(false, &without_psnr);
+  ASSERT_EQ(with.exposure.views(), photos.size());
+  double gain[4], others = 0, mean = 0;
+  for (size_t i = 0; i < 4; ++i) gain[i] = r::exposure_gain(with.exposure.of(i)), mean += gain[i] / 4;
+  for (size_t i : {0, 2, 3}) others += gain[i] / 3;
+  std::printf("exposure gains %.3f %.3f %.3f %.3f; photos explained %.2f dB with, %.2f dB without\n", gain[0], gain[1],
+              gain[2], gain[3], with_psnr, without_psnr);
+  EXPECT_LT(gain[1], 0.8 * others) << "the darkened photo's transform did not learn the darkening";
+  EXPECT_GT(gain[1], 0.4 * others);
+  for (size_t i : {0, 2, 3}) EXPECT_NEAR(gain[i], others, 0.1) << "view " << i;
+  EXPECT_NEAR(mean, 1.0, 1e-4) << "the transforms are kept centred on the identity";
+  EXPECT_GT(with_psnr, without_psnr + 1.0);
+}
+
+// exposure_backward is the adjoint of apply_exposure, in the pixels and in the parameters
+// (the transform is linear in both, so central differences are exact up to rounding).
+TEST(ReconTrain, ExposureGradientsMatchFiniteDifferences) {
+  cine::Rng rng(7);
+  cine::Image x(5, 4, 3);
+  std::vector<float> w(x.pixels.size());
+  for (float& v : x.pixels) v = float(rng.uniform());
+  for (float& v : w) v = float(rng.uniform(-1.0, 1.0));
+  float p[r::kExposureParams];
+  for (float& v : p) v = float(rng.uniform(-0.5, 1.5));
+  auto loss = [&](const float* q, const cine::Image& in) {
+    cine::Image out;
+    r::apply_exposure(q, in, out);
+    double s = 0;
+    for (size_t i = 0; i < w.size(); ++i) s += double(w[i]) * out.pixels[i];
+    return s;
+  };
+  std::vector<float> grad = w;
+  float grad_p[r::kExposureParams] = {};
+  r::exposure_backward(p, x, grad, grad_p);
+  const float h = 1e-2f;
+  for (int k = 0; k < r::kExposureParams; ++k) {
+    float a[r::kExposureParams], b[r::kExposureParams];
+    std::copy(p, p + r::kExposureParams, a), std::copy(p, p + r::kExposureParams, b);
+    a[k] += h, b[k] -= h;
+    EXPECT_NEAR(grad_p[k], (loss(a, x) - loss(b, x)) / (2 * h), 1e-3) << "parameter " << k;
+  }
+  for (size_t i = 0; i < x.pixels.size(); i += 7) {
+    cine::Image a = x, b = x;
+    a.pixels[i] += h, b.pixels[i] -= h;
+    EXPECT_NEAR(grad[i], (loss(p, a) - loss(p, b)) / (2 * h), 1e-3) << "pixel value " << i;
+  }
+}
+
 TEST(ReconTrain, L1SsimLossAlsoFits) {
   const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
   cine::Aabb box;
@@ -318,6 +402,42 @@ TEST(ReconTrain, ResumeFromCheckpointEqualsUninterruptedRun) {
   r::Trainer extended = r::make_trainer(init, views, longer);
   ASSERT_TRUE(r::load_checkpoint(dir / "ckpt.bin", extended).ok());
   EXPECT_EQ(extended.iteration, 23);
+}
+
+// The exposure transforms and their Adam moments travel in the checkpoint: resuming a run with
+// exposure compensation gives the same bits as not stopping it.
+TEST(ReconTrain, ResumeWithExposureEqualsUninterruptedRun) {
+  const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  const SplatScene init = r::random_scene_in_box(box, 120, 0, 4);
+  r::TrainConfig c = tiny_config(30);
+  c.exposure = true;
+  r::TrainLoopOptions o;
+  o.progress_every = 0;
+  r::Trainer straight = r::make_trainer(init, views, c);
+  ASSERT_TRUE(r::train(straight, views, o).ok());
+  r::Trainer first = r::make_trainer(init, views, c);
+  std::atomic<bool> stop{false};
+  r::TrainLoopOptions interrupted = o;
+  interrupted.stop = &stop;
+  interrupted.after_step = [&](const r::Trainer& t, const r::StepInfo&) { stop = t.iteration == 13; };
+  ASSERT_TRUE(r::train(first, views, interrupted).ok());
+  const auto path = cine::test::scratch_dir("recon_resume_exposure") / "ckpt.bin";
+  ASSERT_TRUE(r::save_checkpoint(path, first).ok());
+  r::Trainer resumed = r::make_trainer(init, views, c);
+  ASSERT_TRUE(r::load_checkpoint(path, resumed).ok());
+  ASSERT_TRUE(r::train(resumed, views, o).ok());
+  EXPECT_FALSE(same_bits(straight.exposure.params, first.exposure.params)) << "the transforms never moved after the stop";
+  EXPECT_TRUE(same_bits(resumed.exposure.params, straight.exposure.params));
+  EXPECT_TRUE(same_bits(resumed.exposure.v, straight.exposure.v));
+  EXPECT_TRUE(same_bits(resumed.params.positions, straight.params.positions));
+  r::TrainConfig plain = c;
+  plain.exposure = false;
+  r::Trainer other = r::make_trainer(init, views, plain);
+  const auto refused = r::load_checkpoint(path, other);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("exposure: checkpoint 1, this run (absent)"), std::string::npos) << refused.message();
 }
 
 TEST(ReconDensify, CloneSplitPruneCounts) {

@@ -16,6 +16,7 @@
 #include "cine/image.h"
 #include "cine/recon/adam.h"
 #include "cine/recon/densify.h"
+#include "cine/recon/exposure.h"
 #include "cine/recon/losses.h"
 #include "cine/recon/rasterizer.h"
 #include "cine/rng.h"
@@ -43,6 +44,11 @@ struct TrainConfig {
   bool random_background = false;
   PhotoLoss loss = PhotoLoss::l2;
   float ssim_weight = 0.2f;    // λ of (1−λ)·L1 + λ·D-SSIM
+  // Per-image exposure compensation (cine/recon/exposure.h): the loss compares each photo with an
+  // affine colour transform of the render, learned per photo at a rate decayed from exposure_lr to
+  // exposure_lr_final over the run. Held-out views and exports render the scene alone.
+  bool exposure = false;
+  float exposure_lr = 1e-2f, exposure_lr_final = 1e-3f;
   float shape_lambda = 0.f;    // λ of eq. 5
   int sh_degree = 3;           // final SH degree
   int sh_interval = 0;         // iterations per SH degree step; 0 = iterations/30 (3DGS: 1000 of 30k)
@@ -99,6 +105,7 @@ struct Trainer {
   std::vector<uint32_t> order;      // current epoch's view permutation
   size_t order_pos = 0;
   float extent = 1.f;
+  ExposureState exposure;           // one transform per training view (config.exposure; else empty)
   // Timed runs (config.time_budget_seconds > 0): training time so far (set by train before each step)
   // and the last opacity reset. Not in checkpoints: a timed run does not resume.
   double elapsed_seconds = 0;
@@ -111,6 +118,7 @@ struct Trainer {
   SplatGradients grads;
   std::vector<float> dl_dimage, mean2d_grad;
   Image weighted_target;  // the view's image blended towards the render where its weight is < 1
+  Image exposed;          // the render through the view's exposure transform (config.exposure)
   SsimWorkspace ssim_ws;
 };
 
