@@ -5,6 +5,7 @@
 //                    [--iterations N] [--eval-every S] [--init-points N] [--loss l2|l1ssim]
 //                    [--dataset PATH] [--grad-threshold G] [--coarse-fraction F] [--random-background 0|1]
 //                    [--background r,g,b|mean] [--exposure 0|1] [--ssim-weight L] [--sh-degree D]
+//                    [--max-gaussians N]
 // --size picks the downscale 800/size (lego); --downscale gives it directly. --timed 1 runs the
 // trainer's time-budget schedule (reconstruct --time) on --minutes instead of an iteration count.
 // Training time excludes the evaluations (the clock stops while held-out views are scored); the
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
   bool timed = false, random_background = false, exposure = false;
   float ssim_weight = 0.2f;
   int sh_degree = 3;
-  size_t init_points = 0;
+  size_t init_points = 0, max_gaussians = 0;
   float grad_threshold = 0.f, coarse_fraction = -1.f;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
     else if (a == "--exposure") exposure = v == "1";
     else if (a == "--ssim-weight") ssim_weight = float(std::atof(v.c_str()));
     else if (a == "--sh-degree") sh_degree = std::atoi(v.c_str());
+    else if (a == "--max-gaussians") max_gaussians = size_t(std::atol(v.c_str()));
     else if (a == "--background") background = v;
     else if (a == "--coarse-fraction") coarse_fraction = float(std::atof(v.c_str()));
     else { std::fprintf(stderr, "bench_long_recon: unknown option %s\n", a.c_str()); return 2; }
@@ -93,6 +95,7 @@ int main(int argc, char** argv) {
   c.exposure = exposure;
   c.ssim_weight = ssim_weight;
   c.sh_degree = sh_degree;
+  if (max_gaussians > 0) c.densify.max_gaussians = max_gaussians;
   if (timed) c.time_budget_seconds = minutes * 60.0;
   r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train, init_points, 1), *train, c);
   std::printf("bench_long_recon: %s %dx%d, %zu train / %zu held-out views, %s, budget %.1f min, %d threads\n",
@@ -160,6 +163,7 @@ int main(int argc, char** argv) {
                         {"loss", loss}, {"coarse_fraction", c.coarse_fraction}, {"densify_threshold", grad_threshold},
                         {"random_background", random_background}, {"exposure", exposure},
                         {"ssim_weight", ssim_weight}, {"sh_degree", sh_degree},
+                        {"max_gaussians", c.densify.max_gaussians},
                         {"background", {c.background.x(), c.background.y(), c.background.z()}}};
     if (auto s = cine::write_file_atomic(json_path, j.dump(2) + "\n"); !s) { std::fprintf(stderr, "%s\n", s.message().c_str()); return 1; }
   }
