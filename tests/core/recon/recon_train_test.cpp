@@ -111,7 +111,10 @@ TEST(ReconTrain, TimeBudgetEndsOnTimeAfterEveryPhase) {
   cine::Aabb box;
   box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
   r::TrainConfig c = tiny_config(0);
-  c.time_budget_seconds = 1.5;
+  // An instrumented build runs each iteration several times slower: at 1.5 s TSan got 10 iterations
+  // and no densification, so the budget (and the overshoot allowed, about an iteration) scale with it.
+  const double budget = 1.5 * cine::test::build_slowdown(), overshoot = 0.5 * cine::test::build_slowdown();
+  c.time_budget_seconds = budget;
   c.densify_until = -1;          // on the clock: densification stops at half the budget
   c.opacity_reset_interval = 20;  // resets every 10% of the run, at least 20 iterations apart
   r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), views, c);
@@ -132,9 +135,9 @@ TEST(ReconTrain, TimeBudgetEndsOnTimeAfterEveryPhase) {
   const auto start = std::chrono::steady_clock::now();
   ASSERT_TRUE(r::train(t, views, o).ok());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_GE(wall, 1.5);
-  EXPECT_LT(wall, 1.5 + 0.5) << "ran past its budget";
-  EXPECT_GE(t.elapsed_seconds, 1.5);
+  EXPECT_GE(wall, budget);
+  EXPECT_LT(wall, budget + overshoot) << "ran past its budget";
+  EXPECT_GE(t.elapsed_seconds, budget);
   EXPECT_TRUE(r::run_finished(t));
   EXPECT_GT(coarse, 0);
   EXPECT_GT(fine, 0);
@@ -147,8 +150,8 @@ TEST(ReconTrain, TimeBudgetEndsOnTimeAfterEveryPhase) {
   EXPECT_EQ(max_sh, 1);
   EXPECT_GT(last_lr_check, 0.9);
   EXPECT_GT(r::evaluate(r::exported_scene(t), views, c.background, -1, false).mean_psnr, before + 4.0);
-  std::printf("timed run: %d iterations in %.3f s (budget 1.5 s): %d coarse, %d densifications, %d opacity resets\n",
-              t.iteration, wall, coarse, densified, resets);
+  std::printf("timed run: %d iterations in %.3f s (budget %.1f s): %d coarse, %d densifications, %d opacity resets\n",
+              t.iteration, wall, budget, coarse, densified, resets);
 }
 
 // Masked pixels take no loss: a view whose right half is garbage trains as well as a clean one
