@@ -8,25 +8,15 @@
 namespace cine::recon {
 namespace {
 
-struct Bias {
-  float c1, c2;  // 1 − β1^t, 1 − β2^t
-};
-
-inline void update(float* p, const float* g, float* m, float* v, size_t count, float lr, const AdamState& s, Bias b) {
-  for (size_t k = 0; k < count; ++k) {
-    m[k] = s.beta1 * m[k] + (1.f - s.beta1) * g[k];
-    v[k] = s.beta2 * v[k] + (1.f - s.beta2) * g[k] * g[k];
-    const float mhat = m[k] / b.c1, vhat = v[k] / b.c2;
-    p[k] -= lr * mhat / (std::sqrt(vhat) + s.eps);
-  }
+inline void update(float* p, const float* g, float* m, float* v, size_t count, float lr, const AdamState& s, AdamBias b) {
+  adam_update(p, g, m, v, count, lr, s.beta1, s.beta2, s.eps, b);
 }
 
 }  // namespace
 
 void adam_step(SplatScene& params, const SplatGradients& g, AdamState& s, const LearningRates& lr) {
   ++s.step;
-  const Bias b{float(1.0 - std::pow(double(s.beta1), double(s.step))),
-               float(1.0 - std::pow(double(s.beta2), double(s.step)))};
+  const AdamBias b = adam_bias(s.beta1, s.beta2, s.step);
   const size_t n = params.size();
   const size_t K = size_t(params.sh_per_channel());
   parallel_for(n, 2048, [&](size_t begin, size_t end) {

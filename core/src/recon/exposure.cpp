@@ -4,6 +4,7 @@
 
 #include "cine/assert.h"
 #include "cine/parallel.h"
+#include "cine/recon/adam.h"
 
 namespace cine::recon {
 namespace {
@@ -63,15 +64,8 @@ void exposure_backward(const float* p, const Image& in, std::vector<float>& grad
 
 void exposure_adam_step(ExposureState& s, size_t view, const float g[kExposureParams], float lr) {
   const int32_t t = ++s.steps[view];
-  const float c1 = float(1.0 - std::pow(double(kBeta1), double(t))), c2 = float(1.0 - std::pow(double(kBeta2), double(t)));
   const size_t o = view * kExposureParams;
-  for (int k = 0; k < kExposureParams; ++k) {
-    float& m = s.m[o + size_t(k)];
-    float& v = s.v[o + size_t(k)];
-    m = kBeta1 * m + (1.f - kBeta1) * g[k];
-    v = kBeta2 * v + (1.f - kBeta2) * g[k] * g[k];
-    s.params[o + size_t(k)] -= lr * (m / c1) / (std::sqrt(v / c2) + kEps);
-  }
+  adam_update(&s.params[o], g, &s.m[o], &s.v[o], kExposureParams, lr, kBeta1, kBeta2, kEps, adam_bias(kBeta1, kBeta2, t));
   // Centring: A global change of exposure could be taken up by the scene or by every transform
   // alike; held-out views render the scene alone, so it must be the scene's.
   const size_t n = s.views();

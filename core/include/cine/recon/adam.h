@@ -1,6 +1,8 @@
 #pragma once
 // Adam over the parameter groups of a SplatScene, with one learning rate per group as 3DGS uses
 // (SH: one rate for the DC term, another for the rest).
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "cine/recon/splat_gradients.h"
@@ -24,6 +26,25 @@ struct AdamState {
 
   void reset_like(const SplatScene& scene) { m.reset_like(scene), v.reset_like(scene), step = 0; }
 };
+
+// Adam's update of `count` parameters p with gradients g and moments m, v at bias-correction step
+// t >= 1: the one rule adam_step (every group of the scene) and the per-photo exposure transforms
+// (exposure.h) step by.
+struct AdamBias {
+  float c1, c2;  // 1 − β1^t, 1 − β2^t
+};
+inline AdamBias adam_bias(float beta1, float beta2, int64_t t) {
+  return {float(1.0 - std::pow(double(beta1), double(t))), float(1.0 - std::pow(double(beta2), double(t)))};
+}
+inline void adam_update(float* p, const float* g, float* m, float* v, size_t count, float lr, float beta1, float beta2,
+                        float eps, AdamBias b) {
+  for (size_t k = 0; k < count; ++k) {
+    m[k] = beta1 * m[k] + (1.f - beta1) * g[k];
+    v[k] = beta2 * v[k] + (1.f - beta2) * g[k] * g[k];
+    const float mhat = m[k] / b.c1, vhat = v[k] / b.c2;
+    p[k] -= lr * mhat / (std::sqrt(vhat) + eps);
+  }
+}
 
 // One Adam step of every group. Deterministic and parallel over Gaussians.
 void adam_step(SplatScene& params, const SplatGradients& grads, AdamState& state, const LearningRates& lr);
