@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # libFuzzer on every reader of outside data (tests/fuzz; clang from scripts/packages.txt):
 #   scripts/fuzz.sh [SECONDS [TARGET...]]  # builds build-fuzz (ASan+UBSan+libFuzzer) and fuzzes each
-#                                          # target for SECONDS (default 60), seeded from
+#                                          # target for SECONDS (default 60; one per core at a
+#                                          # time, $CINE_FUZZ_JOBS to change), seeded from
 #                                          # tests/fuzz/corpus/<target>; a crash fails the run and
 #                                          # leaves its input in build-fuzz/artifacts/
 #   scripts/fuzz.sh --list                 # the targets' names, one line (.ci/run sizes its time by them)
@@ -48,23 +49,44 @@ scripts/setup.sh
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 mkdir -p build-fuzz/artifacts build-fuzz/logs
-summary=()
-for t in "${targets[@]}"; do
+# One fuzzer process per core at a time: libFuzzer runs one thread, so on 2 cores two targets side by
+# side take half the wall time at about the same executions per second each.
+parallel="${CINE_FUZZ_JOBS:-$(nproc)}"
+fuzz_target() {
+  local t="$1"
   mkdir -p "build-fuzz/corpus/$t"
-  log="build-fuzz/logs/$t.log"
-  echo "fuzz: $t for ${seconds}s"
   # -malloc_limit_mb: no input of at most 64 KiB may make a reader allocate 512 MiB at once (the
   # bounds of docs/reliability.md); -timeout: one input taking 10 s is a hang.
-  if ! "build-fuzz/fuzz/fuzz_$t" "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" \
-      -max_total_time="$seconds" -max_len=65536 -malloc_limit_mb=512 -rss_limit_mb=2048 -timeout=10 \
-      -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$t-" > "$log" 2>&1; then
-    tail -60 "$log"
+  "build-fuzz/fuzz/fuzz_$t" "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" \
+    -max_total_time="$seconds" -max_len=65536 -malloc_limit_mb=512 -rss_limit_mb=2048 -timeout=10 \
+    -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$t-" > "build-fuzz/logs/$t.log" 2>&1
+}
+declare -A running=()  # pid -> target
+failed=()
+finish_one() {
+  local pid status=0
+  wait -n -p pid "${!running[@]}" || status=$?
+  ((status == 0)) || failed+=("${running[$pid]}")
+  unset "running[$pid]"
+}
+for t in "${targets[@]}"; do
+  ((${#running[@]} < parallel)) || finish_one
+  echo "fuzz: $t for ${seconds}s"
+  fuzz_target "$t" &
+  running[$!]="$t"
+done
+while ((${#running[@]})); do finish_one; done
+if ((${#failed[@]})); then
+  for t in "${failed[@]}"; do
+    tail -60 "build-fuzz/logs/$t.log"
     echo "fuzz: $t FAILED; the input is in build-fuzz/artifacts/ (make it a regression under tests/data/fuzz/$t)" >&2
-    exit 1
-  fi
+  done
+  exit 1
+fi
+for t in "${targets[@]}"; do
+  log="build-fuzz/logs/$t.log"
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log")
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1)
-  summary+=("$(printf '%-12s %10s runs %8s exec/s  %s' "$t" "$runs" "$rate" "$cov")")
+  printf 'fuzz: %-12s %10s runs %8s exec/s  %s\n' "$t" "$runs" "$rate" "$cov"
 done
-printf 'fuzz: %s\n' "${summary[@]}"
