@@ -9,6 +9,14 @@
 namespace cine {
 namespace {
 
+// ln Gamma(a). std::lgamma also stores the sign of Gamma(a) in the global `signgam`, a data race when
+// two threads build models at once (the editor's preview worker beside the main thread: TSan,
+// LoopPreview.*); glibc's lgamma_r returns the same value and keeps the sign local.
+double log_gamma(double a) {
+  int sign = 0;
+  return ::lgamma_r(a, &sign);
+}
+
 // Series: P(a,x) = e^-x x^a / Gamma(a+1) * sum_n x^n / ((a+1)...(a+n)).
 double gamma_p_series(double a, double x) {
   double term = 1.0 / a, sum = term;
@@ -17,7 +25,7 @@ double gamma_p_series(double a, double x) {
     sum += term;
     if (std::abs(term) < std::abs(sum) * 1e-16) break;
   }
-  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+  return sum * std::exp(-x + a * std::log(x) - log_gamma(a));
 }
 
 // Continued fraction for Q(a,x) = 1 - P(a,x) (modified Lentz).
@@ -36,7 +44,7 @@ double gamma_q_fraction(double a, double x) {
     h *= delta;
     if (std::abs(delta - 1.0) < 1e-16) break;
   }
-  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
+  return std::exp(-x + a * std::log(x) - log_gamma(a)) * h;
 }
 
 // Density of chi2(3): x^(1/2) e^(-x/2) / (2^(3/2) Gamma(3/2)) = sqrt(x) e^(-x/2) / sqrt(2 pi).
