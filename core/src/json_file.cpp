@@ -15,6 +15,8 @@ Result<Json> read(const std::filesystem::path& path) {
     return Json::parse(text.str());
   } catch (const Json::parse_error& e) {
     return fail(path.string(), ": malformed JSON at byte ", e.byte, ": ", e.what());
+  } catch (const Json::exception& e) {  // out_of_range: a number past a double's range (1e400)
+    return fail(path.string(), ": malformed JSON: ", e.what());
   }
 }
 

@@ -450,6 +450,8 @@ Result<Project> read_project(const std::filesystem::path& path) {
     j = json::parse(ss.str());
   } catch (const json::parse_error& e) {
     return fail(label, ": byte ", e.byte > 0 ? e.byte - 1 : 0, ": invalid JSON (", e.what(), ")");  // 0-based offset
+  } catch (const json::exception& e) {  // out_of_range: a number past a double's range (1e400)
+    return fail(label, ": invalid JSON (", e.what(), ")");
   }
   return project_from_json(j, label);
 }
