@@ -22,6 +22,7 @@ struct SweepPoint {
   bool affine = false;  // cluster poses replaced by their affine fits before posing
   int relax = -1;       // >= 0: relaxed posing with this many Jacobi sweeps
   int secondary = -1;   // >= 1: rigid poses plus secondary motion with this many Jacobi sweeps a step
+  int secondary_steps = 1;  // secondary motion: its implicit steps a frame
   double sigma_voxels = 0.25;
   bool is_default = false;
 };
@@ -113,6 +114,13 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
       p.relax = -1;
       p.secondary = sw;
     });
+  // ... and with sub-steps (the reference's are 10): what is left at 2 sweeps is the step's.
+  add("posing", "secondary, 2 sweeps, 4 sub-steps", [&](SweepPoint& p) {
+    p.skinned = p.affine = false;
+    p.relax = -1;
+    p.secondary = 2;
+    p.secondary_steps = 4;
+  });
   // Resolution x sub-steps (the grid "auto" is compared with) and adaptive resolution at each
   // resolution point's count; the "auto" point last.
   for (double d : divisors)
@@ -220,7 +228,8 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
                         {"integrator", integrator_name(p.inputs.physics.integrator)},
                         {"force_sampling", sampling_name(p.inputs.physics.sampling)},
                         {"posing", p.secondary >= 1 ? "secondary" : p.relax >= 0 ? "relaxed" : p.affine ? "affine" : p.skinned ? "skinned" : "rigid"},
-                        {"relax_iterations", p.relax}, {"secondary_sweeps", p.secondary}, {"sigma_voxels", p.sigma_voxels},
+                        {"relax_iterations", p.relax}, {"secondary_sweeps", p.secondary},
+                        {"secondary_steps_per_frame", p.secondary_steps}, {"sigma_voxels", p.sigma_voxels},
                         {"graph_mode", p.inputs.graph.mode == GraphMode::global ? "global" : "knn"},
                         {"graph_k", p.inputs.graph.k}, {"adaptive", p.inputs.clustering.adaptive}};
     const bool estimated = p.group == "default" || p.group == "resolution" || p.group == "substeps" ||
@@ -268,6 +277,7 @@ nlohmann::json physics_error_sweep(const LabScene& scene, const LabOptions& opti
       if (model && p.secondary >= 1) {
         SecondaryParams sp;
         sp.sweeps = p.secondary;
+        sp.steps_per_frame = p.secondary_steps;
         sp.neighbours = p.inputs.graph.k;
         auto f = secondary_fit(sub, *model, sp);
         if (!f) model = fail(f.message());

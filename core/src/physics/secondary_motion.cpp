@@ -15,6 +15,8 @@ Status check_secondary_params(const SecondaryParams& p) {
   if (p.sweeps < 1 || p.sweeps > 100) return fail("secondary motion sweeps: expected 1 to 100, found ", p.sweeps);
   if (p.neighbours < 1 || p.neighbours > 64)
     return fail("secondary motion neighbours: expected 1 to 64, found ", p.neighbours);
+  if (p.steps_per_frame < 1 || p.steps_per_frame > 100)
+    return fail("secondary motion steps_per_frame: expected 1 to 100, found ", p.steps_per_frame);
   return ok_status();
 }
 
@@ -36,6 +38,7 @@ Result<SecondaryFit> secondary_fit(const SplatScene& rest, const PhysicsModel& m
   SecondaryFit f;
   f.gaussian_count = n;
   f.sweeps = params.sweeps;
+  f.steps_per_frame = params.steps_per_frame;
   f.h = h;
   f.mass.resize(n);
   f.pull.resize(n);
@@ -55,33 +58,24 @@ Result<SecondaryFit> secondary_fit(const SplatScene& rest, const PhysicsModel& m
     f.drag[j] = float(zeta_rest * weight[j]);
     for (int a = 0; a < 3; ++a) f.rest[3 * j + size_t(a)] = rest.positions[3 * j + size_t(a)];
   }
-  // The per-Gaussian model's spring network: kNN on rest positions, k_e = graph_scale k (w_a + w_b) / 2.
+  // The per-Gaussian model's spring network: kNN on rest positions, k_e = graph_scale k (w_a + w_b) / 2,
+  // rest lengths from the double rest positions (cluster_graph's, for one-Gaussian clusters).
   const Graph g = knn_graph(rest.positions, n, 3, params.neighbours);
   f.start.assign(n + 1, 0);
   for (size_t j = 0; j < n; ++j) f.start[j + 1] = f.start[j] + (g.incident_start[j + 1] - g.incident_start[j]);
   f.neighbour.resize(f.start[n]);
-  f.spring.resize(5 * size_t(f.start[n]));
-  f.inverse.resize(9 * n);
+  f.spring.resize(3 * size_t(f.start[n]));
   for (size_t j = 0; j < n; ++j) {
-    Eigen::Matrix3d A = (mass[j] + h * zeta_rest * weight[j] + h * h * k_rest * weight[j]) * Eigen::Matrix3d::Identity();
     uint32_t slot = f.start[j];
     for (uint32_t s = g.incident_start[j]; s < g.incident_start[j + 1]; ++s, ++slot) {
       const uint32_t o = other_end(g.edges[g.incident[s]], j);
-      Vec3d d;
-      for (int a = 0; a < 3; ++a) d[a] = double(rest.positions[3 * j + a]) - rest.positions[3 * o + a];
-      const double len = d.norm();
-      d = len > 0 ? Vec3d(d / len) : Vec3d::Zero();
+      double len2 = 0;
+      for (int a = 0; a < 3; ++a) len2 += (f.rest[3 * j + size_t(a)] - f.rest[3 * o + size_t(a)]) * (f.rest[3 * j + size_t(a)] - f.rest[3 * o + size_t(a)]);
       const double share = 0.5 * (weight[j] + weight[o]);
-      const double ke = k_edge * share, ze = zeta_edge * share;
       f.neighbour[slot] = o;
-      float* sp = &f.spring[5 * size_t(slot)];
-      for (int a = 0; a < 3; ++a) sp[a] = float(d[a]);
-      sp[3] = float(ke), sp[4] = float(ze);
-      A += (h * ze + h * h * ke) * d * d.transpose();
+      double* sp = &f.spring[3 * size_t(slot)];
+      sp[0] = k_edge * share, sp[1] = zeta_edge * share, sp[2] = std::sqrt(len2);
     }
-    const Eigen::Matrix3d inv = A.inverse();
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) f.inverse[9 * j + size_t(3 * r + c)] = float(inv(r, c));
   }
   return f;
 }
@@ -106,30 +100,21 @@ std::vector<double> rigid_displacement(const SecondaryFit& f, const std::vector<
   return d;
 }
 
-// sum over i's springs of c_s d_s (d_s . (y_i - y_j)), c_s the slot's coefficient `which` (3: k_e, 4: zeta_e).
-inline Vec3d spring_sum(const SecondaryFit& f, size_t i, const double* y, int which) {
-  Vec3d s = Vec3d::Zero();
-  for (uint32_t q = f.start[i]; q < f.start[i + 1]; ++q) {
-    const float* sp = &f.spring[5 * size_t(q)];
-    const double* yj = y + 3 * size_t(f.neighbour[q]);
-    const double* yi = y + 3 * i;
-    const double stretch = sp[which] * (sp[0] * (yi[0] - yj[0]) + sp[1] * (yi[1] - yj[1]) + sp[2] * (yi[2] - yj[2]));
-    for (int a = 0; a < 3; ++a) s[a] += stretch * sp[a];
-  }
-  return s;
-}
-
-// One step from frame a (rigid displacement da, the frame before it dprev) to frame b (db), the
-// fields at time t_a: the linearly implicit Euler step of the offsets (secondary_motion.h).
+// One step of h from frame a (rigid displacement da, the step before it dprev) to frame b (db), the
+// fields at time t_a: the per-Gaussian model's linearly implicit Euler step (sim.cpp) in total
+// velocities V = r' + u', (M + h C_a + h^2 K_a) V_b = M V_a + h F(x_a), solved for u'_b = V_b - r'_b.
+// Its springs are central with rest lengths, linearised at x_a = r_a + u_a: their current directions
+// and the geometric stiffness of a stretched spring, as sim.cpp's. (Linearised once at rest instead,
+// a spring whose ends turn with their clusters reads the turn as a stretch: the plant's and the
+// guitar's local error stayed at 40-47% whatever the sweeps; docs/lab.md.)
 void layer_step(const SecondaryFit& f, const FieldSet& fields, const std::vector<double>& dprev,
-                const std::vector<double>& da, const std::vector<double>& db, double t_a, LayerState& s) {
+                const std::vector<double>& da, const std::vector<double>& db, double t_a, double h, LayerState& s) {
   const size_t n = f.gaussian_count;
-  const double h = f.h;
-  // z = (r_b - x0) + u_a: the displacement if the offset stayed; v = r_b': the rigid velocity into b.
-  std::vector<double> z(3 * n), v(3 * n), rhs(3 * n);
+  // x: positions at a; vb = r'_b, the rigid velocity into b; per spring slot its direction at a and
+  // the coupling c1 d d^T + c2 I (h zeta_e d d^T + h^2 K_e), per Gaussian its diagonal block's inverse.
+  std::vector<double> x(3 * n), vb(3 * n), rhs(3 * n), inverse(9 * n), coupling(5 * size_t(f.start[n]));
   parallel_for(n, 4096, [&](size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i)
-      for (size_t a = 3 * i; a < 3 * i + 3; ++a) z[a] = db[a] + s.u[a], v[a] = (db[a] - da[a]) / h;
+    for (size_t a = 3 * b; a < 3 * e; ++a) x[a] = f.rest[a] + da[a] + s.u[a], vb[a] = (db[a] - da[a]) / h;
   });
   parallel_for(n, 2048, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
@@ -137,20 +122,44 @@ void layer_step(const SecondaryFit& f, const FieldSet& fields, const std::vector
         for (int a = 0; a < 3; ++a) rhs[3 * i + size_t(a)] = 0.0;
         continue;
       }
-      const double m = f.mass[i];
-      Vec3d x, force = Vec3d::Zero();
-      for (int a = 0; a < 3; ++a) x[a] = f.rest[3 * i + size_t(a)] + da[3 * i + size_t(a)] + s.u[3 * i + size_t(a)];
-      if (!fields.empty()) force = fields.eval(x, t_a);
-      const Vec3d Kz = double(f.pull[i]) * Vec3d(z[3 * i], z[3 * i + 1], z[3 * i + 2]) + spring_sum(f, i, z.data(), 3);
-      const Vec3d Cv = double(f.drag[i]) * Vec3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]) + spring_sum(f, i, v.data(), 4);
+      const Vec3d xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]), vi(vb[3 * i], vb[3 * i + 1], vb[3 * i + 2]);
+      Vec3d force = fields.empty() ? Vec3d::Zero() : fields.eval(xi, t_a);
+      for (int a = 0; a < 3; ++a) force[a] -= double(f.pull[i]) * (x[3 * i + size_t(a)] - f.rest[3 * i + size_t(a)]);
+      const double own = double(f.mass[i]) + h * double(f.drag[i]) + h * h * double(f.pull[i]);
+      Eigen::Matrix3d A = own * Eigen::Matrix3d::Identity();
+      Vec3d Av = own * vi;  // (A r'_b)_i
+      for (uint32_t q = f.start[i]; q < f.start[i + 1]; ++q) {
+        const double* sp = &f.spring[3 * size_t(q)];
+        const size_t o = f.neighbour[q];
+        const Vec3d d = xi - Vec3d(x[3 * o], x[3 * o + 1], x[3 * o + 2]);
+        const double len = d.norm();
+        double* cq = &coupling[5 * size_t(q)];
+        if (!(len > 0)) {
+          for (int a = 0; a < 5; ++a) cq[a] = 0.0;
+          continue;
+        }
+        const Vec3d dir = d / len;
+        const double geometric = std::max(0.0, 1.0 - sp[2] / len);
+        const double c1 = h * sp[1] + h * h * sp[0] * (1.0 - geometric), c2 = h * h * sp[0] * geometric;
+        force -= sp[0] * (len - sp[2]) * dir;
+        A += c1 * dir * dir.transpose();
+        A.diagonal().array() += c2;
+        const Vec3d dv = vi - Vec3d(vb[3 * o], vb[3 * o + 1], vb[3 * o + 2]);
+        Av += c1 * dir.dot(dv) * dir + c2 * dv;
+        for (int a = 0; a < 3; ++a) cq[a] = dir[a];
+        cq[3] = c1, cq[4] = c2;
+      }
+      const Eigen::Matrix3d Ai = A.inverse();
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) inverse[9 * i + size_t(3 * r + c)] = Ai(r, c);
       for (int a = 0; a < 3; ++a) {
         const size_t j = 3 * i + size_t(a);
-        const double rigid_accel = (v[j] - (da[j] - dprev[j]) / h) / h;
-        rhs[j] = m * s.w[j] - h * m * rigid_accel + h * force[a] - h * Kz[a] - h * Cv[a];
+        const double Va = (da[j] - dprev[j]) / h + s.w[j];
+        rhs[j] = double(f.mass[i]) * Va + h * force[a] - Av[a];
       }
     }
   });
-  // Block-Jacobi sweeps of (M + h C + h^2 K) w' = rhs from w' = w (the coupling: -(h zeta_e + h^2 k_e) d d^T).
+  // Block-Jacobi sweeps of A u'_b = rhs from u'_b = u'_a (the coupling to neighbour j: -(c1 d d^T + c2 I)).
   std::vector<double> cur = s.w, next(3 * n);
   for (size_t i = 0; i < n; ++i)
     if (f.fixed[i]) cur[3 * i] = cur[3 * i + 1] = cur[3 * i + 2] = 0.0;
@@ -163,12 +172,12 @@ void layer_step(const SecondaryFit& f, const FieldSet& fields, const std::vector
         }
         double r[3] = {rhs[3 * i], rhs[3 * i + 1], rhs[3 * i + 2]};
         for (uint32_t q = f.start[i]; q < f.start[i + 1]; ++q) {
-          const float* sp = &f.spring[5 * size_t(q)];
+          const double* cq = &coupling[5 * size_t(q)];
           const double* wj = &cur[3 * size_t(f.neighbour[q])];
-          const double c = (h * double(sp[4]) + h * h * double(sp[3])) * (sp[0] * wj[0] + sp[1] * wj[1] + sp[2] * wj[2]);
-          for (int a = 0; a < 3; ++a) r[a] += c * sp[a];
+          const double c = cq[3] * (cq[0] * wj[0] + cq[1] * wj[1] + cq[2] * wj[2]);
+          for (int a = 0; a < 3; ++a) r[a] += c * cq[a] + cq[4] * wj[a];
         }
-        const float* M = &f.inverse[9 * i];
+        const double* M = &inverse[9 * i];
         for (int a = 0; a < 3; ++a) next[3 * i + size_t(a)] = M[3 * a] * r[0] + M[3 * a + 1] * r[1] + M[3 * a + 2] * r[2];
       }
     });
@@ -176,6 +185,26 @@ void layer_step(const SecondaryFit& f, const FieldSet& fields, const std::vector
   }
   s.w = std::move(cur);
   for (size_t j = 0; j < 3 * n; ++j) s.u[j] += h * s.w[j];
+}
+
+// One frame from a to b in the fit's sub-steps: the rigid displacement linearly between the frames,
+// the fields' time advancing by h a sub-step in the run's direction (`dir`: +1, or -1 for the blend
+// mode's backward run), as the clusters' sub-steps see them.
+void layer_frame(const SecondaryFit& f, const FieldSet& fields, const std::vector<double>& dprev,
+                 const std::vector<double>& da, const std::vector<double>& db, double t_a, double dir, LayerState& s) {
+  const int S = f.steps_per_frame;
+  if (S == 1) return layer_step(f, fields, dprev, da, db, t_a, f.h, s);
+  const double h = f.h / S;
+  const size_t N = da.size();
+  std::vector<double> p(N), a = da, b(N);
+  for (size_t j = 0; j < N; ++j) p[j] = da[j] - (da[j] - dprev[j]) / S;  // the sub-step before a, on the last frame's line
+  for (int k = 0; k < S; ++k) {
+    const double to = double(k + 1) / S;
+    for (size_t j = 0; j < N; ++j) b[j] = da[j] + to * (db[j] - da[j]);
+    layer_step(f, fields, p, a, b, t_a + dir * k * h, h, s);
+    p.swap(a);
+    a.swap(b);
+  }
 }
 
 // The layer over frames[0], frames[1], ... (pose indices into `loop`), starting from `s` at frames[0]
@@ -191,7 +220,7 @@ std::vector<std::vector<float>> run_layer(const SecondaryFit& f, const FieldSet&
   out.emplace_back(s.u.begin(), s.u.end());
   for (size_t j = 0; j + 1 < frames.size(); ++j) {
     std::vector<double> db = rigid_displacement(f, loop.poses[size_t(frames[j + 1])]);
-    layer_step(f, fields, dprev, da, db, times[j], s);
+    layer_frame(f, fields, dprev, da, db, times[j], frames[j + 1] < frames[j] ? -1.0 : 1.0, s);
     out.emplace_back(s.u.begin(), s.u.end());
     dprev = std::move(da);
     da = std::move(db);

@@ -45,9 +45,10 @@ cine::LoopTrajectory loop_of(const cine::PhysicsModel& m, const cine::LoopParams
 }
 
 cine::SecondaryMotion motion_of(const cine::SplatScene& s, const cine::PhysicsModel& m, const cine::LoopParams& lp,
-                                const cine::LoopTrajectory& loop, int sweeps = 2) {
+                                const cine::LoopTrajectory& loop, int sweeps = 2, int steps_per_frame = 1) {
   cine::SecondaryParams p;
   p.sweeps = sweeps;
+  p.steps_per_frame = steps_per_frame;
   auto fit = cine::secondary_fit(s, m, p);
   EXPECT_TRUE(fit) << fit.message();
   if (!fit) return {};
@@ -151,19 +152,52 @@ TEST(SecondaryMotion, FollowsThePerGaussianModelBetweenNeighbours) {
   EXPECT_LT(layered_local, 0.7 * rigid_local);  // the layer puts much of it back
 }
 
+// Converged, the layer is the per-Gaussian model's own implicit step whatever the clusters do: its
+// springs are central and linearised where the Gaussians are (a stiff wind bends the blob over its
+// anchored base, so clusters turn; springs linearised at rest would read the turn as a stretch),
+// and with sub-steps it is that model's sub-stepped run.
+TEST(SecondaryMotion, ConvergedItIsThePerGaussianModelAtTheSameStep) {
+  const cine::SplatScene s = blob_scene(400, 3, {0, 0, 0}, {1, 1, 1});
+  cine::ModelInputs in = wind_inputs(0.8);
+  in.fields[0].strength = 0.4;
+  cine::AnchorRegion a;
+  a.min = {-1, -1, -1};
+  a.max = {2, 2, 0.1};
+  in.anchors = {a};
+  for (int steps : {1, 3}) {
+    in.physics.steps_per_frame = 1;
+    const cine::PhysicsModel m = model_of(s, in);
+    cine::ModelInputs ri = in;
+    ri.per_gaussian = true;
+    ri.physics.sampling = cine::ForceSampling::per_gaussian;
+    ri.physics.steps_per_frame = steps;
+    const cine::PhysicsModel ref_model = model_of(s, ri);
+    const cine::LoopTrajectory loop = loop_of(m, kForward), ref = loop_of(ref_model, kForward);
+    const cine::SecondaryMotion motion = motion_of(s, m, kForward, loop, 100, steps);
+    const auto rigid = positions_of(s, m, loop, nullptr), layered = positions_of(s, m, loop, &motion);
+    const auto reference = positions_of(s, ref_model, ref, nullptr);
+    EXPECT_GT(local_error(s, rigid, reference), 0.5) << steps << " steps";
+    EXPECT_LT(local_error(s, layered, reference), 0.01) << steps << " steps";
+  }
+}
+
 TEST(SecondaryMotion, SameBitsAtOneAndTwoThreads) {
-  const cine::SplatScene s = blob_scene(500, 5, {0, 0, 0}, {1, 1, 1});
+  // Enough Gaussians for several parallel blocks (2048 a block), one step and two sub-steps a frame.
+  const cine::SplatScene s = blob_scene(6000, 5, {0, 0, 0}, {1, 1, 1});
   const cine::PhysicsModel m = model_of(s, wind_inputs(0.8));
   const cine::LoopTrajectory loop = loop_of(m, kForward);
   const int before = cine::thread_count();
-  cine::set_thread_count(1);
-  const cine::SecondaryMotion one = motion_of(s, m, kForward, loop);
-  cine::set_thread_count(2);
-  const cine::SecondaryMotion two = motion_of(s, m, kForward, loop);
+  for (int steps : {1, 2}) {
+    cine::set_thread_count(1);
+    const cine::SecondaryMotion one = motion_of(s, m, kForward, loop, 2, steps);
+    cine::set_thread_count(2);
+    const cine::SecondaryMotion two = motion_of(s, m, kForward, loop, 2, steps);
+    ASSERT_EQ(one.offset.size(), two.offset.size());
+    for (size_t f = 0; f < one.offset.size(); ++f)
+      ASSERT_EQ(0, std::memcmp(one.offset[f].data(), two.offset[f].data(), one.offset[f].size() * sizeof(float)))
+          << steps << " steps, frame " << f;
+  }
   cine::set_thread_count(before);
-  ASSERT_EQ(one.offset.size(), two.offset.size());
-  for (size_t f = 0; f < one.offset.size(); ++f)
-    ASSERT_EQ(0, std::memcmp(one.offset[f].data(), two.offset[f].data(), one.offset[f].size() * sizeof(float))) << f;
 }
 
 TEST(SecondaryMotion, PeriodicLoopStaysSeamless) {
@@ -207,6 +241,9 @@ TEST(SecondaryMotion, RejectsBadParametersAndForeignModels) {
   EXPECT_FALSE(cine::secondary_fit(s, m, p));
   p.sweeps = 2;
   p.neighbours = 0;
+  EXPECT_FALSE(cine::secondary_fit(s, m, p));
+  p.neighbours = 8;
+  p.steps_per_frame = 0;
   EXPECT_FALSE(cine::secondary_fit(s, m, p));
   EXPECT_FALSE(cine::secondary_fit(blob_scene(10, 1, {0, 0, 0}, {1, 1, 1}), m));
 }

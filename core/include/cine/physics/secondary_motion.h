@@ -7,17 +7,24 @@
 //
 //   M u'' + C u' + K u = f(r + u, t) - M r'' - C r' - K (r - x0)
 //
-// M the Gaussians' masses, K the per-Gaussian stiffness (pull to rest w_i k, linearised springs
-// k_e d d^T along the Gaussian-level kNN graph, k_e = graph_scale k (w_a + w_b) / 2, w = m under
-// per_mass, 1 under absolute), C the same with zeta, f each Gaussian's own field force: the right
-// side is what the rigid motion leaves unbalanced on each Gaussian. One linearly implicit Euler
-// step per frame, (M + h C + h^2 K) u'_new = M u' + h (right side at the frame, with u), solved by
-// a few block-Jacobi sweeps warm-started at u' (the matrix is block diagonally dominant, so the
-// sweeps converge); u_new = u + h u'_new. The clusters give the coarse motion, the sweeps the
-// local detail (a two-grid split); the layer is driven by the clusters and does not act on them,
-// so it runs after the cluster loop, over its frames, in every loop mode (periodic: cycles over the
-// periodic frames until the offsets repeat, the last two cross-faded as the clusters are; ping-pong
-// and blend as the clusters). Anchored Gaussians and members of pinned clusters keep u = 0.
+// M the Gaussians' masses, K the per-Gaussian stiffness (pull to rest w_i k, and the springs along
+// the Gaussian-level kNN graph: central, with rest lengths, k_e = graph_scale k (w_a + w_b) / 2,
+// w = m under per_mass, 1 under absolute), C the same with zeta, f each Gaussian's own field force:
+// the right side is what the rigid motion leaves unbalanced on each Gaussian. Each step is the
+// per-Gaussian model's linearly implicit Euler step (sim.cpp) written in the offsets: the springs
+// linearised at the step's positions r + u (their current directions, and the geometric stiffness
+// of a stretched spring): in total velocities V = r' + u', (M + h C + h^2 K) V_new = M V + h (f + the
+// spring and rest forces at r + u), solved for u'_new = V_new - r'_new by a few block-Jacobi sweeps
+// warm-started at u' (the matrix is block diagonally dominant, so the sweeps converge); u_new = u +
+// h u'_new. Converged, r + u is the per-Gaussian model's own trajectory at the same step whatever the
+// clusters do; the clusters give the coarse motion, so a few sweeps resolve the local detail (a
+// two-grid split). Springs linearised once at rest instead
+// read a spring turning with its cluster as a stretch (docs/lab.md measures the difference). The
+// layer is driven by the clusters and does not act on them, so it runs after the cluster loop, over
+// its frames, in every loop mode (periodic: cycles over the periodic frames until the offsets
+// repeat, the last two cross-faded as the clusters are; ping-pong and blend as the clusters), one
+// step a frame or `steps_per_frame` sub-steps along the rigid motion interpolated linearly between
+// frames. Anchored Gaussians and members of pinned clusters keep u = 0.
 // Parallel over Gaussians with double buffers: the same bits at any thread count.
 #include <cstddef>
 #include <cstdint>
@@ -34,6 +41,7 @@ namespace cine {
 struct SecondaryParams {
   int sweeps = 2;      // block-Jacobi sweeps of the neighbour coupling per step (>= 1)
   int neighbours = 8;  // kNN k of the Gaussian-level graph (the per-Gaussian model's graph.k)
+  int steps_per_frame = 1;  // implicit steps a frame (1 to 100): more, the reference's sub-steps, at that x the simulation
 };
 Status check_secondary_params(const SecondaryParams& p);
 
@@ -41,13 +49,13 @@ Status check_secondary_params(const SecondaryParams& p);
 struct SecondaryFit {
   size_t gaussian_count = 0;
   int sweeps = 2;
-  double h = 0.1;                     // the step: one frame of simulated time (physics dt)
+  int steps_per_frame = 1;
+  double h = 0.1;                     // one frame of simulated time (physics dt); a step is h / steps_per_frame
   std::vector<uint32_t> start;        // (n + 1) CSR of each Gaussian's graph neighbours
   std::vector<uint32_t> neighbour;    // Gaussian ids
-  std::vector<float> spring;          // (5 per slot) rest direction d (unit), k_e, zeta_e
+  std::vector<double> spring;         // (3 per slot) k_e, zeta_e, rest length
   std::vector<float> mass;            // (n) m_i
   std::vector<float> pull, drag;      // (n) w_i k, w_i zeta
-  std::vector<float> inverse;         // (n x 9) inverse diagonal block of M + h C + h^2 K, row-major
   std::vector<uint8_t> fixed;         // (n) keeps u = 0
   std::vector<int32_t> cluster_of;    // (n)
   std::vector<double> rest;           // (n x 3) rest positions
