@@ -17,6 +17,7 @@ struct PlaybackModel {
   int relax = -1;
   double sigma_voxels = 0.25;
   int secondary = -1;  // >= 1: rigid poses plus secondary motion with this many sweeps
+  int secondary_steps = 1;  // ... and implicit steps a frame
 };
 
 }  // namespace
@@ -34,6 +35,7 @@ nlohmann::json playback_costs(const LabScene& scene, const LabOptions& options) 
       {"relaxed, sigma 0.5 voxel, 2 sweeps", "relaxed, sigma 0.50 voxel, 2 sweeps", false, true, 2, 0.5},
       {"per-Gaussian, dt 0.1", "per-Gaussian, dt 0.1", true, false, -1, 0.25},
       {"secondary motion, 2 sweeps", "secondary, 2 sweeps", false, false, -1, 0.25, 2},
+      {"secondary motion, 2 sweeps, 4 sub-steps", "secondary, 2 sweeps, 4 sub-steps", false, false, -1, 0.25, 2, 4},
   };
   double rigid_pose = 0, rigid_sim = 0;
   for (const PlaybackModel& pm : models) {
@@ -80,6 +82,7 @@ nlohmann::json playback_costs(const LabScene& scene, const LabOptions& options) 
     if (pm.secondary >= 1) {
       SecondaryParams sp;
       sp.sweeps = pm.secondary;
+      sp.steps_per_frame = pm.secondary_steps;
       sp.neighbours = in.graph.k;
       auto f = secondary_fit(play, *model, sp, &order.source);
       if (!f) {
