@@ -22,9 +22,10 @@ namespace {
 struct Options {
   std::string dataset, out, loss = "l2", background, resume, checkpoint, eval_json, time, masks = "ignore",
       alpha = "background";
-  bool skip_missing = false, random_background = false, exposure = false;
+  bool skip_missing = false, random_background = false, exposure = false, iterations_given = false;
   int iterations = 7000, downscale = 1, holdout = 8, checkpoint_every = 0, sh_degree = 3, progress_every = 100;
   float shape_lambda = 0.f, densify_threshold = 0.f, ssim_weight = 0.2f;  // 0 = the trainer's default for the loss
+  float prune_opacity = cine::recon::DensifyConfig{}.min_opacity, opacity_reset = cine::recon::TrainConfig{}.opacity_reset_value;
   size_t init_points = 0, max_gaussians = 1000000;  // init_points 0 = by image size
   uint64_t seed = 1;
 };
@@ -47,12 +48,19 @@ void run(const Options& o) {
     *use = *text == "ignore" ? cine::MaskUse::ignore : cine::MaskUse::background;
   }
   ro.dataset_options.skip_missing_images = o.skip_missing;
+  if (o.opacity_reset <= o.prune_opacity) {
+    char why[160];
+    std::snprintf(why, sizeof why, "--opacity-reset %g must exceed --prune-opacity %g: a reset would leave every Gaussian to be pruned",
+                  double(o.opacity_reset), double(o.prune_opacity));
+    return cine::cli::report_error(why);
+  }
   if (!o.time.empty()) {
     auto budget = cine::args::parse_duration("--time", o.time);
     if (!budget) return cine::cli::report_error(budget.message());
     if (!o.resume.empty())
       return cine::cli::report_error("--time and --resume cannot be combined: a timed run's schedule follows its own clock");
     ro.config.time_budget_seconds = *budget;
+    if (o.iterations_given) ro.config.max_iterations = o.iterations;  // whichever end comes first
   }
   ro.holdout = o.holdout;
   ro.init_points = o.init_points;
@@ -67,6 +75,8 @@ void run(const Options& o) {
   c.seed = o.seed;
   c.densify.max_gaussians = o.max_gaussians;
   c.densify_grad_threshold = o.densify_threshold;
+  c.densify.min_opacity = o.prune_opacity;
+  c.opacity_reset_value = o.opacity_reset;
   auto prepared = r::prepare_reconstruction(ro);
   if (!prepared) return cine::cli::report_error(prepared.message());
   cine::log::info(prepared->summary);
@@ -133,8 +143,9 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
   cmd->add_option("dataset", o->dataset, "Dataset folder or transforms*.json")->required();
   cmd->add_option("--out", o->out, "Output splat file (.ply; .spz or .splat by extension)")->required();
   auto* iterations = cmd->add_option("--iterations", o->iterations, "Training iterations")->check(CLI::PositiveNumber);
-  cmd->add_option("--time", o->time, "Wall-clock budget (90s, 10m, 1.5h): the schedule is fitted to it and the run ends on time")
-      ->excludes(iterations);
+  cmd->add_option("--time", o->time,
+                  "Wall-clock budget (90s, 10m, 1.5h): the schedule is fitted to it and the run ends on time "
+                  "(with --iterations: at whichever end comes first)");
   cmd->add_flag("--skip-missing", o->skip_missing, "Train without listed images that are missing (default: an error listing them)");
   cmd->add_option("--masks", o->masks, "Pixels a mask (masks/ folder) masks out: ignore (no loss, default) or background (trained to it)");
   cmd->add_option("--alpha", o->alpha, "Transparent pixels of RGBA images: background (composited, default) or ignore (no loss)");
@@ -159,10 +170,20 @@ const bool registered = cine::cli::register_command([](CLI::App& app) {
                   "Mean view-space gradient above which a Gaussian is cloned or split (default: 2e-5 for l2, 2e-4 for l1ssim)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-gaussians", o->max_gaussians, "Cap on the number of Gaussians");
+  cmd->add_option("--prune-opacity", o->prune_opacity,
+                  "Densification prunes Gaussians below this opacity (default 0.005, as 3DGS; nerfstudio's splatfacto: 0.1)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--opacity-reset", o->opacity_reset,
+                  "Opacity resets cap every opacity at this (default 0.01, as 3DGS; splatfacto: 0.2)")
+      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--sh-degree", o->sh_degree, "Final SH degree 0..3")->check(CLI::Range(0, 3));
   cmd->add_option("--seed", o->seed, "Random seed (initialisation, view order, splits)");
   cmd->add_option("--progress-every", o->progress_every, "Iterations between progress lines (0 = none)");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o, iterations] {
+    o->iterations_given = iterations->count() > 0;
+    run(*o);
+  });
 });
 
 }  // namespace

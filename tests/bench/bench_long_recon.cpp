@@ -5,9 +5,11 @@
 //                    [--iterations N] [--eval-every S] [--init-points N] [--loss l2|l1ssim]
 //                    [--dataset PATH] [--grad-threshold G] [--coarse-fraction F] [--random-background 0|1]
 //                    [--background r,g,b|mean] [--exposure 0|1] [--ssim-weight L] [--sh-degree D]
-//                    [--max-gaussians N]
+//                    [--max-gaussians N] [--prune-opacity O] [--opacity-reset O] [--max-iterations N]
 // --size picks the downscale 800/size (lego); --downscale gives it directly. --timed 1 runs the
-// trainer's time-budget schedule (reconstruct --time) on --minutes instead of an iteration count.
+// trainer's time-budget schedule (reconstruct --time) on --minutes instead of an iteration count;
+// it also ends at --max-iterations (reconstruct --time with --iterations; default: as reconstruct
+// --time, r::default_max_iterations of the training photos; 0 = on the clock only).
 // Training time excludes the evaluations (the clock stops while held-out views are scored); the
 // JSON also gives the wall time since the program started (loading included) at each point and at
 // the end of training, which is what scripts/peer_opensplat_capture.sh compares a peer against.
@@ -34,13 +36,13 @@ int main(int argc, char** argv) {
   using clock = std::chrono::steady_clock;
   const auto program_start = clock::now();
   const auto wall = [&] { return std::chrono::duration<double>(clock::now() - program_start).count(); };
-  int size = 200, iterations = 0, downscale = 0;
+  int size = 200, iterations = 0, downscale = 0, max_iterations = -1;  // -1 = r::default_max_iterations
   double minutes = 10, eval_every = 30;
   bool timed = false, random_background = false, exposure = false;
   float ssim_weight = 0.2f;
   int sh_degree = 3;
   size_t init_points = 0, max_gaussians = 0;
-  float grad_threshold = 0.f, coarse_fraction = -1.f;
+  float grad_threshold = 0.f, coarse_fraction = -1.f, prune_opacity = -1.f, opacity_reset = -1.f;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--json") json_path = v;
@@ -61,6 +63,9 @@ int main(int argc, char** argv) {
     else if (a == "--max-gaussians") max_gaussians = size_t(std::atol(v.c_str()));
     else if (a == "--background") background = v;
     else if (a == "--coarse-fraction") coarse_fraction = float(std::atof(v.c_str()));
+    else if (a == "--prune-opacity") prune_opacity = float(std::atof(v.c_str()));
+    else if (a == "--opacity-reset") opacity_reset = float(std::atof(v.c_str()));
+    else if (a == "--max-iterations") max_iterations = std::atoi(v.c_str());
     else { std::fprintf(stderr, "bench_long_recon: unknown option %s\n", a.c_str()); return 2; }
   }
   if (dataset_path.empty()) dataset_path = cine::test::shared_data("nerf_synthetic/lego").string();
@@ -96,7 +101,12 @@ int main(int argc, char** argv) {
   c.ssim_weight = ssim_weight;
   c.sh_degree = sh_degree;
   if (max_gaussians > 0) c.densify.max_gaussians = max_gaussians;
-  if (timed) c.time_budget_seconds = minutes * 60.0;
+  if (prune_opacity >= 0.f) c.densify.min_opacity = prune_opacity;
+  if (opacity_reset >= 0.f) c.opacity_reset_value = opacity_reset;
+  if (timed) {
+    c.time_budget_seconds = minutes * 60.0;
+    c.max_iterations = max_iterations >= 0 ? max_iterations : r::default_max_iterations(train->size());
+  }
   r::Trainer t = r::make_trainer(r::initial_scene(*ds, *train, init_points, 1), *train, c);
   std::printf("bench_long_recon: %s %dx%d, %zu train / %zu held-out views, %s, budget %.1f min, %d threads\n",
               dataset_path.c_str(), w, train->front().camera.height, train->size(), test->size(),
@@ -163,7 +173,8 @@ int main(int argc, char** argv) {
                         {"loss", loss}, {"coarse_fraction", c.coarse_fraction}, {"densify_threshold", grad_threshold},
                         {"random_background", random_background}, {"exposure", exposure},
                         {"ssim_weight", ssim_weight}, {"sh_degree", sh_degree},
-                        {"max_gaussians", c.densify.max_gaussians},
+                        {"max_gaussians", c.densify.max_gaussians}, {"prune_opacity", c.densify.min_opacity},
+                        {"opacity_reset", c.opacity_reset_value}, {"max_iterations", c.max_iterations},
                         {"background", {c.background.x(), c.background.y(), c.background.z()}}};
     if (auto s = cine::write_file_atomic(json_path, j.dump(2) + "\n"); !s) { std::fprintf(stderr, "%s\n", s.message().c_str()); return 1; }
   }

@@ -63,6 +63,26 @@ check "reconstruct --time logs its split and ends within the budget (or loading 
 err="$("$cli" reconstruct "$lego" --out "$tmp/x.ply" --time soon 2>&1)"; rc=$?
 check "bad --time exits 1 naming the option" '[[ $rc -eq 1 ]] && grep -q -- "--time: expected a positive duration" <<<"$err"'
 
+# --time with --iterations: whichever end comes first (here the iterations, long before 10 minutes).
+"$cli" reconstruct "$lego" --out "$tmp/ti.ply" --time 10m --iterations 150 "${common[@]}" >"$tmp/ti.out" 2>"$tmp/ti.log"; rc=$?
+check "reconstruct --time 10m --iterations 150 ends at iteration 150, at 100% of its schedule" \
+  '[[ $rc -eq 0 ]] && grep -qE "iteration 150 \(100%\) .* 0 s left" "$tmp/ti.log" && [[ $(json_number "$tmp/ti.ply.eval.json" iterations) -eq 150 ]]'
+
+# Density control's opacity thresholds (splatfacto's 0.1 / 0.2 for sparse captures): pruning at 0.3
+# leaves fewer Gaussians than 3DGS's 0.005 after the same 300 iterations (run a above).
+"$cli" -q reconstruct "$lego" --out "$tmp/p.ply" --iterations 300 --prune-opacity 0.3 --opacity-reset 0.2 "${common[@]}" \
+  >/dev/null 2>&1; rc=$?
+g_default=$(json_number "$tmp/a.ply.eval.json" gaussians); g_pruned=$(json_number "$tmp/p.ply.eval.json" gaussians)
+check "--prune-opacity 0.3 ends with fewer Gaussians ($g_pruned) than the default ($g_default)" \
+  '[[ $rc -eq 0 ]] && (( g_pruned < g_default ))'
+for bad in "--prune-opacity 2|--prune-opacity" "--opacity-reset 0|--opacity-reset" \
+           "--prune-opacity 0.1 --opacity-reset 0.05|--opacity-reset 0.05 must exceed --prune-opacity 0.1"; do
+  args="${bad%%|*}" expect="${bad#*|}"
+  # shellcheck disable=SC2086
+  err="$("$cli" reconstruct "$lego" --out "$tmp/x.ply" $args 2>&1)"; rc=$?
+  check "bad $args exits non-zero naming the option" '[[ $rc -ne 0 ]] && grep -q -- "$expect" <<<"$err" && [[ ! -e "$tmp/x.ply" ]]'
+done
+
 err="$("$cli" reconstruct "$tmp/no-such-dataset" --out "$tmp/x.ply" 2>&1)"; rc=$?
 check "missing dataset exits 1 naming it" '[[ $rc -eq 1 ]] && grep -q "no-such-dataset" <<<"$err" && [[ ! -e "$tmp/x.ply" ]]'
 err="$("$cli" reconstruct "$lego" --out "$tmp/x.ply" --background 2,0,0 2>&1)"; rc=$?

@@ -1,10 +1,16 @@
 #include "cine/recon/reconstruction.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "cine/recon/dataset_views.h"
 
 namespace cine::recon {
+
+int default_max_iterations(size_t training_views) {
+  constexpr size_t kPasses = 200;
+  return int(std::min<size_t>(kPasses * training_views, 1u << 30));
+}
 
 size_t default_init_points(int image_width) { return image_width <= 200 ? 10000 : image_width <= 400 ? 20000 : 50000; }
 
@@ -23,6 +29,7 @@ Result<Reconstruction> prepare_reconstruction(const ReconstructOptions& o) {
   r.test = std::move(*test);
   TrainConfig config = o.config;
   config.background = o.mean_background ? mean_colour(r.train) : ds->background;
+  if (is_timed(config) && config.max_iterations <= 0) config.max_iterations = default_max_iterations(r.train.size());
   const int width = r.train.front().camera.width;
   const size_t points = o.init_points > 0 ? o.init_points : default_init_points(width);
   r.from_sparse_points = !ds->points.empty();

@@ -34,7 +34,9 @@ std::string describe_options(const TrainConfig& c) {
   put("max_gaussians", double(c.densify.max_gaussians)), put("extent", c.extent);
   put("coarse_factor", c.coarse_factor), put("coarse_fraction", c.coarse_fraction), put("seed", double(c.seed));
   if (c.time_budget_seconds > 0) put("time_budget_seconds", c.time_budget_seconds);  // absent: older checkpoints match
+  if (c.max_iterations > 0) put("max_iterations", c.max_iterations);
   if (c.random_background) put("random_background", 1);  // absent: older checkpoints match
+  if (c.opacity_reset_value != 0.01f) put("opacity_reset_value", c.opacity_reset_value);  // absent: older checkpoints match
   if (c.exposure) put("exposure", 1), put("exposure_lr", c.exposure_lr), put("exposure_lr_final", c.exposure_lr_final);
   return out;
 }
@@ -84,12 +86,27 @@ Trainer make_trainer(SplatScene initial, const std::vector<TrainView>& views, co
 bool is_timed(const TrainConfig& c) { return c.time_budget_seconds > 0; }
 
 double run_fraction(const Trainer& t) {
-  if (is_timed(t.config)) return std::clamp(t.elapsed_seconds / t.config.time_budget_seconds, 0.0, 1.0);
+  if (is_timed(t.config)) {
+    double f = t.elapsed_seconds / t.config.time_budget_seconds;
+    // The clock counted in steps of budget / max_iterations: while the iterations keep ahead of it
+    // the fraction is theirs alone, and the run the same bits at any speed.
+    if (const double cap = t.config.max_iterations; cap > 0) f = std::max(std::floor(f * cap) / cap, t.iteration / cap);
+    return std::clamp(f, 0.0, 1.0);
+  }
   return std::clamp(double(t.iteration) / std::max(1, t.config.iterations), 0.0, 1.0);
 }
 
 bool run_finished(const Trainer& t) {
-  return is_timed(t.config) ? t.elapsed_seconds >= t.config.time_budget_seconds : t.iteration >= t.config.iterations;
+  if (!is_timed(t.config)) return t.iteration >= t.config.iterations;
+  return t.elapsed_seconds >= t.config.time_budget_seconds || (t.config.max_iterations > 0 && t.iteration >= t.config.max_iterations);
+}
+
+double seconds_left(const Trainer& t, double its) {
+  const double rate = std::max(its, 1e-9);
+  if (!is_timed(t.config)) return std::max(0, t.config.iterations - t.iteration) / rate;
+  double left = std::max(0.0, t.config.time_budget_seconds - t.elapsed_seconds);
+  if (t.config.max_iterations > 0) left = std::min(left, std::max(0, t.config.max_iterations - t.iteration) / rate);
+  return left;
 }
 
 int active_sh_degree(const Trainer& t) {
@@ -222,7 +239,7 @@ StepInfo train_step(Trainer& t, const std::vector<TrainView>& views) {
     info.densified = true;
   }
   if (plan.opacity_reset) {
-    reset_opacity(t.params, t.adam, 0.01f);
+    reset_opacity(t.params, t.adam, c.opacity_reset_value);
     info.opacity_reset = true;
     t.last_reset_step = step, t.last_reset_fraction = run_fraction(t), ++t.opacity_resets;
   }
@@ -259,18 +276,19 @@ Status train(Trainer& t, const std::vector<TrainView>& views, const TrainLoopOpt
     if (!std::isfinite(info.loss)) return fail("reconstruct: loss became ", info.loss, " at iteration ", t.iteration);
     loss_sum += info.loss, psnr_sum += info.psnr, ++window;
     if (o.after_step) o.after_step(t, info);
-    const bool last = timed ? elapsed_before + seconds() >= t.config.time_budget_seconds : t.iteration == t.config.iterations;
+    if (timed) t.elapsed_seconds = elapsed_before + seconds();
+    const bool last = run_finished(t);
     if (o.progress_every > 0 && (t.iteration % o.progress_every == 0 || last)) {
       const double secs = seconds();
       const double its = double(t.iteration - first) / std::max(secs, 1e-9);
       char line[256];
       if (timed) {
-        const double left = std::max(0.0, t.config.time_budget_seconds - elapsed_before - secs);
+        const double left = seconds_left(t, its);
         std::snprintf(line, sizeof line, "iteration %d (%.0f%%)  loss %.5f  psnr %.2f dB  gaussians %zu  %.2f it/s  %.0f s left",
-                      t.iteration, 100.0 * std::min(1.0, (elapsed_before + secs) / t.config.time_budget_seconds),
+                      t.iteration, 100.0 * run_fraction(t),
                       loss_sum / window, psnr_sum / window, t.params.size(), its, left);
       } else {
-        const double eta = double(t.config.iterations - t.iteration) / std::max(its, 1e-9);
+        const double eta = seconds_left(t, its);
         std::snprintf(line, sizeof line, "iteration %d/%d  loss %.5f  psnr %.2f dB  gaussians %zu  %.2f it/s  %.0f s left",
                       t.iteration, t.config.iterations, loss_sum / window, psnr_sum / window, t.params.size(), its, eta);
       }

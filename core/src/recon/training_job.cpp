@@ -70,8 +70,7 @@ void TrainingJob::run(ReconstructOptions options, int snapshot_every) {
     p.iteration = tr.iteration, p.gaussians = tr.params.size(), p.psnr = info.psnr;
     p.iterations_per_second = tr.iteration / std::max(secs, 1e-9);
     p.fraction = run_fraction(tr);
-    p.eta_seconds = is_timed(tr.config) ? std::max(0.0, tr.config.time_budget_seconds - secs)
-                                        : (tr.config.iterations - tr.iteration) / std::max(p.iterations_per_second, 1e-9);
+    p.eta_seconds = seconds_left(tr, p.iterations_per_second);
     p.remaining_seconds = p.eta_seconds;
     // The last iteration's scene is published once, below, as the saved result.
     const bool snapshot = snapshot_every > 0 && tr.iteration % snapshot_every == 0 && !run_finished(tr);

@@ -156,6 +156,68 @@ TEST(ReconTrain, TimeBudgetEndsOnTimeAfterEveryPhase) {
               t.iteration, wall, budget, coarse, densified, resets);
 }
 
+// A timed run with max_iterations ends there, long before its budget, at 100% of its schedule; while
+// the cap is ahead of the clock the schedule follows iterations only, so two such runs give the same bits.
+TEST(ReconTrain, TimedRunEndsAtMaxIterationsWhenThatComesFirst) {
+  const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  r::TrainConfig c = tiny_config(0);
+  c.time_budget_seconds = 600;  // far more than 120 tiny iterations take
+  c.max_iterations = 120;
+  c.densify_until = -1, c.densify_from = 10;  // on the run's fraction: densification stops at half of it
+  auto run = [&](int* last_densify) {
+    r::Trainer t = r::make_trainer(r::random_scene_in_box(box, 150, 0, 9), views, c);
+    r::TrainLoopOptions o;
+    o.progress_every = 0;
+    *last_densify = 0;
+    o.after_step = [&](const r::Trainer& tr, const r::StepInfo& info) {
+      if (info.densified) *last_densify = tr.iteration;
+    };
+    EXPECT_TRUE(r::train(t, views, o).ok());
+    return t;
+  };
+  int last_a = 0, last_b = 0;
+  const r::Trainer a = run(&last_a), b = run(&last_b);
+  EXPECT_EQ(a.iteration, 120);
+  EXPECT_TRUE(r::run_finished(a));
+  EXPECT_DOUBLE_EQ(r::run_fraction(a), 1.0);
+  EXPECT_LT(a.elapsed_seconds, 0.5 * c.time_budget_seconds);
+  EXPECT_EQ(r::seconds_left(a, 10.0), 0.0);
+  EXPECT_GT(last_a, 0);
+  EXPECT_LE(last_a, 60) << "densification stops at half of the 120 iterations";
+  EXPECT_EQ(last_a, last_b);
+  EXPECT_TRUE(same_bits(a.params.positions, b.params.positions));
+  EXPECT_TRUE(same_bits(a.params.sh, b.params.sh));
+}
+
+// The opacity reset caps at opacity_reset_value: 3DGS's 0.01 by default, splatfacto's 0.2 when asked.
+TEST(ReconTrain, OpacityResetCapsAtItsValue) {
+  const auto views = synthetic_views(3, 32, Vec3f(1, 1, 1));
+  cine::Aabb box;
+  box.min = Vec3f::Constant(-0.6f), box.max = Vec3f::Constant(0.6f);
+  for (float value : {0.01f, 0.2f}) {
+    r::TrainConfig c = tiny_config(40);
+    c.opacity_reset_interval = 40;  // one reset, at the last step
+    c.densify_until = 41;
+    c.opacity_reset_value = value;
+    SplatScene init = r::random_scene_in_box(box, 150, 0, 9);
+    for (size_t i = 0; i < init.size(); ++i) init.opacity_logits[i] = cine::logit(i % 2 ? 0.9f : 0.05f);
+    r::Trainer t = r::make_trainer(init, views, c);
+    bool reset = false;
+    while (!r::run_finished(t)) reset |= r::train_step(t, views).opacity_reset;
+    ASSERT_TRUE(reset);
+    float top = 0.f;
+    size_t at_cap = 0;
+    for (float l : t.params.opacity_logits) {
+      top = std::max(top, cine::sigmoid(l));
+      at_cap += std::abs(cine::sigmoid(l) - value) < 1e-5f;
+    }
+    EXPECT_LE(top, value + 1e-6f);
+    EXPECT_GT(at_cap, t.params.size() / 4) << "the opaque half sits at the cap " << value;
+  }
+}
+
 // Masked pixels take no loss: a view whose right half is garbage trains as well as a clean one
 // when that half has weight 0, and a step on a view with weight 0 everywhere moves nothing.
 TEST(ReconTrain, MaskedPixelsTakeNoLoss) {

@@ -28,6 +28,12 @@ struct ReconstructOptions {
 // 400 px, else 50k (enough to cover lego's box at each size without drowning the first iterations).
 size_t default_init_points(int image_width);
 
+// A timed run's default end in iterations (TrainConfig::max_iterations, when not given): a fixed
+// number of passes over the training photos. 3DGS's 30k iterations are 100–300 passes over its
+// benchmark captures' 100–300 photos; a machine fast enough to go much further on a small capture
+// only fits its few photos ever more closely (house23, docs/reconstruction.md). 0 = no end but the clock.
+int default_max_iterations(size_t training_views);
+
 struct Reconstruction {
   std::string kind;                  // the dataset's format
   std::vector<TrainView> train, test;

@@ -58,6 +58,9 @@ struct TrainConfig {
   int densify_until = -1;
   int densify_interval = 100;
   int opacity_reset_interval = -1;
+  // Opacity resets cap every opacity at this (3DGS: 0.01; nerfstudio's splatfacto, which OpenSplat
+  // follows, resets to 0.2, twice its pruning threshold densify.min_opacity = 0.1).
+  float opacity_reset_value = 0.01f;
   DensifyConfig densify;       // extent is filled in from the cameras; grad_threshold see below
   // Threshold on the mean view-space gradient; 0 = by loss: 2e-4 (3DGS, for its L1 loss) for l1ssim,
   // 2e-5 for L2, whose gradient 2·|error| is about 10x smaller than L1's at the errors that matter
@@ -78,6 +81,12 @@ struct TrainConfig {
   // iterations apart, the position rate decays over f, and the run ends when the budget is spent.
   // Explicit densify_until / sh_interval stay in iterations. Not bit-reproducible (it follows the clock).
   double time_budget_seconds = 0;
+  // A timed run that also ends at this many iterations (0 = on the clock only): the run's fraction is
+  // then the larger of iteration / max_iterations and elapsed / budget (rounded down to a multiple of
+  // 1 / max_iterations), so the schedule follows whichever end comes first, and a machine that keeps
+  // the iterations ahead of the clock gives the same bits at any speed. A sparse capture over-fits its
+  // photos when more CPU only buys more iterations (house23, docs/reconstruction.md).
+  int max_iterations = 0;
 };
 
 // "name=value" lines of every option that shapes the training trajectory (checkpoints store them so
@@ -137,10 +146,14 @@ StepInfo train_step(Trainer& trainer, const std::vector<TrainView>& views);
 
 int active_sh_degree(const Trainer& trainer);
 
-// How far the run is, in [0, 1]: iterations done / iterations, or (timed) elapsed / budget.
+// How far the run is, in [0, 1]: iterations done / iterations, or (timed) elapsed / budget (or
+// iterations done / max_iterations when that is further).
 double run_fraction(const Trainer& trainer);
 bool is_timed(const TrainConfig& config);
-// Whether the run has reached its end (its iterations, or its time budget).
+// Seconds to the run's end at `iterations_per_second`: the iterations left at that rate, or (timed)
+// the budget left, or the iterations left to max_iterations when they end sooner.
+double seconds_left(const Trainer& trainer, double iterations_per_second);
+// Whether the run has reached its end (its iterations, or its time budget or max_iterations).
 bool run_finished(const Trainer& trainer);
 
 // The scene to save: quaternions normalised, SH at the active degree's storage.
