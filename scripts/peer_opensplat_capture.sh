@@ -14,8 +14,11 @@
 # does; it saves a snapshot every tenth of them. Ours: bench_long_recon --timed 1 (the
 # reconstruct --time schedule) with the same downscale, held-out PSNR every --eval-every seconds.
 # "The same wall time": OpenSplat's result is its last snapshot written no later (since its start)
-# than the first of ours ended training (since its start, loading included); if it is still running
-# then, it is stopped and the step it reached is reported. The load average is sampled every 10 s.
+# than the limit: the first of ours to end training (since its start, loading included), or the
+# budget (--minutes) if ours ended sooner by its own schedule (reconstruct --time also ends at a
+# number of passes over the photos): both are given the budget, and a run that ends sooner on its
+# own, as OpenSplat does after its steps, is scored at its end. If OpenSplat is still running at the
+# limit, it is stopped and the step it reached is reported. The load average is sampled every 10 s.
 # --no-opensplat runs our settings alone (same layout; OpenSplat's part of the JSON is empty).
 # Writes out/bench/peer_capture_NAME.json (every curve, the load, the verdict) and prints a table.
 set -euo pipefail
@@ -100,10 +103,10 @@ for spec in "${ours[@]}"; do
   pids+=($!)
 done
 for p in "${pids[@]}"; do wait "$p" || { echo "peer_opensplat_capture: one of our runs failed (see $out)" >&2; }; done
-# The same wall time: our first run's end of training, since the start.
-limit=$(python3 - "$out" <<'PY'
+# The same wall time: our first run's end of training, since the start, or the budget if that is later.
+limit=$(python3 - "$out" "$minutes" <<'PY'
 import glob, json, sys
-print(min(json.load(open(p))["train_end_wall_seconds"] for p in glob.glob(sys.argv[1] + "/ours_*.json")))
+print(max(60.0 * float(sys.argv[2]), min(json.load(open(p))["train_end_wall_seconds"] for p in glob.glob(sys.argv[1] + "/ours_*.json"))))
 PY
 )
 while [[ -n "$ospid" ]] && kill -0 "$ospid" 2>/dev/null && python3 -c "import sys,time; sys.exit(0 if time.time() - $t0 < $limit else 1)"; do sleep 1; done
@@ -149,6 +152,8 @@ res = {"capture": name, "dataset": dataset, "downscale": int(down), "budget_minu
        "ours": {k: {"final_psnr": v["final_psnr"], "final_ssim": v["final_ssim"], "iterations": v["iterations"],
                     "gaussians": v["gaussians"], "load_seconds": v["load_seconds"],
                     "train_end_wall_seconds": v["train_end_wall_seconds"], "loss": v["loss"],
+                    "max_iterations": v.get("max_iterations", 0), "prune_opacity": v.get("prune_opacity", 0.005),
+                    "opacity_reset": v.get("opacity_reset", 0.01),
                     "coarse_fraction": v["coarse_fraction"], "densify_threshold": v["densify_threshold"],
                     "exposure": v.get("exposure", False), "ssim_weight": v.get("ssim_weight", 0.2),
                     "sh_degree": v.get("sh_degree", 3), "background": v.get("background"),

@@ -8,7 +8,7 @@
 namespace cine::recon {
 
 int default_max_iterations(size_t training_views) {
-  constexpr size_t kPasses = 200;
+  constexpr size_t kPasses = 125;
   return int(std::min<size_t>(kPasses * training_views, 1u << 30));
 }
 
