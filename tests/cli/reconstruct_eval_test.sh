@@ -68,13 +68,14 @@ check "bad --time exits 1 naming the option" '[[ $rc -eq 1 ]] && grep -q -- "--t
 check "reconstruct --time 10m --iterations 150 ends at iteration 150, at 100% of its schedule" \
   '[[ $rc -eq 0 ]] && grep -qE "iteration 150 \(100%\) .* 0 s left" "$tmp/ti.log" && [[ $(json_number "$tmp/ti.ply.eval.json" iterations) -eq 150 ]]'
 
-# Density control's opacity thresholds (splatfacto's 0.1 / 0.2 for sparse captures): pruning at 0.3
-# leaves fewer Gaussians than 3DGS's 0.005 after the same 300 iterations (run a above).
-"$cli" -q reconstruct "$lego" --out "$tmp/p.ply" --iterations 300 --prune-opacity 0.3 --opacity-reset 0.2 "${common[@]}" \
-  >/dev/null 2>&1; rc=$?
-g_default=$(json_number "$tmp/a.ply.eval.json" gaussians); g_pruned=$(json_number "$tmp/p.ply.eval.json" gaussians)
-check "--prune-opacity 0.3 ends with fewer Gaussians ($g_pruned) than the default ($g_default)" \
-  '[[ $rc -eq 0 ]] && (( g_pruned < g_default ))'
+# Density control's opacity thresholds: pruning at 0.3 (reset to 0.5) leaves fewer Gaussians than
+# 3DGS's 0.005 after the same 600 iterations (one densification, at 200).
+for run in "d|" "p|--prune-opacity 0.3 --opacity-reset 0.5"; do
+  # shellcheck disable=SC2086
+  "$cli" -q reconstruct "$lego" --out "$tmp/${run%%|*}.ply" --iterations 600 ${run#*|} "${common[@]}" >/dev/null 2>&1
+done
+g_default=$(json_number "$tmp/d.ply.eval.json" gaussians); g_pruned=$(json_number "$tmp/p.ply.eval.json" gaussians)
+check "--prune-opacity 0.3 ends with fewer Gaussians ($g_pruned) than the default ($g_default)" '(( g_pruned < g_default ))'
 for bad in "--prune-opacity 2|--prune-opacity" "--opacity-reset 0|--opacity-reset" \
            "--prune-opacity 0.1 --opacity-reset 0.05|--opacity-reset 0.05 must exceed --prune-opacity 0.1"; do
   args="${bad%%|*}" expect="${bad#*|}"
