@@ -36,7 +36,8 @@ std::vector<SweepPoint> sweep_points(const LabScene& scene, bool quick) {
   const bool base_skinned = scene.project.posing.blended();
   const bool base_affine = scene.project.posing.mode == PosingMode::affine;
   const int base_relax = scene.project.posing.mode == PosingMode::relaxed ? scene.project.posing.relax.iterations : -1;
-  const int base_secondary = -1;  // no project option yet: posing "secondary" is a lab point (docs/lab.md)
+  const int base_secondary =
+      scene.project.posing.mode == PosingMode::secondary ? scene.project.posing.secondary.sweeps : -1;
   std::vector<SweepPoint> points;
   auto add = [&](std::string group, std::string label, auto change) {
     SweepPoint p{std::move(group), std::move(label), base, base_skinned, base_affine, base_relax, base_secondary};

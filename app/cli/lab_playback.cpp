@@ -34,6 +34,7 @@ nlohmann::json playback_costs(const LabScene& scene, const LabOptions& options) 
       {"relaxed, sigma 0.5 voxel, 2 sweeps", "relaxed, sigma 0.50 voxel, 2 sweeps", false, true, 2, 0.5},
       {"per-Gaussian, dt 0.1", "per-Gaussian, dt 0.1", true, false, -1, 0.25},
       {"secondary motion, 2 sweeps", "secondary, 2 sweeps", false, false, -1, 0.25, 2},
+      {"secondary motion, 8 sweeps (posing.sweeps default)", "secondary, 8 sweeps", false, false, -1, 0.25, 8},
   };
   double rigid_pose = 0, rigid_sim = 0;
   for (const PlaybackModel& pm : models) {

@@ -180,16 +180,18 @@ void layer_step(const SecondaryFit& f, const FieldSet& fields, const std::vector
 
 // The layer over frames[0], frames[1], ... (pose indices into `loop`), starting from `s` at frames[0]
 // with the rigid velocity into it from `before` (a pose index; = frames[0]: at rest); step j sees
-// the fields at time times[j]. Returns the offsets at every frame of the run (frames.size()), as floats.
+// the fields at time times[j]. Returns the offsets at every frame of the run (frames.size()), as floats;
+// fewer when `cancel` is set (checked before every step).
 std::vector<std::vector<float>> run_layer(const SecondaryFit& f, const FieldSet& fields, const LoopTrajectory& loop,
                                            const std::vector<int>& frames, int before, const std::vector<double>& times,
-                                           LayerState& s) {
+                                           LayerState& s, const std::atomic<bool>* cancel) {
   std::vector<std::vector<float>> out;
   out.reserve(frames.size());
   std::vector<double> dprev = rigid_displacement(f, loop.poses[size_t(before)]);
   std::vector<double> da = rigid_displacement(f, loop.poses[size_t(frames[0])]);
   out.emplace_back(s.u.begin(), s.u.end());
   for (size_t j = 0; j + 1 < frames.size(); ++j) {
+    if (cancel && cancel->load()) break;
     std::vector<double> db = rigid_displacement(f, loop.poses[size_t(frames[j + 1])]);
     layer_step(f, fields, dprev, da, db, times[j], s);
     out.emplace_back(s.u.begin(), s.u.end());
@@ -209,7 +211,7 @@ double rms_difference(const std::vector<T>& a, const std::vector<T>& b) {
 }  // namespace
 
 Result<SecondaryMotion> simulate_secondary(const SecondaryFit& f, const PhysicsModel& model, const LoopParams& params,
-                                           const LoopTrajectory& loop) {
+                                           const LoopTrajectory& loop, const std::atomic<bool>* cancel) {
   const int T = loop.frames;
   if (T < 2 || loop.poses.size() != size_t(T) + 1)
     return fail("secondary motion: expected a loop of ", T, " + 1 frames, found ", loop.poses.size());
@@ -219,6 +221,7 @@ Result<SecondaryMotion> simulate_secondary(const SecondaryFit& f, const PhysicsM
       return fail("secondary motion: the loop has ", frame.size(), " cluster poses a frame, the model ", model.cluster_count());
   const size_t n = f.gaussian_count;
   const double dt = model.params.dt, duration = T * dt;
+  const auto cancelled = [] { return Result<SecondaryMotion>(fail("secondary motion: cancelled")); };
   SecondaryMotion out;
   out.offset.resize(size_t(T) + 1);
   auto sequence = [](int from, int count, int step) {
@@ -231,7 +234,8 @@ Result<SecondaryMotion> simulate_secondary(const SecondaryFit& f, const PhysicsM
     std::vector<double> times(static_cast<size_t>(frames));
     for (int j = 0; j < frames; ++j) times[size_t(j)] = j * dt;
     LayerState s = rest_layer(n);
-    const auto run = run_layer(f, model.fields, loop, sequence(0, frames, 1), 0, times, s);
+    const auto run = run_layer(f, model.fields, loop, sequence(0, frames, 1), 0, times, s, cancel);
+    if (run.size() != size_t(frames) + 1) return cancelled();
     for (int fr = 0; fr <= T; ++fr) out.offset[size_t(fr)] = run[size_t(frames == T ? fr : std::min(fr, T - fr))];
     return out;
   }
@@ -241,8 +245,9 @@ Result<SecondaryMotion> simulate_secondary(const SecondaryFit& f, const PhysicsM
     std::vector<double> fwd_t(static_cast<size_t>(T)), bwd_t(static_cast<size_t>(T));
     for (int j = 0; j < T; ++j) fwd_t[size_t(j)] = j * dt, bwd_t[size_t(j)] = duration - j * dt;
     LayerState a = rest_layer(n), b = rest_layer(n);
-    const auto fwd = run_layer(f, model.fields, loop, sequence(0, T, 1), 0, fwd_t, a);
-    const auto bwd = run_layer(f, model.fields, loop, sequence(T, T, -1), T, bwd_t, b);
+    const auto fwd = run_layer(f, model.fields, loop, sequence(0, T, 1), 0, fwd_t, a, cancel);
+    const auto bwd = run_layer(f, model.fields, loop, sequence(T, T, -1), T, bwd_t, b, cancel);
+    if (fwd.size() != size_t(T) + 1 || bwd.size() != size_t(T) + 1) return cancelled();
     for (int fr = 0; fr <= T; ++fr) {
       const double beta = 1.0 - double(fr) / double(T);
       std::vector<float> u(3 * n);
@@ -276,7 +281,8 @@ Result<SecondaryMotion> simulate_secondary(const SecondaryFit& f, const PhysicsM
   std::vector<std::vector<float>> prev, cur;
   for (int c = 0; c < params.max_cycles; ++c) {
     prev = std::move(cur);
-    cur = run_layer(f, periodic, loop, sequence(0, T, 1), T - 1, times, s);
+    cur = run_layer(f, periodic, loop, sequence(0, T, 1), T - 1, times, s, cancel);
+    if (cur.size() != size_t(T) + 1) return cancelled();
     out.cycles = c + 1;
     if (c > 0) {
       const double moved = rms_difference(cur.back(), cur.front());

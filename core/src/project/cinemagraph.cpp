@@ -38,6 +38,8 @@ Status build_model(Cinemagraph& c) {
   c.skin = {};
   c.affine = {};
   c.relax = {};
+  c.secondary = {};
+  c.secondary_motion = {};
   if (c.project.posing.blended()) {
     auto skin = skinning_weights(c.scene, c.model, c.project.posing.skinning);
     if (!skin) return fail(label_of(c), ": /posing: ", skin.message());
@@ -63,8 +65,34 @@ Status simulate(Cinemagraph& c, const Progress& progress, const std::atomic<bool
   const auto t0 = std::chrono::steady_clock::now();
   auto loop = simulate_loop(c.model, c.project.loop, progress, cancel);
   if (!loop) return fail(label_of(c), ": ", loop.message());
-  c.loop = std::move(*loop);
+  // The offsets belong to the loop: both replaced, or neither (a cancelled run keeps the last pair).
+  std::swap(c.loop, *loop);
+  SecondaryMotion last = std::move(c.secondary_motion);
+  if (auto st = simulate_posing(c, cancel); !st) {
+    std::swap(c.loop, *loop);
+    c.secondary_motion = std::move(last);
+    return st;
+  }
   c.simulate_s = seconds_since(t0);
+  return ok_status();
+}
+
+Status simulate_posing(Cinemagraph& c, const std::atomic<bool>* cancel) {
+  c.secondary_motion = {};
+  if (c.project.posing.mode != PosingMode::secondary) {
+    c.secondary = {};
+    return ok_status();
+  }
+  // Fitted here rather than in build_model: its masses and terms follow the coefficients, which the
+  // editor's live update (model_update.cpp) changes without a rebuild.
+  SecondaryParams sp = c.project.posing.secondary;
+  sp.neighbours = c.project.model.graph.k;
+  auto fit = secondary_fit(c.playback, c.model, sp, &c.order.source);
+  if (!fit) return fail(label_of(c), ": /posing: ", fit.message());
+  c.secondary = std::move(*fit);
+  auto motion = simulate_secondary(c.secondary, c.model, c.project.loop, c.loop, cancel);
+  if (!motion) return fail(label_of(c), ": /posing: ", motion.message());
+  c.secondary_motion = std::move(*motion);
   return ok_status();
 }
 
@@ -96,6 +124,12 @@ void pose_frame(const Cinemagraph& c, int frame, SplatScene& out) {
   if (c.project.posing.mode == PosingMode::relaxed) {
     apply_relaxed_poses(c.relax, c.playback.positions.data(), c.playback.rotations.data(), &c.skin, poses,
                         out.positions.data(), out.rotations.data());
+    return;
+  }
+  if (c.project.posing.mode == PosingMode::secondary && c.secondary_motion.offset.size() == c.loop.poses.size()) {
+    apply_cluster_poses_offset(c.playback.size(), c.playback.positions.data(), c.playback.rotations.data(),
+                               c.order.cluster_of.data(), poses, c.secondary_motion.offset[size_t(frame)].data(),
+                               out.positions.data(), out.rotations.data());
     return;
   }
   if (c.project.posing.blended()) {

@@ -250,14 +250,19 @@ const ParamTable<PosingSettings>& posing_keys() {
         .doc = "each Gaussian follows its own cluster, or a blend of its own and neighbouring clusters' transforms "
                "([physics.md](physics.md) choice 2), or the same blend of each cluster's affine fit to its graph "
                "neighbours' motion (bends and stretches with them; [lab.md](lab.md) local error), or the skinned "
-               "blend relaxed by a few sweeps of the per-Gaussian elastic network (the lowest local error; "
-               "[physics.md](physics.md) choice 2)",
-        .names = {"rigid", "skinned", "affine", "relaxed"}},
+               "blend relaxed by a few sweeps of the per-Gaussian elastic network ([physics.md](physics.md) choice "
+               "2), or its own cluster plus a per-Gaussian offset simulated from its own field force and mass "
+               "(secondary motion: the lowest local error of the clustered posings, at more simulation time; "
+               "[lab.md](lab.md) Secondary motion)",
+        .names = {"rigid", "skinned", "affine", "relaxed", "secondary"}},
        KEY(mode)},
       {{.key = "sigma_voxels", .doc = "the skinned, affine or relaxed blend's kernel width in voxels", .range = in(0, 100, true)},
        KEY(skinning.sigma_voxels)},
       {{.key = "iterations", .doc = "relaxed: block-Jacobi sweeps of the per-Gaussian network per frame", .range = in(0, 100)},
        KEY(relax.iterations)},
+      {{.key = "sweeps", .doc = "secondary: block-Jacobi sweeps of the Gaussian-level springs per simulated frame",
+        .range = in(1, 100)},
+       KEY(secondary.sweeps)},
   };
   return t;
 }

@@ -60,7 +60,7 @@ TEST(PhysicsProject, BadValuesNameTheJsonPathAndTheExpectation) {
   EXPECT_NE(error_of(j).find("/anchors/0/max: expected max >= min"), std::string::npos) << error_of(j);
   j = minimal();
   j["posing"] = {{"mode", "smooth"}};
-  EXPECT_EQ(error_of(j), "plant.cine.json: /posing/mode: expected one of \"rigid\", \"skinned\", \"affine\", \"relaxed\", found \"smooth\"");
+  EXPECT_EQ(error_of(j), "plant.cine.json: /posing/mode: expected one of \"rigid\", \"skinned\", \"affine\", \"relaxed\", \"secondary\", found \"smooth\"");
   j = minimal();
   j["posing"] = {{"mode", "skinned"}, {"sigma_voxels", 0}};
   EXPECT_NE(error_of(j).find("plant.cine.json: /posing/sigma_voxels: expected a number in (0, 100]"), std::string::npos) << error_of(j);

@@ -19,6 +19,7 @@
 // periodic frames until the offsets repeat, the last two cross-faded as the clusters are; ping-pong
 // and blend as the clusters). Anchored Gaussians and members of pinned clusters keep u = 0.
 // Parallel over Gaussians with double buffers: the same bits at any thread count.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -66,9 +67,10 @@ struct SecondaryMotion {
 };
 
 // Runs the layer over `loop`'s frames (made by simulate_loop(model, params)). Fields see the
-// model's field set (periodic mode: its periodic copy, as simulate_loop makes it).
+// model's field set (periodic mode: its periodic copy, as simulate_loop makes it). A set `cancel`
+// flag ends it at its next frame with an error ending in "cancelled" (the editor's preview).
 Result<SecondaryMotion> simulate_secondary(const SecondaryFit& fit, const PhysicsModel& model, const LoopParams& params,
-                                           const LoopTrajectory& loop);
+                                           const LoopTrajectory& loop, const std::atomic<bool>* cancel = nullptr);
 
 // Playback: the rigid cluster poses (apply_cluster_poses, pose_update.h) plus one frame's offsets
 // (3 n floats) added to the positions in the same pass over the Gaussians (pose_update.cpp, so

@@ -12,6 +12,7 @@
 #include "cine/result.h"
 #include "cine/physics/sim.h"
 #include "cine/physics/relaxed_posing.h"
+#include "cine/physics/secondary_motion.h"
 #include "cine/physics/skinning.h"
 
 namespace cine {
@@ -54,13 +55,20 @@ struct ExportSettings {
 // rigid (default): each Gaussian follows its own cluster; skinned: a blend of its own and the
 // neighbouring clusters' transforms (cine/physics/skinning.h); affine: the same blend of the
 // clusters' affine fits to their neighbours' motion (cine/physics/affine_posing.h); relaxed: the
-// skinned blend, then a few sweeps of the per-Gaussian elastic network (cine/physics/relaxed_posing.h).
-enum class PosingMode { rigid, skinned, affine, relaxed };
+// skinned blend, then a few sweeps of the per-Gaussian elastic network (cine/physics/relaxed_posing.h);
+// secondary: each Gaussian follows its own cluster plus its own offset, simulated per Gaussian from
+// its own field force and mass after the cluster loop (cine/physics/secondary_motion.h).
+enum class PosingMode { rigid, skinned, affine, relaxed, secondary };
 struct PosingSettings {
   PosingMode mode = PosingMode::rigid;
   SkinningParams skinning;  // kernel width of the blend when skinned, affine or relaxed
   RelaxParams relax;        // relaxed: sweeps per frame (the Gaussian graph's k is the model's graph.k)
-  bool blended() const { return mode != PosingMode::rigid; }
+  // secondary: Jacobi sweeps per step (the Gaussian graph's k is the model's graph.k). 8, not the
+  // layer's own 2: the lab's quick run (docs/lab.md, Secondary motion) met the local-error goal on
+  // the donut at 8 sweeps (20.3% at 2); the sweeps cost only simulation time, not playback.
+  SecondaryParams secondary{.sweeps = 8};
+  // The skinning-weight blend between clusters (skinned, affine, relaxed); secondary poses rigidly.
+  bool blended() const { return mode == PosingMode::skinned || mode == PosingMode::affine || mode == PosingMode::relaxed; }
 };
 
 struct Project {
