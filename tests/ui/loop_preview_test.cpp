@@ -163,4 +163,35 @@ TEST(LoopPreview, APeriodicLoopShowsADraftFirstThenTheCliLoop) {
   }
 }
 
+// Posing "secondary": the preview simulates the offsets after the loop as cine::simulate does (the
+// CLI's bits, through a rebuild and a live update), and a periodic loop's draft plays rigid.
+TEST(LoopPreview, SecondaryPosingPlaysTheCliOffsets) {
+  auto scene = blob();
+  cine::Project p = blob_project();
+  p.model.fields[0].strength = 0.05;
+  p.model.fields[0].gust = 0.8;
+  p.loop.mode = cine::LoopMode::periodic;
+  p.posing.mode = cine::PosingMode::secondary;
+  p.posing.secondary.sweeps = 4;
+  cine::ui::LoopPreview preview;
+  for (uint64_t change : {1u, 2u}) {  // a build, then an update (C_k: no rebuild)
+    p.model.physics.C_k = change == 1 ? 0.02 : 0.03;
+    preview.submit(scene, p, "blob.cine.json", change);
+    std::optional<cine::ui::PreviewLoop> draft;
+    auto done = wait_ready(preview, &draft);
+    ASSERT_TRUE(done) << preview.status().error;
+    EXPECT_EQ(done->rebuilt, change == 1);
+    ASSERT_TRUE(draft);
+    EXPECT_TRUE(draft->cinemagraph->secondary_motion.offset.empty()) << "a draft plays rigid";
+    cine::Cinemagraph c;
+    c.project = p, c.project_path = "blob.cine.json", c.scene = *scene;
+    ASSERT_TRUE(cine::build_model(c));
+    ASSERT_TRUE(cine::simulate(c));
+    const auto& got = done->cinemagraph->secondary_motion.offset;
+    ASSERT_EQ(got.size(), c.secondary_motion.offset.size());
+    ASSERT_EQ(got.size(), size_t(p.loop.frames) + 1);
+    for (size_t f = 0; f < got.size(); ++f) ASSERT_EQ(got[f], c.secondary_motion.offset[f]) << change << " frame " << f;
+  }
+}
+
 }  // namespace

@@ -31,4 +31,19 @@ TEST(ParameterSpecs, SlidersLieInsideTheRangesTheCoreAccepts) {
   }
 }
 
+// A mode's own setting shows only with its mode: the secondary posing's sweeps.
+TEST(ParameterSpecs, SecondarySweepsShowOnlyWithTheSecondaryPosing) {
+  const cine::ui::ParameterSpec* sweeps = cine::ui::find_parameter("/posing/sweeps");
+  ASSERT_NE(sweeps, nullptr);
+  cine::Project p;
+  EXPECT_FALSE(cine::ui::parameter_shown(*sweeps, cine::project_to_json(p)));
+  auto secondary = cine::ui::with_key(p, "/posing/mode", "secondary");
+  ASSERT_TRUE(secondary) << secondary.message();
+  EXPECT_TRUE(cine::ui::parameter_shown(*sweeps, cine::project_to_json(*secondary)));
+  const cine::ui::ParameterSpec* mode = cine::ui::find_parameter("/posing/mode");
+  ASSERT_NE(mode, nullptr);
+  EXPECT_TRUE(cine::ui::parameter_shown(*mode, cine::project_to_json(p)));
+  EXPECT_NE(std::string(mode->choices).find("secondary"), std::string::npos);
+}
+
 }  // namespace

@@ -363,7 +363,7 @@ std::vector<Action> parameter_panel(const EditorState& s, const PreviewInfo& inf
       group = p.group;
       open = ImGui::CollapsingHeader(group, std::strcmp(group, "Ablations") ? ImGuiTreeNodeFlags_DefaultOpen : 0);
     }
-    if (!open) continue;
+    if (!open || !parameter_shown(p, j)) continue;
     const json::json_pointer ptr(p.pointer);
     auto v = parameter_widget(p, j.contains(ptr) ? j.at(ptr) : json());
     if (v) out.push_back(set_key(p.pointer, *v, ImGui::GetItemID()));

@@ -113,6 +113,7 @@ void LoopPreview::compute(const Request& r) {
   bool draft_out = false;
   const LoopDraft draft = [&](LoopTrajectory&& d) {
     c->loop = std::move(d);
+    c->secondary_motion = {};  // a draft plays rigid: the offsets follow the finished loop
     c->simulate_s = since(sim_start);
     std::lock_guard lock(mutex_);
     if (cancel_) return;
@@ -126,6 +127,11 @@ void LoopPreview::compute(const Request& r) {
   }
   if (draft_out) c = std::make_shared<Cinemagraph>(*c), base_ = c;
   c->loop = std::move(*loop);
+  // Posing "secondary" simulates its per-Gaussian offsets over the finished loop, as cine::simulate does.
+  if (auto st = simulate_posing(*c, &cancel_); !st) {
+    if (!cancel_) fail_with(st.message());
+    return;
+  }
   c->simulate_s = since(sim_start);
   const double latency = since(r.submitted);
   std::unique_lock lock(mutex_);

@@ -39,9 +39,13 @@ constexpr ParameterSpec kSpecs[] = {
     {"/loop/frames", "loop frames", K::integer, 2, 480, false, nullptr, "reader: 2..100000", "Loop"},
     {"/loop/fps", "fps", K::real, 1, 60, false, nullptr, "reader: (0, 1000]", "Loop"},
     {"/loop/mode", "loop mode", K::choice, 0, 0, false, "blend|pingpong|forward", "", "Loop"},
-    {"/posing/mode", "posing", K::choice, 0, 0, false, "rigid|skinned|affine|relaxed", "", "Loop"},
+    {"/posing/mode", "posing", K::choice, 0, 0, false, "rigid|skinned|affine|relaxed|secondary", "", "Loop"},
     {"/posing/sigma_voxels", "skinning width", K::real, 0.05, 4.0, false, nullptr, "voxels; reader: (0, 100]", "Loop"},
     {"/posing/iterations", "relax sweeps", K::integer, 0, 16, false, nullptr, "relaxed posing; reader: 0..100", "Loop"},
+    // Up to 32: the lab's quick run saw nothing change past 8 (the solve has converged).
+    {"/posing/sweeps", "secondary sweeps", K::integer, 1, 32, false, nullptr,
+     "secondary motion: more sweeps, less local error, more simulation time (not playback); reader: 1..100", "Loop",
+     "/posing/mode", "secondary"},
 };
 }  // namespace
 
@@ -69,6 +73,12 @@ const ParamInfo* core_parameter(const char* pointer) {
   else if (section == "loop") look(loop_keys());
   else if (section == "posing") look(posing_keys());
   return found;
+}
+
+bool parameter_shown(const ParameterSpec& spec, const nlohmann::json& project) {
+  if (!spec.shown_when) return true;
+  const nlohmann::json::json_pointer ptr(spec.shown_when);
+  return project.contains(ptr) && project.at(ptr) == spec.shown_value;
 }
 
 void slider_range(const ParameterSpec& spec, double& lo, double& hi) {

@@ -4,6 +4,7 @@
 // tables (cine/project/project_keys.h); the slider shows the part of it an artist uses, clamped to
 // it (a test checks every slider lies inside), and every edit still goes through the reader
 // (cine::ui::set_key), so a value the core refuses never enters the document.
+#include <nlohmann/json.hpp>
 #include <span>
 
 #include "cine/project/param_table.h"
@@ -20,6 +21,10 @@ struct ParameterSpec {
   const char* choices = nullptr;  // choice: names separated by '|', as the project file spells them
   const char* help = "";
   const char* group = "";         // panel section
+  // Shown only while the key at `shown_when` has the choice `shown_value` (a mode's own setting:
+  // the secondary posing's sweeps); null: always shown.
+  const char* shown_when = nullptr;
+  const char* shown_value = nullptr;
 };
 
 // Physics, clustering, graph, loop and posing keys, in panel order.
@@ -31,5 +36,7 @@ const ParameterSpec* find_parameter(const char* pointer);
 const ParamInfo* core_parameter(const char* pointer);
 // The slider range of a spec: its own, inside the core's (open ends moved in by a hair).
 void slider_range(const ParameterSpec& spec, double& lo, double& hi);
+// Whether the panel shows the spec for a project (its project_to_json): shown_when, above.
+bool parameter_shown(const ParameterSpec& spec, const nlohmann::json& project);
 
 }  // namespace cine::ui
