@@ -36,6 +36,7 @@ nlohmann::json playback_costs(const LabScene& scene, const LabOptions& options) 
       {"per-Gaussian, dt 0.1", "per-Gaussian, dt 0.1", true, false, -1, 0.25},
       {"secondary motion, 2 sweeps", "secondary, 2 sweeps", false, false, -1, 0.25, 2},
       {"secondary motion, 2 sweeps, 4 sub-steps", "secondary, 2 sweeps, 4 sub-steps", false, false, -1, 0.25, 2, 4},
+      {"secondary motion, 8 sweeps (posing.sweeps default)", "secondary, 8 sweeps", false, false, -1, 0.25, 8},
   };
   double rigid_pose = 0, rigid_sim = 0;
   for (const PlaybackModel& pm : models) {
