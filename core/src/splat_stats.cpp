@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include "cine/sh.h"
+
 namespace cine {
 namespace {
-
-constexpr double kShC0 = 0.28209479177387814;
 
 // Accumulates in double, in index order (deterministic).
 struct Accumulator {
@@ -35,7 +35,7 @@ SplatStats compute_stats(const SplatScene& scene) {
   for (float v : scene.opacity_logits) opacity.add(1.0 / (1.0 + std::exp(-double(v))));
   const int K = scene.sh_per_channel();
   for (size_t i = 0; i < scene.size(); ++i)
-    for (int c = 0; c < 3; ++c) colour[c].add(0.5 + kShC0 * double(scene.sh_of(i)[c * K]));
+    for (int c = 0; c < 3; ++c) colour[c].add(0.5 + kShC0Double * double(scene.sh_of(i)[c * K]));
   s.scale = scale.range();
   s.opacity = opacity.range();
   for (int c = 0; c < 3; ++c) s.color_dc[size_t(c)] = colour[c].range();

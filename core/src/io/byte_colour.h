@@ -5,11 +5,12 @@
 #include <cmath>
 #include <cstdint>
 
+#include "cine/sh.h"
+
 namespace cine::io {
 
 inline float sh_dc_of_byte(uint8_t v) {
-  constexpr double kShC0 = 0.28209479177387814;
-  return float((v / 255.0 - 0.5) / kShC0);
+  return float((v / 255.0 - 0.5) / kShC0Double);
 }
 
 inline float opacity_logit_of_byte(uint8_t a) {

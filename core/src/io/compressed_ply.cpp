@@ -5,12 +5,12 @@
 #include <cmath>
 
 #include "cine/log.h"
+#include "cine/sh.h"
 
 namespace cine::ply {
 namespace {
 
 constexpr size_t kChunkSize = 256;            // splats per chunk
-constexpr double kShC0 = 0.28209479177387814;  // DC SH basis constant
 
 constexpr std::array<const char*, 12> kChunkGeometry = {
     "min_x", "min_y", "min_z", "max_x", "max_y", "max_z",
@@ -140,7 +140,7 @@ void decode_splat(const CompressedSchema& s, const ChunkBounds& c, const double*
   float* sh = scene.sh_of(row);
   for (int ch = 0; ch < 3; ++ch) {
     const double colour = lerp(c[12 + ch], c[15 + ch], unorm(col >> (24 - 8 * ch), 8));
-    sh[ch * K] = float((colour - 0.5) / kShC0);
+    sh[ch * K] = float((colour - 0.5) / kShC0Double);
   }
   const double alpha = std::clamp(unorm(col, 8), 1e-6, 1.0 - 1e-6);
   scene.opacity_logits[row] = float(std::log(alpha / (1.0 - alpha)));

@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "cine/atomic_file.h"
+#include "cine/sh.h"
 #include "io/byte_colour.h"
 
 namespace cine {
 namespace {
 
 constexpr size_t kRecord = 32;
-constexpr double kShC0 = 0.28209479177387814;
 
 uint8_t to_byte(double v) { return uint8_t(std::clamp(std::lround(v), 0L, 255L)); }
 
@@ -84,7 +84,7 @@ Status write_dot_splat(const std::filesystem::path& path, const SplatScene& scen
       std::memcpy(rec, f, sizeof f);
       unsigned char* b = reinterpret_cast<unsigned char*>(rec + 24);
       const float* sh = scene.sh_of(i);
-      for (int c = 0; c < 3; ++c) b[c] = to_byte(std::clamp(0.5 + kShC0 * sh[c * K], 0.0, 1.0) * 255.0);
+      for (int c = 0; c < 3; ++c) b[c] = to_byte(std::clamp(0.5 + kShC0Double * sh[c * K], 0.0, 1.0) * 255.0);
       b[3] = to_byte(1.0 / (1.0 + std::exp(-double(scene.opacity_logits[i]))) * 255.0);
       const float* q = &scene.rotations[4 * i];
       const double qn = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3]);

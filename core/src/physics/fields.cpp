@@ -12,7 +12,6 @@
 namespace cine {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr int kBakeResolutions[] = {20, 28, 40};
 // Of the largest arrow force. The fields test's net: 9.1% at 20^3, 4.4% at 28^3, 2.4% at 40^3;
 // each step up costs ~3x the net evaluations of the one before (a painted field compiles ~3x slower).
@@ -52,7 +51,7 @@ Eigen::VectorXd encode(const Vec3d& u) {
   int k = 0;
   for (int a = 0; a < 3; ++a) x[k++] = u[a];
   for (int l = 0; l < Mlp::octaves; ++l) {
-    const double f = std::ldexp(kPi, l);
+    const double f = std::ldexp(std::numbers::pi, l);
     for (int a = 0; a < 3; ++a) x[k++] = std::sin(f * u[a]);
     for (int a = 0; a < 3; ++a) x[k++] = std::cos(f * u[a]);
   }
@@ -89,7 +88,7 @@ Vec3d raw_field(const CompiledField& cf, const Vec3d& p, double t, bool baked) {
     case FieldType::oscillatory: {
       const Vec3d d = safe_normalized(s.direction);
       const double along = s.wavelength > 0 ? p.dot(d) / s.wavelength : 0.0;
-      return d * std::sin(2 * kPi * (s.frequency * t - along) + s.phase);
+      return d * std::sin(2 * std::numbers::pi * (s.frequency * t - along) + s.phase);
     }
     case FieldType::noise: {
       const Vec3d q = p / s.noise_scale;

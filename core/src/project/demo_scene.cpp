@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "cine/rng.h"
@@ -18,7 +19,6 @@ namespace {
 
 using V3 = Eigen::Vector3f;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kGoldenAngle = 2.39996322972865332;  // pi (3 - sqrt 5)
 
 float fsin(double a) { return float(std::sin(a)); }
@@ -58,9 +58,9 @@ V3 perpendicular(const V3& v) {
 // odd rings start half a step on, so that neighbouring rings interleave.
 template <class Body>
 void around_ring(float r, float spacing, int ring, Body&& body) {
-  const int around = int(std::ceil(2.0 * kPi * r / spacing));
+  const int around = int(std::ceil(2.0 * std::numbers::pi * r / spacing));
   for (int j = 0; j < around; ++j) {
-    const double th = 2.0 * kPi * (double(j) + 0.5 * (ring % 2)) / around;
+    const double th = 2.0 * std::numbers::pi * (double(j) + 0.5 * (ring % 2)) / around;
     body(V3(fcos(th), fsin(th), 0.f), V3(-fsin(th), fcos(th), 0.f));
   }
 }
@@ -193,16 +193,16 @@ void add_stem(Builder& b, const Stem& st, const V3& bark) {
     const float s = float(i) / float(steps);
     const V3 c = st.at(s), t = st.tangent(s);
     const float r = st.radius(s);
-    const int around = r < 0.0035f ? 1 : int(std::ceil(2.0 * kPi * r / (1.6f * spacing)));
+    const int around = r < 0.0035f ? 1 : int(std::ceil(2.0 * std::numbers::pi * r / (1.6f * spacing)));
     const V3 u = perpendicular(t), v = t.cross(u);
     for (int j = 0; j < around; ++j) {
-      const double th = 2.0 * kPi * (double(j) + 0.5 * (i % 2)) / around;
+      const double th = 2.0 * std::numbers::pi * (double(j) + 0.5 * (i % 2)) / around;
       if (around == 1) {  // thin: one round Gaussian per step
         b.add(c, t, u, 0.75f * spacing, r, r, b.jitter(bark * b.shade(V3::UnitZ(), 0.6f), 0.05f), 0.97f);
         continue;
       }
       const V3 n = u * fcos(th) + v * fsin(th);
-      b.add(c + n * (0.75f * r), t, t.cross(n), 0.9f * spacing, 1.1f * float(kPi) * r / around, 0.35f * r,
+      b.add(c + n * (0.75f * r), t, t.cross(n), 0.9f * spacing, 1.1f * float(std::numbers::pi) * r / around, 0.35f * r,
             b.jitter(bark * b.shade(n), 0.06f), 0.98f);
     }
   }
@@ -219,7 +219,7 @@ void add_leaf(Builder& b, const V3& base, V3 d, V3 n, float length, float half_w
   const V3 leaf_colour = b.jitter(green, 0.06f);
   for (int i = 0; i < kAlong; ++i) {
     const float t = (float(i) + 0.5f) / float(kAlong);
-    const float h = half_width * float(std::pow(std::sin(kPi * (0.08 + 0.92 * t)), 0.75));
+    const float h = half_width * float(std::pow(std::sin(std::numbers::pi * (0.08 + 0.92 * t)), 0.75));
     // Droop: the blade bends down (world -z) quadratically along its length; tangent follows.
     const V3 p = base + d * (t * length) - V3::UnitZ() * (droop * length * t * t);
     const V3 tangent = (d * length - V3::UnitZ() * (2.f * droop * length * t)).normalized();

@@ -2,14 +2,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 
 #include "cine/default_view.h"
 #include "cine/project/project_keys.h"
 
 namespace cine {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 
@@ -81,11 +80,11 @@ Camera ExportCameraPath::camera(int frame, int frames, int width, int height) co
     const double turns = settings.orbit_degrees / 360.0;
     const bool whole = std::abs(turns - std::round(turns)) < 1e-9;
     const double degrees = whole ? settings.orbit_degrees * phase
-                                 : 0.5 * settings.orbit_degrees * std::sin(2 * kPi * phase);
-    const Eigen::AngleAxisf turn(float(degrees * kPi / 180.0), start.up.normalized());
+                                 : 0.5 * settings.orbit_degrees * std::sin(2 * std::numbers::pi * phase);
+    const Eigen::AngleAxisf turn(float(degrees * std::numbers::pi / 180.0), start.up.normalized());
     eye = start.target + turn * offset;
   } else if (settings.mode == M::dolly && frame != 0) {
-    const double in = settings.dolly * 0.5 * (1.0 - std::cos(2 * kPi * phase));
+    const double in = settings.dolly * 0.5 * (1.0 - std::cos(2 * std::numbers::pi * phase));
     eye = start.target + float(1.0 - in) * offset;
   }
   return Camera::look_at(eye, start.target, start.up, start.fov_y_deg, width, height);
