@@ -8,6 +8,9 @@ add_library(cine_imgui_backends STATIC
 target_include_directories(cine_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
 # Debian builds imgui against the system stb_truetype, which lives in libstb.
 target_link_libraries(cine_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw)
+# Never one unity source (CMAKE_UNITY_BUILD, the sanitizer builds): the GLFW backend's GL names clash
+# with the OpenGL backend's own loader.
+set_target_properties(cine_imgui_backends PROPERTIES UNITY_BUILD OFF)
 # Debian's imgui 1.86 gl3w loader (imgui_impl_opengl3_loader.h) lists 54 GL names but declares
 # `ptr[53]`, so load_procs writes ptr[53]: out of the array's bounds, inside the union (its struct has
 # 54 members); fixed upstream in 1.87. The bounds check is off for this one third-party file only
@@ -18,6 +21,6 @@ endif()
 
 file(GLOB_RECURSE CINE_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cine_ui STATIC ${CINE_UI_SOURCES})
-target_include_directories(cine_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cine_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cine_ui PUBLIC cine_gpu cine_imgui_backends)
 cine_warnings(cine_ui)

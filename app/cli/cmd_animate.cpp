@@ -122,7 +122,7 @@ void run_animate(const AnimateArgs& args) {
               report->seconds, report->renderer.c_str());
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool animate_registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("animate", "Simulate a project's loop, render it and encode a looping video");
   auto args = std::make_shared<AnimateArgs>();
   cmd->add_option("project", args->project, "Project file (*.cine.json)")->required()->check(CLI::ExistingFile);

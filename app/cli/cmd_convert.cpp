@@ -25,7 +25,7 @@ void run_convert(const std::string& in, const std::string& out) {
   cine::log::info("wrote " + std::to_string(scene->size()) + " Gaussians from " + in + " (" + info.format + ") to " + out);
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool convert_registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("convert", "Convert a splat file: .ply / compressed .ply / .spz / .splat in, .ply, .spz or .splat out");
   auto in = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();

@@ -38,7 +38,7 @@ void run_demo_scene(const DemoArgs& args) {
                   (args.plants > 0 ? "" : " (seed " + std::to_string(args.seed) + ")"));
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool demo_scene_registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<DemoArgs>();
   auto* cmd = app.add_subcommand("demo-scene", "Write the procedural default scene (a potted plant), or a grid of plants");
   cmd->add_option("--out,-o", args->out, "Output splat file, .ply, .spz or .splat (default assets/plant.ply)");

@@ -75,7 +75,7 @@ void run(const Options& o) {
               e.views.size(), e.mean_psnr, e.mean_ssim);
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool eval_registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("eval", "Score a splat file (PSNR, SSIM) against a dataset split");
   auto o = std::make_shared<Options>();
   cmd->add_option("scene", o->scene, "Splat file (.ply, .spz, .splat, .ksplat)")->required();

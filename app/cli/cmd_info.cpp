@@ -60,7 +60,7 @@ void run_info(const std::string& file, bool as_json) {
   if (!info.skipped_elements.empty()) std::printf("  %-20s %s\n", "skipped elements:", cine::escaped(join(info.skipped_elements)).c_str());
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool info_registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Print format, counts, SH degree, bounds and attribute ranges of a splat file");
   auto file = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);

@@ -83,7 +83,7 @@ void run_lab(const LabArgs& args) {
               out["wall_seconds"].get<double>());
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool lab_registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<LabArgs>();
   auto* cmd = app.add_subcommand("lab", "Run the lab's sweeps (physics error vs cost, stability maps, renderer) into DIR/lab.json");
   cmd->add_flag("--quick", args->quick, "A few minutes, small subsamples (the default)");

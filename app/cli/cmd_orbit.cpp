@@ -90,7 +90,7 @@ void run_orbit(const OrbitArgs& args) {
   cine::log::info("orbit: wrote " + args.out);
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool orbit_registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<OrbitArgs>();
   auto* cmd = app.add_subcommand("orbit", "Render a looping turntable video around a splat scene");
   cmd->add_option("file", args->file, "Splat file (.ply, .spz, .splat, compressed .ply)")->required();

@@ -31,7 +31,7 @@ void run_project_keys(const std::string& write_path) {
   if (auto st = cine::write_file_atomic(write_path, updated); !st) return cine::cli::report_error(st.message());
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool project_keys_registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("project-keys", "Print the project file's key reference (docs/project.md)");
   cmd->group("");  // hidden: a maintenance tool
   auto write_path = std::make_shared<std::string>();

@@ -137,7 +137,7 @@ void run(const Options& o) {
   }
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool reconstruct_registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("reconstruct", "Train a 3DGS scene from posed images (NeRF-synthetic or COLMAP) on the CPU");
   auto o = std::make_shared<Options>();
   cmd->add_option("dataset", o->dataset, "Dataset folder or transforms*.json")->required();

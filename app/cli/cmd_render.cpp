@@ -122,7 +122,7 @@ void run_render(const RenderArgs& args) {
                   renderer->name() + ")");
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool render_registered = cine::cli::register_command([](CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand("render", "Render one view of a splat file to a PNG (GPU or CPU renderer, --renderer)");
   cmd->add_option("file", args->file, "Splat file (.ply, .spz, .splat, compressed .ply)")->required();

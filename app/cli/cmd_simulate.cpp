@@ -110,7 +110,7 @@ void run_simulate(const SimulateArgs& args) {
               run->scene.size(), run->model.cluster_count(), run->build_s, run->simulate_s);
 }
 
-const bool registered = cine::cli::register_command([](CLI::App& app) {
+const bool simulate_registered = cine::cli::register_command([](CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "Simulate a project's loop; write per-frame positions+rotations and/or a splat file per frame");
   auto args = std::make_shared<SimulateArgs>();
   cmd->add_option("project", args->project, "Project file (*.cine.json)")->required()->check(CLI::ExistingFile);

@@ -1,6 +1,7 @@
 #pragma once
 // Each cinesplat-cli subcommand lives in its own cmd_*.cpp and registers itself at start-up:
-//   static const bool registered = cine::cli::register_command([](CLI::App& app) { ... });
+//   const bool <name>_registered = cine::cli::register_command([](CLI::App& app) { ... });
+// (in an anonymous namespace; a name of its own, because a unity build compiles several in one source).
 // Its callback reports its result with cine::cli::set_exit_code (0 = success).
 #include <CLI/CLI.hpp>
 #include <functional>

@@ -19,7 +19,7 @@
 namespace {
 namespace fs = std::filesystem;
 
-fs::path cli_binary() { return fs::path(CINE_TEST_TMP_DIR).parent_path() / "app" / "cinesplat-cli"; }
+using cine::test::cli_binary;
 
 // The demo project with the eq. 16 blend loop, written beside the scratch folder.
 fs::path blend_project(const std::string& name) {

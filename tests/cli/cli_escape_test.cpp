@@ -14,7 +14,7 @@
 namespace {
 namespace fs = std::filesystem;
 
-fs::path cli_binary() { return fs::path(CINE_TEST_TMP_DIR).parent_path() / "app" / "cinesplat-cli"; }
+using cine::test::cli_binary;
 
 // Runs the CLI through the shell (arguments single-quoted; the scratch paths hold no quotes) and
 // returns its exit status, stdout and stderr together in `output`.

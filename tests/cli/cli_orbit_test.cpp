@@ -13,7 +13,7 @@
 namespace {
 namespace fs = std::filesystem;
 
-fs::path cli_binary() { return fs::path(CINE_TEST_TMP_DIR).parent_path() / "app" / "cinesplat-cli"; }
+using cine::test::cli_binary;
 
 TEST(CliOrbit, WritesALoopOfExactlyNFrames) {
   CINE_REQUIRE_SHARED(scene, "ply/train-1000.ply");

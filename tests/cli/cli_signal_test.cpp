@@ -17,7 +17,7 @@
 namespace {
 namespace fs = std::filesystem;
 
-fs::path cli_binary() { return fs::path(CINE_TEST_TMP_DIR).parent_path() / "app" / "cinesplat-cli"; }
+using cine::test::cli_binary;
 
 std::string contents(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

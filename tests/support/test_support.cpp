@@ -17,6 +17,10 @@ std::filesystem::path source_path(const std::string& relative) {
   return std::filesystem::path(CINE_SOURCE_DIR) / relative;
 }
 
+std::filesystem::path cli_binary() {
+  return std::filesystem::path(CINE_TEST_TMP_DIR).parent_path() / "app" / "cinesplat-cli";
+}
+
 std::filesystem::path scratch_dir(const std::string& name) {
   // ctest runs each test in its own process, two at a time: the process id keeps two tests that
   // ask for the same name (e.g. through a shared helper) out of each other's files.

@@ -16,6 +16,9 @@ std::filesystem::path source_path(const std::string& relative);
 // ./test.sh empties test-tmp before each run).
 std::filesystem::path scratch_dir(const std::string& name);
 
+// The cinesplat-cli of this build tree (what the CLI tests run).
+std::filesystem::path cli_binary();
+
 // Median of a list of timings (seconds); the list is copied.
 double median(std::vector<double> values);
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cine/physics/force_scale.h"
+#include "im_vec.h"
 
 namespace cine::ui {
 
@@ -28,8 +29,6 @@ bool valid(const Project& p, int field, int arrow) {
   return field >= 0 && field < int(p.model.fields.size()) && p.model.fields[size_t(field)].type == FieldType::painted &&
          arrow >= 0 && arrow < int(p.model.fields[size_t(field)].arrows.size());
 }
-
-ImVec2 im(const Eigen::Vector2f& v) { return ImVec2(v.x(), v.y()); }
 
 float segment_distance(const Eigen::Vector2f& p, const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
   const Eigen::Vector2f ab = b - a;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "im_vec.h"
+
 namespace cine::ui {
 
 namespace {
@@ -103,8 +105,6 @@ Action drag_handle(const Handle& h, const Eigen::Vector3f& world, uint64_t gestu
 }
 
 namespace {
-
-ImVec2 im(const Eigen::Vector2f& v) { return ImVec2(v.x(), v.y()); }
 
 ImU32 dimmed(ImU32 col) { return (col & 0x00FFFFFFu) | (uint32_t(((col >> 24) & 0xFF) * 0.3f) << 24); }
 

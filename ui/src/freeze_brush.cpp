@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "im_vec.h"
+
 namespace cine::ui {
 
 float brush_radius_step(float radius, int steps) {
@@ -47,8 +49,6 @@ Action clear_frozen() {
 }
 
 namespace {
-
-ImVec2 im(const Eigen::Vector2f& v) { return ImVec2(v.x(), v.y()); }
 
 // Render pixel-index coordinates of a window point (pixel (x, y) is sampled at (x, y)).
 Eigen::Vector2f render_point(const ViewProjection& view, const Eigen::Vector2f& w) {

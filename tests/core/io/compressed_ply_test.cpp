@@ -5,11 +5,10 @@
 #include "cine/io/ply.h"
 #include "core/io/ply_fixture.h"
 #include "test_support.h"
+#include "cine/sh.h"
 
 namespace cine {
 namespace {
-
-constexpr double kC0 = 0.28209479177387814;
 
 uint32_t quantise(double t, int bits) { return uint32_t(std::lround(t * double((1u << bits) - 1))); }
 
@@ -65,9 +64,9 @@ TEST(CompressedPly, DecodesHandPackedSplat) {
   EXPECT_NEAR(s->log_scales[2], -3 + 3 * 1024.0 / 2047.0, 1e-6);
   for (int a = 0; a < 4; ++a) EXPECT_NEAR(s->rotations[a], q[a], 2e-3) << a;
   const int K = 4;
-  EXPECT_NEAR(s->sh[0 * K], (0.9 - 0.5) / kC0, 1e-5);
-  EXPECT_NEAR(s->sh[1 * K], (0.2 - 0.5) / kC0, 1e-5);
-  EXPECT_NEAR(s->sh[2 * K], (0.3 + 0.4 * 128.0 / 255.0 - 0.5) / kC0, 1e-5);
+  EXPECT_NEAR(s->sh[0 * K], (0.9 - 0.5) / cine::kShC0Double, 1e-5);
+  EXPECT_NEAR(s->sh[1 * K], (0.2 - 0.5) / cine::kShC0Double, 1e-5);
+  EXPECT_NEAR(s->sh[2 * K], (0.3 + 0.4 * 128.0 / 255.0 - 0.5) / cine::kShC0Double, 1e-5);
   EXPECT_NEAR(sigmoid(s->opacity_logits[0]), 64.0 / 255.0, 1e-6);
   // SH rest: byte b -> (b/256 - 0.5) * 8, f_rest_r channel-major.
   EXPECT_NEAR(s->sh[0 * K + 1], (0 / 256.0 - 0.5) * 8, 1e-6);
@@ -113,7 +112,7 @@ TEST(CompressedPly, ReadsRealSuperSplatFile) {
   // A trained object: its colours are mostly in [0, 1] once decoded.
   size_t in_range = 0;
   for (size_t i = 0; i < s->size(); ++i) {
-    const float c = 0.5f + float(kC0) * s->sh[3 * i];
+    const float c = 0.5f + float(cine::kShC0Double) * s->sh[3 * i];
     in_range += c >= -0.05f && c <= 1.05f;
   }
   EXPECT_GT(double(in_range) / double(s->size()), 0.95);

@@ -13,12 +13,12 @@
 #include "cine/io/splat_io.h"
 #include "core/io/ply_fixture.h"
 #include "test_support.h"
+#include "cine/sh.h"
 
 namespace cine {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kC0 = 0.28209479177387814;
 // Level 1 and 2 positions: uint16 offsets from the bucket's centre in steps of (block / 2) / 32767,
 // the converter's default block of 5 units; rounded to the nearest step.
 constexpr double kPositionStep = 2.5 / 32767;
@@ -82,8 +82,8 @@ void expect_decodes_source(const SplatScene& source, const fs::path& path, int l
     // Colour and opacity: floor(value * 255) in a byte, read back as byte / 255 (what the viewer
     // shows), so the decoded value lies within one step below the source, once clamped to [0, 1].
     for (int c = 0; c < 3; ++c) {
-      const double colour = std::clamp(0.5 + kC0 * source.sh_of(j)[c * Ks], 0.0, 1.0);
-      const double decoded = 0.5 + kC0 * r->sh_of(i)[c * K];
+      const double colour = std::clamp(0.5 + cine::kShC0Double * source.sh_of(j)[c * Ks], 0.0, 1.0);
+      const double decoded = 0.5 + cine::kShC0Double * r->sh_of(i)[c * K];
       EXPECT_GE(colour - decoded, -1e-6);
       EXPECT_LT(colour - decoded, 1 / 255.0 + 1e-6);
     }

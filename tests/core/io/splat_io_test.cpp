@@ -6,11 +6,10 @@
 #include "cine/io/splat_io.h"
 #include "core/io/ply_fixture.h"
 #include "test_support.h"
+#include "cine/sh.h"
 
 namespace cine {
 namespace {
-
-constexpr float kC0 = 0.28209479177387814f;
 
 TEST(DotSplat, RoundTripWithinQuantisation) {
   SplatScene s = test::random_scene(200, 2);
@@ -28,8 +27,8 @@ TEST(DotSplat, RoundTripWithinQuantisation) {
     for (int a = 0; a < 3; ++a) {
       EXPECT_EQ(r->positions[3 * i + a], s.positions[3 * i + a]);
       EXPECT_NEAR(r->log_scales[3 * i + a], s.log_scales[3 * i + a], 1e-5);
-      const float c = std::clamp(0.5f + kC0 * s.sh_of(i)[a * K], 0.f, 1.f);
-      EXPECT_NEAR(0.5f + kC0 * r->sh[3 * i + a], c, 0.5f / 255 + 1e-6f);
+      const float c = std::clamp(0.5f + cine::kShC0 * s.sh_of(i)[a * K], 0.f, 1.f);
+      EXPECT_NEAR(0.5f + cine::kShC0 * r->sh[3 * i + a], c, 0.5f / 255 + 1e-6f);
     }
     EXPECT_NEAR(sigmoid(r->opacity_logits[i]), sigmoid(s.opacity_logits[i]), 0.5f / 255 + 1e-6f);
     // Quantised to 1/128 per component: the rotation is the same up to the sign of q.

@@ -10,16 +10,13 @@
 #include "cine/physics/skinning.h"
 #include "cine/project/project.h"
 #include "core/physics/physics_scenes.h"
+#include "physics_model.h"
 
 namespace {
 
-using cine::test::blob_scene;
+using cine::test::built_model;
 
-cine::PhysicsModel model_of(const cine::SplatScene& scene, const cine::ModelInputs& in) {
-  auto m = cine::build_physics_model(scene, in);
-  EXPECT_TRUE(m) << m.message();
-  return m ? std::move(*m) : cine::PhysicsModel{};
-}
+using cine::test::blob_scene;
 
 cine::RelaxFit fit_of(const cine::SplatScene& scene, const cine::PhysicsModel& model, int iterations, int neighbours = 8) {
   cine::RelaxParams p;
@@ -68,7 +65,7 @@ struct Bar {
   Bar() {
     cine::ModelInputs in;
     in.clustering.voxel_size = 0.8;
-    model = model_of(scene, in);
+    model = built_model(scene, in);
     for (size_t c = 0; c < model.cluster_count(); ++c)
       poses.push_back(translation({0, 0.02 * (1.0 + model.bodies.com[c].x()), 0}));
   }
@@ -110,7 +107,7 @@ TEST(RelaxedPosing, OneFreeGaussianOnAnAnchoredOneMatchesTheClosedForm) {
   a.center = p0;
   a.radius = 1e-4;
   in.anchors = {a};
-  const cine::PhysicsModel m = model_of(s, in);
+  const cine::PhysicsModel m = built_model(s, in);
   const cine::RelaxFit f = fit_of(s, m, 1, 1);
   ASSERT_EQ(f.start[2] - f.start[1], 1u);
   ASSERT_TRUE(f.fixed[0]);
@@ -132,7 +129,7 @@ TEST(RelaxedPosing, PerGaussianClustersAreAlreadyRelaxed) {
   const cine::SplatScene s = blob_scene(300, 11, {0, 0, 0}, {0.5f, 0.5f, 0.5f});
   cine::ModelInputs in;
   in.per_gaussian = true;
-  const cine::PhysicsModel m = model_of(s, in);
+  const cine::PhysicsModel m = built_model(s, in);
   std::vector<cine::ClusterPose> poses;
   for (size_t c = 0; c < m.cluster_count(); ++c)
     poses.push_back(translation({0.01 * std::sin(double(c)), 0.02 * std::cos(3.0 * double(c)), 0.005}));

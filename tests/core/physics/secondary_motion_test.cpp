@@ -9,8 +9,11 @@
 #include "cine/physics/graph.h"
 #include "cine/physics/loop_seam.h"
 #include "core/physics/physics_scenes.h"
+#include "physics_model.h"
 
 namespace {
+
+using cine::test::built_model;
 
 using cine::test::blob_scene;
 
@@ -30,12 +33,6 @@ cine::ModelInputs wind_inputs(double gust, cine::CoefficientReading reading = ci
   wind.gust_wavelength = gust > 0 ? 0.4 : 0.0;
   in.fields = {wind};
   return in;
-}
-
-cine::PhysicsModel model_of(const cine::SplatScene& scene, const cine::ModelInputs& in) {
-  auto m = cine::build_physics_model(scene, in);
-  EXPECT_TRUE(m) << m.message();
-  return m ? std::move(*m) : cine::PhysicsModel{};
 }
 
 cine::LoopTrajectory loop_of(const cine::PhysicsModel& m, const cine::LoopParams& lp) {
@@ -107,7 +104,7 @@ TEST(SecondaryMotion, OffsetsVanishForAUniformFieldOnEqualMasses) {
   for (float& v : s.log_scales) v = -4.f;  // every Gaussian the same mass
   for (auto reading : {cine::CoefficientReading::per_mass, cine::CoefficientReading::absolute}) {
     const cine::ModelInputs in = wind_inputs(0.0, reading);
-    const cine::PhysicsModel m = model_of(s, in);
+    const cine::PhysicsModel m = built_model(s, in);
     const cine::LoopTrajectory loop = loop_of(m, kForward);
     const cine::SecondaryMotion motion = motion_of(s, m, kForward, loop);
     ASSERT_EQ(motion.offset.size(), loop.poses.size());
@@ -121,7 +118,7 @@ TEST(SecondaryMotion, OffsetsVanishForAUniformFieldOnEqualMasses) {
   }
   // Unequal masses under per_mass: light Gaussians are pushed further (F / (m k)) and the layer moves them.
   const cine::SplatScene varied = blob_scene(300, 7, {0, 0, 0}, {1, 1, 1});
-  const cine::PhysicsModel m = model_of(varied, wind_inputs(0.0));
+  const cine::PhysicsModel m = built_model(varied, wind_inputs(0.0));
   const cine::LoopTrajectory loop = loop_of(m, kForward);
   const cine::SecondaryMotion motion = motion_of(varied, m, kForward, loop);
   std::vector<std::vector<float>> moved = positions_of(varied, m, loop, nullptr);
@@ -138,11 +135,11 @@ TEST(SecondaryMotion, FollowsThePerGaussianModelBetweenNeighbours) {
   a.min = {-1, -1, -1};
   a.max = {2, 2, 0.1};
   in.anchors = {a};
-  const cine::PhysicsModel m = model_of(s, in);
+  const cine::PhysicsModel m = built_model(s, in);
   cine::ModelInputs ri = in;
   ri.per_gaussian = true;
   ri.physics.sampling = cine::ForceSampling::per_gaussian;
-  const cine::PhysicsModel ref_model = model_of(s, ri);
+  const cine::PhysicsModel ref_model = built_model(s, ri);
   const cine::LoopTrajectory loop = loop_of(m, kForward), ref = loop_of(ref_model, kForward);
   const cine::SecondaryMotion motion = motion_of(s, m, kForward, loop);
   const auto rigid = positions_of(s, m, loop, nullptr), layered = positions_of(s, m, loop, &motion);
@@ -166,12 +163,12 @@ TEST(SecondaryMotion, ConvergedItIsThePerGaussianModelAtTheSameStep) {
   in.anchors = {a};
   for (int steps : {1, 3}) {
     in.physics.steps_per_frame = 1;
-    const cine::PhysicsModel m = model_of(s, in);
+    const cine::PhysicsModel m = built_model(s, in);
     cine::ModelInputs ri = in;
     ri.per_gaussian = true;
     ri.physics.sampling = cine::ForceSampling::per_gaussian;
     ri.physics.steps_per_frame = steps;
-    const cine::PhysicsModel ref_model = model_of(s, ri);
+    const cine::PhysicsModel ref_model = built_model(s, ri);
     const cine::LoopTrajectory loop = loop_of(m, kForward), ref = loop_of(ref_model, kForward);
     const cine::SecondaryMotion motion = motion_of(s, m, kForward, loop, 100, steps);
     const auto rigid = positions_of(s, m, loop, nullptr), layered = positions_of(s, m, loop, &motion);
@@ -184,7 +181,7 @@ TEST(SecondaryMotion, ConvergedItIsThePerGaussianModelAtTheSameStep) {
 TEST(SecondaryMotion, SameBitsAtOneAndTwoThreads) {
   // Enough Gaussians for several parallel blocks (2048 a block), one step and two sub-steps a frame.
   const cine::SplatScene s = blob_scene(6000, 5, {0, 0, 0}, {1, 1, 1});
-  const cine::PhysicsModel m = model_of(s, wind_inputs(0.8));
+  const cine::PhysicsModel m = built_model(s, wind_inputs(0.8));
   const cine::LoopTrajectory loop = loop_of(m, kForward);
   const int before = cine::thread_count();
   for (int steps : {1, 2}) {
@@ -202,7 +199,7 @@ TEST(SecondaryMotion, SameBitsAtOneAndTwoThreads) {
 
 TEST(SecondaryMotion, PeriodicLoopStaysSeamless) {
   const cine::SplatScene s = blob_scene(400, 9, {0, 0, 0}, {1, 1, 1});
-  const cine::PhysicsModel m = model_of(s, wind_inputs(0.8));
+  const cine::PhysicsModel m = built_model(s, wind_inputs(0.8));
   cine::LoopParams lp;
   lp.frames = 24;
   lp.mode = cine::LoopMode::periodic;
@@ -220,7 +217,7 @@ TEST(SecondaryMotion, PeriodicLoopStaysSeamless) {
 
 TEST(SecondaryMotion, PoseUpdateAddsTheOffsets) {
   const cine::SplatScene s = blob_scene(5000, 2, {0, 0, 0}, {1, 1, 1});
-  const cine::PhysicsModel m = model_of(s, wind_inputs(0.0));
+  const cine::PhysicsModel m = built_model(s, wind_inputs(0.0));
   const cine::LoopTrajectory loop = loop_of(m, kForward);
   std::vector<float> offsets(3 * s.size());
   for (size_t i = 0; i < offsets.size(); ++i) offsets[i] = 1e-3f * float(i % 7);
@@ -235,7 +232,7 @@ TEST(SecondaryMotion, PoseUpdateAddsTheOffsets) {
 
 TEST(SecondaryMotion, RejectsBadParametersAndForeignModels) {
   const cine::SplatScene s = blob_scene(50, 1, {0, 0, 0}, {1, 1, 1});
-  const cine::PhysicsModel m = model_of(s, wind_inputs(0.0));
+  const cine::PhysicsModel m = built_model(s, wind_inputs(0.0));
   cine::SecondaryParams p;
   p.sweeps = 0;
   EXPECT_FALSE(cine::secondary_fit(s, m, p));

@@ -11,18 +11,16 @@
 #include "cine/project/project.h"
 #include "core/physics/physics_scenes.h"
 #include "test_support.h"
+#include "project_json.h"
 
 namespace {
+
+using cine::test::project_error_of;
 
 using json = nlohmann::json;
 
 json version(int v) {
   return {{"format", "cinesplat-project"}, {"version", v}, {"scene", "plant.ply"}};
-}
-
-std::string error_of(const json& j) {
-  auto p = cine::project_from_json(j, "plant.cine.json");
-  return p ? std::string("(no error)") : p.message();
 }
 
 TEST(AnchorMaskProject, RoundTripsCompactly) {
@@ -86,15 +84,15 @@ TEST(AnchorMaskProject, VersionOneIsStillRead) {
   ASSERT_TRUE(demo) << demo.message();
   json j = version(1);
   j["anchor_mask"] = json::parse(R"({"gaussians": 10, "ranges": []})");
-  EXPECT_EQ(error_of(j), "plant.cine.json: /anchor_mask: expected no anchor_mask in a version 1 file (new in version 2), found 1");
-  EXPECT_EQ(error_of(version(3)), "plant.cine.json: /version: expected 1 to 2 (the versions this build reads), found 3");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /anchor_mask: expected no anchor_mask in a version 1 file (new in version 2), found 1");
+  EXPECT_EQ(project_error_of(version(3)), "plant.cine.json: /version: expected 1 to 2 (the versions this build reads), found 3");
 }
 
 TEST(AnchorMaskProject, BadMasksNameTheirJsonPath) {
   auto with_mask = [](const char* mask) {
     json j = version(2);
     j["anchor_mask"] = json::parse(mask);
-    return error_of(j);
+    return project_error_of(j);
   };
   EXPECT_EQ(with_mask(R"({"gaussians": 100, "ranges": [[90, 101]]})"),
             "plant.cine.json: /anchor_mask/ranges/0/1: expected an end <= 100 (anchor_mask/gaussians), found 101");

@@ -7,17 +7,15 @@
 
 #include "cine/project/project.h"
 #include "test_support.h"
+#include "project_json.h"
 
 namespace {
+
+using cine::test::project_error_of;
 
 using json = nlohmann::json;
 
 json minimal() { return json::parse(R"({"format": "cinesplat-project", "version": 1, "scene": "plant.ply"})"); }
-
-std::string error_of(const json& j) {
-  auto p = cine::project_from_json(j, "plant.cine.json");
-  return p ? std::string("(no error)") : p.message();
-}
 
 TEST(ExportProject, CameraAndSizeRoundTrip) {
   cine::Project p;
@@ -75,23 +73,23 @@ TEST(ExportProject, VersionOneFilesWithoutTheKeysReadTheDefaults) {
 TEST(ExportProject, BadValuesNameTheirPath) {
   json j = minimal();
   j["export"] = json::parse(R"({"camera": {"mode": "spin"}})");
-  EXPECT_EQ(error_of(j), "plant.cine.json: /export/camera/mode: expected one of \"project\", \"view\", \"orbit\", "
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /export/camera/mode: expected one of \"project\", \"view\", \"orbit\", "
                          "\"dolly\", found \"spin\"");
   j["export"] = json::parse(R"({"camera": {"mode": "dolly", "dolly": 1.5}})");
-  EXPECT_EQ(error_of(j), "plant.cine.json: /export/camera/dolly: expected a number in (0, 0.9], found 1.5");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /export/camera/dolly: expected a number in (0, 0.9], found 1.5");
   j["export"] = json::parse(R"({"camera": {"mode": "view"}})");
-  EXPECT_NE(error_of(j).find("/export/camera/mode: \"view\" needs a \"view\" object"), std::string::npos) << error_of(j);
+  EXPECT_NE(project_error_of(j).find("/export/camera/mode: \"view\" needs a \"view\" object"), std::string::npos) << project_error_of(j);
   j["export"] = json::parse(R"({"camera": {"mode": "view", "view": {"eye": [1, 2, 3]}}})");
-  EXPECT_NE(error_of(j).find("/export/camera/view/target: missing"), std::string::npos) << error_of(j);
+  EXPECT_NE(project_error_of(j).find("/export/camera/view/target: missing"), std::string::npos) << project_error_of(j);
   j["export"] = json::parse(R"({"camera": {"view": {"eye": [1, 2, 3], "target": [1, 2, 3]}}})");
-  EXPECT_NE(error_of(j).find("/export/camera/view/eye: expected a point other than the target"), std::string::npos)
-      << error_of(j);
+  EXPECT_NE(project_error_of(j).find("/export/camera/view/eye: expected a point other than the target"), std::string::npos)
+      << project_error_of(j);
   j["export"] = json::parse(R"({"camera": {"degrees": 0}})");
-  EXPECT_NE(error_of(j).find("/export/camera/degrees: expected a number in (0, 3600]"), std::string::npos) << error_of(j);
+  EXPECT_NE(project_error_of(j).find("/export/camera/degrees: expected a number in (0, 3600]"), std::string::npos) << project_error_of(j);
   j["export"] = json::parse(R"({"frames": -1})");
-  EXPECT_NE(error_of(j).find("/export/frames"), std::string::npos) << error_of(j);
+  EXPECT_NE(project_error_of(j).find("/export/frames"), std::string::npos) << project_error_of(j);
   j["export"] = json::parse(R"({"camera": {"orbit": true}})");
-  EXPECT_NE(error_of(j).find("/export/camera/orbit: unknown key"), std::string::npos) << error_of(j);
+  EXPECT_NE(project_error_of(j).find("/export/camera/orbit: unknown key"), std::string::npos) << project_error_of(j);
 }
 
 }  // namespace

@@ -4,8 +4,11 @@
 
 #include "cine/project/project.h"
 #include "test_support.h"
+#include "project_json.h"
 
 namespace {
+
+using cine::test::project_error_of;
 
 using json = nlohmann::json;
 
@@ -14,56 +17,51 @@ json minimal() {
     "fields": [{"type": "wind", "strength": 0.02, "direction": [1, 0, 0]}]})");
 }
 
-std::string error_of(const json& j) {
-  auto p = cine::project_from_json(j, "plant.cine.json");
-  return p ? std::string("(no error)") : p.message();
-}
-
 TEST(PhysicsProject, BadValuesNameTheJsonPathAndTheExpectation) {
   json j = minimal();
   j["fields"][0]["strength"] = "strong";
-  EXPECT_EQ(error_of(j), "plant.cine.json: /fields/0/strength: expected a number >= 0, found \"strong\"");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /fields/0/strength: expected a number >= 0, found \"strong\"");
   j = minimal();
   j["fields"][0]["strength"] = -1;
-  EXPECT_EQ(error_of(j), "plant.cine.json: /fields/0/strength: expected a number >= 0, found -1");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /fields/0/strength: expected a number >= 0, found -1");
   j = minimal();
   j["physics"] = {{"confidence", 1.5}};
-  EXPECT_EQ(error_of(j), "plant.cine.json: /physics/confidence: expected a number in (0, 1), found 1.5");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /physics/confidence: expected a number in (0, 1), found 1.5");
   j = minimal();
   j["physics"] = {{"integrator", "rk4"}};
-  EXPECT_EQ(error_of(j),
+  EXPECT_EQ(project_error_of(j),
             "plant.cine.json: /physics/integrator: expected one of \"explicit_euler\", \"semi_implicit_euler\", "
             "\"implicit_euler\", found \"rk4\"");
   j = minimal();
   j["loop"] = {{"frames", 4.5}};
-  EXPECT_EQ(error_of(j), "plant.cine.json: /loop/frames: expected an integer in [2, 100000], found 4.5");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /loop/frames: expected an integer in [2, 100000], found 4.5");
   j = minimal();
   j["fields"][0]["direction"] = {1, "x", 0};
-  EXPECT_EQ(error_of(j), "plant.cine.json: /fields/0/direction/1: expected a number, found \"x\"");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /fields/0/direction/1: expected a number, found \"x\"");
   j = minimal();
   j["fields"][0]["type"] = "tornado";
-  EXPECT_NE(error_of(j).find("/fields/0/type: expected one of \"wind\""), std::string::npos) << error_of(j);
+  EXPECT_NE(project_error_of(j).find("/fields/0/type: expected one of \"wind\""), std::string::npos) << project_error_of(j);
   j = minimal();
   j["physics"] = {{"dtt", 0.1}};
-  EXPECT_NE(error_of(j).find("plant.cine.json: /physics/dtt: unknown key (expected one of: dt,"), std::string::npos) << error_of(j);
+  EXPECT_NE(project_error_of(j).find("plant.cine.json: /physics/dtt: unknown key (expected one of: dt,"), std::string::npos) << project_error_of(j);
   j = minimal();
   j["version"] = 3;
-  EXPECT_EQ(error_of(j), "plant.cine.json: /version: expected 1 to 2 (the versions this build reads), found 3");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /version: expected 1 to 2 (the versions this build reads), found 3");
   j = minimal();
   j.erase("scene");
-  EXPECT_EQ(error_of(j), "plant.cine.json: /scene: missing (expected a string)");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /scene: missing (expected a string)");
   j = minimal();
   j["fields"] = json::parse(R"([{"type": "painted", "arrows": [{"position": [0,0,0], "force": [1,0,0]}, {"position": [1,0,0]}]}])");
-  EXPECT_EQ(error_of(j), "plant.cine.json: /fields/0/arrows/1/force: missing (expected an array of 3 numbers)");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /fields/0/arrows/1/force: missing (expected an array of 3 numbers)");
   j = minimal();
   j["anchors"] = json::parse(R"([{"shape": "box", "min": [0,0,0], "max": [1,-1,1]}])");
-  EXPECT_NE(error_of(j).find("/anchors/0/max: expected max >= min"), std::string::npos) << error_of(j);
+  EXPECT_NE(project_error_of(j).find("/anchors/0/max: expected max >= min"), std::string::npos) << project_error_of(j);
   j = minimal();
   j["posing"] = {{"mode", "smooth"}};
-  EXPECT_EQ(error_of(j), "plant.cine.json: /posing/mode: expected one of \"rigid\", \"skinned\", \"affine\", \"relaxed\", \"secondary\", found \"smooth\"");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /posing/mode: expected one of \"rigid\", \"skinned\", \"affine\", \"relaxed\", \"secondary\", found \"smooth\"");
   j = minimal();
   j["posing"] = {{"mode", "skinned"}, {"sigma_voxels", 0}};
-  EXPECT_NE(error_of(j).find("plant.cine.json: /posing/sigma_voxels: expected a number in (0, 100]"), std::string::npos) << error_of(j);
+  EXPECT_NE(project_error_of(j).find("plant.cine.json: /posing/sigma_voxels: expected a number in (0, 100]"), std::string::npos) << project_error_of(j);
 }
 
 TEST(PhysicsProject, SyntaxErrorNamesTheByte) {
@@ -180,9 +178,9 @@ TEST(PhysicsProject, VoxelSizeAutoAndAdaptiveRoundTrip) {
   EXPECT_EQ(back["clustering"]["auto_tolerance"], 0.05);
   EXPECT_EQ(back["clustering"]["adaptive"], true);
   j["clustering"] = {{"voxel_size", "fine"}};
-  EXPECT_EQ(error_of(j), "plant.cine.json: /clustering/voxel_size: expected a number >= 0 or \"auto\", found \"fine\"");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /clustering/voxel_size: expected a number >= 0 or \"auto\", found \"fine\"");
   j["clustering"] = {{"voxel_size", "auto"}, {"auto_tolerance", 0}};
-  EXPECT_EQ(error_of(j), "plant.cine.json: /clustering/auto_tolerance: expected a number in [0.001, 1], found 0");
+  EXPECT_EQ(project_error_of(j), "plant.cine.json: /clustering/auto_tolerance: expected a number in [0.001, 1], found 0");
   // A number stays a number.
   j["clustering"] = {{"voxel_size", 0.05}};
   auto q = cine::project_from_json(j, "plant.cine.json");

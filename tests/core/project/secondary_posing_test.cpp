@@ -12,8 +12,11 @@
 #include "cine/project/cinemagraph.h"
 #include "core/physics/physics_scenes.h"
 #include "test_support.h"
+#include "project_json.h"
 
 namespace {
+
+using cine::test::project_error_of;
 
 namespace fs = std::filesystem;
 
@@ -55,11 +58,6 @@ cine::Cinemagraph played(const fs::path& path) {
   return c ? std::move(*c) : cine::Cinemagraph{};
 }
 
-std::string error_of(const nlohmann::json& j) {
-  auto p = cine::project_from_json(j, "p.cine.json");
-  return p ? std::string("(read)") : p.message();
-}
-
 TEST(SecondaryPosing, ProjectFormatReadsWritesAndRefusesBadSweeps) {
   cine::Project p;
   p.scene = "plant.ply";
@@ -77,15 +75,15 @@ TEST(SecondaryPosing, ProjectFormatReadsWritesAndRefusesBadSweeps) {
   for (const nlohmann::json& bad : {nlohmann::json(0), nlohmann::json(101), nlohmann::json(2.5), nlohmann::json("eight")}) {
     nlohmann::json j = cine::project_to_json(p);
     j["posing"]["sweeps"] = bad;
-    const std::string e = error_of(j);
+    const std::string e = project_error_of(j, "p.cine.json");
     EXPECT_EQ(e.rfind("p.cine.json: /posing/sweeps: expected", 0), 0u) << bad << ": " << e;
     EXPECT_NE(e.find("[1, 100]"), std::string::npos) << bad << ": " << e;
   }
   nlohmann::json j = cine::project_to_json(p);
   j["posing"]["mode"] = "secondry";
-  EXPECT_NE(error_of(j).find("/posing/mode: expected one of \"rigid\", \"skinned\", \"affine\", \"relaxed\", \"secondary\""),
+  EXPECT_NE(project_error_of(j, "p.cine.json").find("/posing/mode: expected one of \"rigid\", \"skinned\", \"affine\", \"relaxed\", \"secondary\""),
             std::string::npos)
-      << error_of(j);
+      << project_error_of(j, "p.cine.json");
 }
 
 TEST(SecondaryPosing, PlaysTheSameBitsEveryRunAndThreadCountAndDiffersFromRigid) {

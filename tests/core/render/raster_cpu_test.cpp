@@ -13,8 +13,6 @@
 namespace cine {
 namespace {
 
-constexpr double kC0 = 0.28209479177387814;
-
 // Camera at the origin looking down +z (OpenCV axes), square image of `size` pixels.
 Camera axis_camera(int size, float f, float c) {
   Camera cam;
@@ -37,7 +35,7 @@ void add_splat(SplatScene& s, Eigen::Vector3f pos, Eigen::Vector3f scale, float 
   for (int k = 0; k < 4; ++k) s.rotations[4 * i + k] = quat[k];
   s.opacity_logits[i] = std::log(opacity / (1.f - opacity));
   const int K = s.sh_per_channel();
-  for (int c = 0; c < 3; ++c) s.sh[(i * 3 + c) * K] = float((double(rgb[c]) - 0.5) / kC0);
+  for (int c = 0; c < 3; ++c) s.sh[(i * 3 + c) * K] = float((double(rgb[c]) - 0.5) / cine::kShC0Double);
 }
 
 // A single isotropic Gaussian on the optical axis: 65 x 65 image, cx = 32.5 (the image centre in
@@ -266,7 +264,7 @@ TEST(RasterCpu, ShDegreeThreeColourUsesDirectionFromCameraCentre) {
   // Expected colour: basis written out for dir = normalize(pos - eye).
   const Eigen::Vector3d dir = (pos.cast<double>() - Eigen::Vector3d(1, -3, 2)).normalized();
   const double x = dir.x(), y = dir.y(), z = dir.z();
-  const double basis[16] = {kC0, -0.4886025119029199 * y, 0.4886025119029199 * z, -0.4886025119029199 * x,
+  const double basis[16] = {cine::kShC0Double, -0.4886025119029199 * y, 0.4886025119029199 * z, -0.4886025119029199 * x,
                             1.0925484305920792 * x * y, -1.0925484305920792 * y * z,
                             0.31539156525252005 * (2 * z * z - x * x - y * y), -1.0925484305920792 * x * z,
                             0.5462742152960396 * (x * x - y * y), -0.5900435899266435 * y * (3 * x * x - y * y),
