@@ -14,7 +14,11 @@ kind="${1:?usage: scripts/sanitize.sh asan|tsan [ctest arguments]}"
 shift
 supp="$root/scripts/sanitizers"
 # -O1: the instrumented build compiles in about half the time of -O3 and still runs the suite fast.
-common="-DCINE_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMAKE_C_FLAGS_RELEASE=-O1"
+# Unity build (CMake puts 8 sources into one compiler run): the headers (Eigen, nlohmann/json, imgui)
+# are parsed once per 8 sources, and these cold builds, which ccache cannot help on a clean clone,
+# take less than half the time (cine_core under TSan at -O1, cold: 166 s one by one, 73 s unity).
+# The plain build stays one source per compiler run, as the editor's incremental loop wants.
+common="-DCINE_BUILD_BENCH=OFF -DCMAKE_UNITY_BUILD=ON -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMAKE_C_FLAGS_RELEASE=-O1"
 case "$kind" in
   asan)
     export CINE_BUILD_DIR=build-asan
