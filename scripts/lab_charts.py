@@ -407,6 +407,26 @@ def local_goal_table(lab):
     return "\n".join(lines)
 
 
+def local_goal_summary_table(lab):
+    """Per scene: which models meet the local-error goal, and the cheapest of them to simulate (what
+    making the loop costs; the pose update, what playback repeats, is within the goal for all of them)."""
+    lines = ["| scene | models meeting the goal | cheapest to simulate among them: local %, pose x rigid, simulate x rigid |",
+             "| --- | --- | --- |"]
+    sweeps = {s["scene"]: s for s in lab["physics"]}
+    for pb in lab.get("playback", []):
+        points = {p["label"]: p for p in sweeps.get(pb["scene"], {}).get("points", [])}
+        meeting = []
+        for m in pb["models"]:
+            local = points.get(m["sweep_label"], {}).get("local_error_pct")
+            if finite(local) and local <= LOCAL_GOAL_PCT and m["pose_vs_rigid"] <= PLAYBACK_GOAL_X:
+                meeting.append((m["simulate_vs_rigid"], m, local))
+        names = "; ".join(m["name"] for _, m, _ in meeting) or "none"
+        best = min(meeting, key=lambda t: t[0]) if meeting else None
+        cheapest = (f"{best[1]['name']}: {best[2]:.1f}, {best[1]['pose_vs_rigid']:.2f}, {best[0]:.1f}" if best else "-")
+        lines.append(f"| {pb['scene']} | {len(meeting)} of {len(pb['models'])}: {names} | {cheapest} |")
+    return "\n".join(lines)
+
+
 def stability_table(stab):
     lines = ["| integrator | map | largest stable k at x1 (measured) | accurate | analytic | largest stable k per multiplier " +
              " / ".join(f"{m:g}" for m in stab["multipliers"]) + " |", "| --- | --- | --- | --- | --- | --- |"]
@@ -479,6 +499,7 @@ def main():
                   "adaptive_summary": adaptive_summary_table(lab), "posing": posing_table(lab)}
         if "playback" in lab:
             tables["local_goal"] = local_goal_table(lab)
+            tables["local_goal_summary"] = local_goal_summary_table(lab)
         if "stability" in lab:
             tables["stability"] = stability_table(lab["stability"])
         if "render" in lab:

@@ -110,6 +110,13 @@ def check_physics(sweep, where):
     if default.get("posing") == "rigid" and number(default.get("local_error_pct")) and secondary:
         check(min(secondary) < 0.8 * default["local_error_pct"], f"{where}: secondary motion lowers the rigid default's "
               f"local error by a fifth or more ({min(secondary):.1f}% against {default['local_error_pct']:.1f}%)")
+    # ... and at the project's default sweeps (posing.sweeps, 8) it meets the local-error goal's 20%
+    # (docs/lab.md, The local-error goal; an error, so the machine's load cannot move it).
+    default_sweeps = [p for p in points if p.get("label") == "secondary, 8 sweeps"]
+    check(len(default_sweeps) == 1, f"{where}: the point 'secondary, 8 sweeps' measured")
+    for p in default_sweeps:
+        check(number(p.get("local_error_pct")) and p["local_error_pct"] <= 20.0,
+              f"{where}: secondary motion at the default 8 sweeps within the local goal's 20% ({p.get('local_error_pct')})")
     for i, p in enumerate(points):
         w = f"{where}/points/{i} ({p.get('label')})"
         keys(p, POINT, w)
@@ -235,7 +242,7 @@ def main():
             check_png(path)
     if len(sys.argv) > 2:
         doc = open(sys.argv[2], encoding="utf-8").read()
-        for name in ("machine", "physics", "estimate", "adaptive", "local_goal", "stability", "render_failures", "render_scaling"):
+        for name in ("machine", "physics", "estimate", "adaptive", "local_goal", "local_goal_summary", "stability", "render_failures", "render_scaling"):
             body = doc.split(f"<!-- lab:{name} -->")[-1].split(f"<!-- /lab:{name} -->")[0]
             check(len(body.strip()) > 20, f"{sys.argv[2]}: table {name} filled")
         check(lab["machine"]["cpu_model"] in doc, f"{sys.argv[2]}: names the machine")

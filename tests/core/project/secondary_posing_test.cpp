@@ -63,7 +63,7 @@ std::string error_of(const nlohmann::json& j) {
 TEST(SecondaryPosing, ProjectFormatReadsWritesAndRefusesBadSweeps) {
   cine::Project p;
   p.scene = "plant.ply";
-  EXPECT_EQ(p.posing.secondary.sweeps, 8) << "the project's default: the lab's donut met the goal at 8 sweeps";
+  EXPECT_EQ(p.posing.secondary.sweeps, 8) << "the project's default: the sweeps that meet the local goal on every lab scene (docs/lab.md)";
   EXPECT_EQ(cine::project_to_json(p)["posing"]["sweeps"], 8);
   p.posing.mode = cine::PosingMode::secondary;
   p.posing.secondary.sweeps = 3;

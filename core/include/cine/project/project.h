@@ -64,8 +64,8 @@ struct PosingSettings {
   SkinningParams skinning;  // kernel width of the blend when skinned, affine or relaxed
   RelaxParams relax;        // relaxed: sweeps per frame (the Gaussian graph's k is the model's graph.k)
   // secondary: Jacobi sweeps per step (the Gaussian graph's k is the model's graph.k). 8, not the
-  // layer's own 2: the lab's quick run (docs/lab.md, Secondary motion) met the local-error goal on
-  // the donut at 8 sweeps (20.3% at 2); the sweeps cost only simulation time, not playback.
+  // layer's own 2: in the lab's full run (docs/lab.md, the local-error goal) 8 sweeps meet the goal
+  // on every scene and 2 miss it on the donut; sweeps cost simulation time only, not playback.
   SecondaryParams secondary{.sweeps = 8};
   // The skinning-weight blend between clusters (skinned, affine, relaxed); secondary poses rigidly.
   bool blended() const { return mode == PosingMode::skinned || mode == PosingMode::affine || mode == PosingMode::relaxed; }
