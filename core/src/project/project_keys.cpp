@@ -253,7 +253,7 @@ const ParamTable<PosingSettings>& posing_keys() {
                "blend relaxed by a few sweeps of the per-Gaussian elastic network ([physics.md](physics.md) choice "
                "2), or its own cluster plus a per-Gaussian offset simulated from its own field force and mass "
                "(secondary motion: the lowest local error of the clustered posings, at more simulation time; "
-               "[lab.md](lab.md) Secondary motion)",
+               "[lab.md](lab.md), the local-error goal)",
         .names = {"rigid", "skinned", "affine", "relaxed", "secondary"}},
        KEY(mode)},
       {{.key = "sigma_voxels", .doc = "the skinned, affine or relaxed blend's kernel width in voxels", .range = in(0, 100, true)},
