@@ -48,6 +48,13 @@ function(cine_warnings target)
   if(CINE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # A unity build (the sanitizer builds) includes each source into a generated one, and GCC then
+  # warns about every class of ours holding a type from that source's anonymous namespace, which is
+  # only a problem when such a class is shared between sources; one by one, as the plain build
+  # compiles them, it is not reported.
+  if(CMAKE_UNITY_BUILD)
+    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+  endif()
 endfunction()
 
 # ccache, where installed, makes rebuilds and fresh worktrees cheap; it never changes what is built.
