@@ -43,6 +43,22 @@ TEST(ReconstructForm, OptionsOrAnErrorNamingTheField) {
   EXPECT_NE(negative.message().find("Time budget: expected 0"), std::string::npos) << negative.message();
 }
 
+TEST(ReconstructForm, MaskAndMissingImageChoicesAreTheCliOnes) {
+  // As `reconstruct --masks ignore | background` and `--skip-missing` read (cmd_reconstruct.cpp).
+  cine::ui::ReconstructForm f;
+  f.dataset = "capture";
+  auto plain = cine::ui::reconstruct_options(f);
+  ASSERT_TRUE(plain.ok()) << plain.message();
+  EXPECT_EQ(plain->dataset_options.masks, cine::MaskUse::ignore);
+  EXPECT_FALSE(plain->dataset_options.skip_missing_images);
+  f.masks_to_background = true;
+  f.skip_missing = true;
+  auto both = cine::ui::reconstruct_options(f);
+  ASSERT_TRUE(both.ok()) << both.message();
+  EXPECT_EQ(both->dataset_options.masks, cine::MaskUse::background);
+  EXPECT_TRUE(both->dataset_options.skip_missing_images);
+}
+
 TEST(ReconstructForm, BackgroundChoiceIsTheCliOnes) {
   // As `reconstruct --background mean | r,g,b` and `--random-background` read (cmd_reconstruct.cpp).
   cine::ui::ReconstructForm f;

@@ -36,6 +36,8 @@ Result<recon::ReconstructOptions> reconstruct_options(const ReconstructForm& f) 
   o.mean_background = f.background == TrainingBackground::mean;  // as cmd_reconstruct.cpp reads --background
   if (f.background == TrainingBackground::colour) o.dataset_options.background = f.colour;
   o.config.random_background = f.random_background;
+  o.dataset_options.masks = f.masks_to_background ? MaskUse::background : MaskUse::ignore;
+  o.dataset_options.skip_missing_images = f.skip_missing;
   return o;
 }
 
@@ -97,6 +99,14 @@ ReconstructAction reconstruct_panel(ReconstructForm& form, const recon::Training
   ImGui::Checkbox("Random background each step", &form.random_background);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("Opaque photos only: forces opaque scenery (--random-background)");
+  ImGui::Checkbox("Masked pixels trained to the background", &form.masks_to_background);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Mask files (masks/ folder, or a frame's mask_path): off, masked pixels take no loss;\n"
+                      "on, they are trained to the background (cinesplat-cli reconstruct --masks)");
+  ImGui::Checkbox("Skip missing images", &form.skip_missing);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Train without listed images that are missing from the folder (a warning lists\n"
+                      "them); off, they are an error listing them (cinesplat-cli reconstruct --skip-missing)");
   ImGui::EndDisabled();
   if (!running && ImGui::Button("Reconstruct")) action = ReconstructAction::start;
   if (running && ImGui::Button("Cancel")) action = ReconstructAction::cancel;

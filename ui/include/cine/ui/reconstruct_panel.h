@@ -25,6 +25,8 @@ struct ReconstructForm {
   TrainingBackground background = TrainingBackground::dataset;
   Eigen::Vector3f colour = Eigen::Vector3f::Ones();  // for TrainingBackground::colour, 0..1
   bool random_background = false;  // a random colour each step (`--random-background`)
+  bool masks_to_background = false;  // masked pixels trained to the background, not left out (`--masks`)
+  bool skip_missing = false;       // train without listed images that are missing (`--skip-missing`)
 };
 
 // The PLY a form writes: its output, or <dataset name>.ply when that is empty.
