@@ -7,11 +7,10 @@
 
 #include "cine/physics/mass.h"
 #include "cine/parallel.h"
+#include "cine/sh.h"
 
 namespace cine {
 namespace {
-
-constexpr double kSh0 = 0.28209479177387814;
 
 // Dense uniform grid over a box (cell = voxel size); indices clamped into range.
 struct Grid {
@@ -240,7 +239,7 @@ Eigen::Vector3f base_color(const SplatScene& scene, size_t i) {
   const int K = scene.sh_per_channel();
   Eigen::Vector3f c;
   for (int ch = 0; ch < 3; ++ch)
-    c[ch] = std::clamp(float(0.5 + kSh0 * scene.sh[(i * 3 + ch) * K]), 0.f, 1.f);
+    c[ch] = std::clamp(float(0.5 + kShC0Double * scene.sh[(i * 3 + ch) * K]), 0.f, 1.f);
   return c;
 }
 

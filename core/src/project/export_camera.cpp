@@ -8,9 +8,6 @@
 #include "cine/project/project_keys.h"
 
 namespace cine {
-namespace {
-
-}  // namespace
 
 ViewSpec project_view(const CameraSettings& camera, const SplatScene& scene) {
   if (!camera.automatic) return {camera.eye, camera.target, camera.up, camera.fov_y_deg};

@@ -6,6 +6,7 @@
 
 #include "cine/parallel.h"
 #include "cine/rng.h"
+#include "cine/sh.h"
 
 namespace cine::recon {
 namespace {
@@ -18,8 +19,6 @@ struct Cloud {
   bool kdtree_get_bbox(B&) const { return false; }
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3>;
-
-constexpr float kC0 = 0.28209479177387814f;
 
 }  // namespace
 
@@ -45,7 +44,7 @@ SplatScene scene_from_points(const std::vector<float>& points, const std::vector
       for (int a = 0; a < 3; ++a) {
         s.positions[3 * i + a] = points[3 * i + a];
         s.log_scales[3 * i + a] = log_s;
-        s.sh[(i * 3 + a) * K] = (colors[3 * i + a] - 0.5f) / kC0;
+        s.sh[(i * 3 + a) * K] = (colors[3 * i + a] - 0.5f) / kShC0;
       }
       s.rotations[4 * i] = 1.f;
       s.opacity_logits[i] = logit(0.1f);
