@@ -387,12 +387,8 @@ def posing_table(lab):
 LOCAL_GOAL_PCT, PLAYBACK_GOAL_X = 20.0, 3.0  # issue 12: local error <= 20% at <= 3x the rigid playback cost
 
 
-def local_goal_table(lab):
-    """Issue 12's local-error goal, per scene and model: the local error of the sweep (subsample)
-    beside the playback costs on the whole scene (lab_playback.cpp), relative to the rigid model."""
-    lines = ["| scene | model | local % (subsample) | position % | pose ms / frame (whole scene) | x rigid | "
-             "simulate ms / frame | x rigid | loop poses (+ offsets) MB / frame | meets local <= 20% at <= 3x rigid posing |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+def local_goal_rows(lab):
+    """Each playback model beside its sweep point: (scene's playback, model, point, local %, meets the goal)."""
     sweeps = {s["scene"]: s for s in lab["physics"]}
     for pb in lab.get("playback", []):
         points = {p["label"]: p for p in sweeps.get(pb["scene"], {}).get("points", [])}
@@ -400,10 +396,20 @@ def local_goal_table(lab):
             p = points.get(m["sweep_label"], {})
             local = p.get("local_error_pct")
             meets = finite(local) and local <= LOCAL_GOAL_PCT and m["pose_vs_rigid"] <= PLAYBACK_GOAL_X
-            lines.append(f"| {pb['scene']} ({pb['gaussians']}) | {m['name']} | {fmt(local, '.1f')} | "
-                         f"{fmt(p.get('rms_error_pct'), '.2f')} | {m['pose_cpu_ms_per_frame']:.2f} | "
-                         f"{m['pose_vs_rigid']:.2f} | {m['simulate_cpu_ms_per_frame']:.1f} | {m['simulate_vs_rigid']:.1f} | "
-                         f"{m['loop_pose_bytes_per_frame'] / 1e6:.2f} | {'yes' if meets else 'no'} |")
+            yield pb, m, p, local, meets
+
+
+def local_goal_table(lab):
+    """Issue 12's local-error goal, per scene and model: the local error of the sweep (subsample)
+    beside the playback costs on the whole scene (lab_playback.cpp), relative to the rigid model."""
+    lines = ["| scene | model | local % (subsample) | position % | pose ms / frame (whole scene) | x rigid | "
+             "simulate ms / frame | x rigid | loop poses (+ offsets) MB / frame | meets local <= 20% at <= 3x rigid posing |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for pb, m, p, local, meets in local_goal_rows(lab):
+        lines.append(f"| {pb['scene']} ({pb['gaussians']}) | {m['name']} | {fmt(local, '.1f')} | "
+                     f"{fmt(p.get('rms_error_pct'), '.2f')} | {m['pose_cpu_ms_per_frame']:.2f} | "
+                     f"{m['pose_vs_rigid']:.2f} | {m['simulate_cpu_ms_per_frame']:.1f} | {m['simulate_vs_rigid']:.1f} | "
+                     f"{m['loop_pose_bytes_per_frame'] / 1e6:.2f} | {'yes' if meets else 'no'} |")
     return "\n".join(lines)
 
 
@@ -412,17 +418,14 @@ def local_goal_summary_table(lab):
     making the loop costs; the pose update, what playback repeats, is within the goal for all of them)."""
     lines = ["| scene | models meeting the goal | cheapest to simulate among them: local %, pose x rigid, simulate x rigid |",
              "| --- | --- | --- |"]
-    sweeps = {s["scene"]: s for s in lab["physics"]}
+    rows = list(local_goal_rows(lab))
     for pb in lab.get("playback", []):
-        points = {p["label"]: p for p in sweeps.get(pb["scene"], {}).get("points", [])}
-        meeting = []
-        for m in pb["models"]:
-            local = points.get(m["sweep_label"], {}).get("local_error_pct")
-            if finite(local) and local <= LOCAL_GOAL_PCT and m["pose_vs_rigid"] <= PLAYBACK_GOAL_X:
-                meeting.append((m["simulate_vs_rigid"], m, local))
-        names = "; ".join(m["name"] for _, m, _ in meeting) or "none"
-        best = min(meeting, key=lambda t: t[0]) if meeting else None
-        cheapest = (f"{best[1]['name']}: {best[2]:.1f}, {best[1]['pose_vs_rigid']:.2f}, {best[0]:.1f}" if best else "-")
+        meeting = [(m, local) for q, m, _, local, meets in rows if q is pb and meets]
+        names = "; ".join(m["name"] for m, _ in meeting) or "none"
+        cheapest = "-"
+        if meeting:
+            m, local = min(meeting, key=lambda t: t[0]["simulate_vs_rigid"])
+            cheapest = f"{m['name']}: {local:.1f}, {m['pose_vs_rigid']:.2f}, {m['simulate_vs_rigid']:.1f}"
         lines.append(f"| {pb['scene']} | {len(meeting)} of {len(pb['models'])}: {names} | {cheapest} |")
     return "\n".join(lines)
 
