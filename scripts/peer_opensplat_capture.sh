@@ -147,6 +147,8 @@ for p in sorted(glob.glob(out + "/ours_*.json")):
 res = {"capture": name, "dataset": dataset, "downscale": int(down), "budget_minutes": float(minutes), "nice": int(niceness),
        "same_wall_seconds": limit, "opensplat_eval_background": os.environ.get("OPENSPLAT_BACKGROUND", ""), "load_average_1min": {"mean": sum(load) / max(1, len(load)), "min": min(load, default=0),
        "max": max(load, default=0), "samples": len(load)}, "cores": os.cpu_count(),
+       # What each run was allowed (unset: every core): ours read CINE_THREADS, OpenSplat's libtorch OMP_NUM_THREADS.
+       "threads": {"ours": os.environ.get("CINE_THREADS", "all"), "opensplat": os.environ.get("OMP_NUM_THREADS", "all")},
        "opensplat": {"run": with_os == "1", "iterations_planned": osits, "stopped_at_limit": stopped == "1", "snapshots": snaps,
                      "result": within[-1] if within else None},
        "ours": {k: {"final_psnr": v["final_psnr"], "final_ssim": v["final_ssim"], "iterations": v["iterations"],
