@@ -184,7 +184,7 @@ Status report_missing(const std::string& file, const std::vector<std::string>& m
     log::warning(file + ": skipped " + counted + ": " + names);
     return ok_status();
   }
-  return fail(file, ": ", counted, ": ", names, " (train without them with --skip-missing)");
+  return fail(file, ": ", counted, ": ", names, " (to train without them: reconstruct --skip-missing, or the editor's \"Skip missing images\")");
 }
 
 }  // namespace dataset_formats
