@@ -12,6 +12,7 @@
 #include "cine/ui/document.h"
 #include "cine/ui/fly_controls.h"
 #include "cine/ui/parameter_specs.h"
+#include "im_text.h"
 
 namespace cine::ui {
 
@@ -23,11 +24,6 @@ namespace {
 constexpr float kSideWidth = 340.f;
 const std::vector<std::string> kOpenSuffixes = {".cine.json", ".ply", ".spz", ".splat", ".ksplat", ".json"};
 
-void error_text(const std::string& text) {
-  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.f, 0.45f, 0.45f, 1.f));
-  ImGui::TextWrapped("%s", text.c_str());
-  ImGui::PopStyleColor();
-}
 
 std::vector<std::string> split_choices(const char* choices) {
   std::vector<std::string> out;
@@ -374,14 +370,17 @@ std::vector<Action> parameter_panel(const EditorState& s, const PreviewInfo& inf
         out.push_back(set_key(p.pointer, automatic ? json("auto") : json(0.0), ImGui::GetItemID()));
       if (info.has_loop) {
         // Where the current settings sit: count, estimated error, simulation time per loop.
-        ImGui::TextDisabled("  -> %zu clusters of %zu Gaussians, %d sub-steps", info.clusters, info.gaussians,
-                            info.steps_per_frame);
+        ImGui::Indent();
+        hint_text("-> %zu clusters of %zu Gaussians", info.clusters, info.gaussians);
         if (info.estimated_error >= 0)
-          ImGui::TextDisabled("  est. error %.1f%% of the motion%s", 100 * info.estimated_error,
-                              info.auto_sized ? (" (tolerance " + fmt_pct(info.tolerance) + ")").c_str() : "");
+          hint_text("est. error %.1f%% of the motion%s", 100 * info.estimated_error,
+                    info.auto_sized ? (" (tolerance " + fmt_pct(info.tolerance) + ")").c_str() : "");
         else
-          ImGui::TextDisabled("  est. error: estimating...");
-        ImGui::TextDisabled("  simulation %.2f s per loop (last preview)", info.simulate_s);
+          hint_text("est. error: estimating...");
+        hint_text("simulation %.2f s per loop, %d sub-step%s", info.simulate_s, info.steps_per_frame,
+                  info.steps_per_frame == 1 ? "" : "s");
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Measured on the last loop preview: simulating the loop (and its secondary motion), not rendering it");
+        ImGui::Unindent();
       }
     }
     if (std::strcmp(p.pointer, "/physics/C_zeta") == 0) {
@@ -561,7 +560,7 @@ std::vector<Action> fields_panel(const EditorState& s, UiState& ui) {
     }
     if (ImGui::Button("Remove anchor")) out.push_back(remove_selected());
   } else {
-    ImGui::TextDisabled("Select a field or an anchor, or add one (Add menu).");
+    hint_text("Select a field or an anchor, or add one (Add menu).");
   }
   ImGui::PopItemWidth();
   ImGui::End();

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "im_text.h"
+
 namespace cine::ui {
 
 std::string output_path(const ReconstructForm& f) {
@@ -58,11 +60,6 @@ std::string remaining_text(double seconds) {
   else if (s < 3600) std::snprintf(buf, sizeof buf, "%ld min %02ld s", s / 60, s % 60);
   else std::snprintf(buf, sizeof buf, "%ld h %02ld min", s / 3600, (s % 3600) / 60);
   return buf;
-}
-void error_text(const std::string& text) {
-  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.f, 0.45f, 0.45f, 1.f));
-  ImGui::TextWrapped("%s", text.c_str());
-  ImGui::PopStyleColor();
 }
 }  // namespace
 
