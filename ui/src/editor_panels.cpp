@@ -24,7 +24,6 @@ namespace {
 constexpr float kSideWidth = 340.f;
 const std::vector<std::string> kOpenSuffixes = {".cine.json", ".ply", ".spz", ".splat", ".ksplat", ".json"};
 
-
 std::vector<std::string> split_choices(const char* choices) {
   std::vector<std::string> out;
   std::string cur;
@@ -379,7 +378,9 @@ std::vector<Action> parameter_panel(const EditorState& s, const PreviewInfo& inf
           hint_text("est. error: estimating...");
         hint_text("simulation %.2f s per loop, %d sub-step%s", info.simulate_s, info.steps_per_frame,
                   info.steps_per_frame == 1 ? "" : "s");
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Measured on the last loop preview: simulating the loop (and its secondary motion), not rendering it");
+        if (ImGui::IsItemHovered())
+          ImGui::SetTooltip("Measured on the last loop preview: simulating the loop (and its secondary motion), "
+                            "not rendering it");
         ImGui::Unindent();
       }
     }
