@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cine/project/output_path.h"
+#include "im_text.h"
 
 namespace fs = std::filesystem;
 
@@ -109,11 +110,7 @@ std::vector<Action> export_dialog(const EditorState& s, UiState& ui, const Expor
     ImGui::BeginDisabled(!s.has_document());
     if (ImGui::Button("Export")) ui.export_ask = ExportAsk::start;
     ImGui::EndDisabled();
-    if (status) {
-      ImGui::PushStyleColor(ImGuiCol_Text, status->ok ? ImVec4(0.6f, 0.9f, 0.6f, 1.f) : ImVec4(1.f, 0.45f, 0.45f, 1.f));
-      ImGui::TextWrapped("%s", status->message.c_str());
-      ImGui::PopStyleColor();
-    }
+    if (status) (status->ok ? done_text : error_text)(status->message);
   }
   ImGui::End();
   return out;
